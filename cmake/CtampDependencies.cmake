@@ -1,0 +1,26 @@
+# Finds every third-party library ctamp uses (Debian 12 packages, see scripts/setup.sh) and
+# gives each an imported target. Also included by the installed ctampConfig.cmake.
+include(CMakeFindDependencyMacro)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET GLOBAL clp)
+find_package(Threads REQUIRED)
+
+# OMPL 1.5 and urdfdom 3 export variables, not targets: wrap them.
+if(NOT TARGET ctamp_ext_ompl)
+  add_library(ctamp_ext_ompl INTERFACE IMPORTED GLOBAL)
+  target_include_directories(ctamp_ext_ompl INTERFACE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(ctamp_ext_ompl INTERFACE ${OMPL_LIBRARIES})
+endif()
+if(NOT TARGET ctamp_ext_urdfdom)
+  add_library(ctamp_ext_urdfdom INTERFACE IMPORTED GLOBAL)
+  target_include_directories(ctamp_ext_urdfdom INTERFACE ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(ctamp_ext_urdfdom INTERFACE ${urdfdom_LIBRARIES})
+endif()

@@ -1,0 +1,17 @@
+# The `ctamp` executable: main.cc parses and dispatches, one *_command.cc per command family.
+add_executable(ctamp_cli main.cc)
+target_include_directories(ctamp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(ctamp_cli PRIVATE ctamp CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_options(ctamp_cli PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(ctamp_cli PROPERTIES OUTPUT_NAME ctamp RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS ctamp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(CTAMP_BUILD_TESTS)
+  # End-to-end tests of the command line: exit codes and messages (tests/cli/*.sh).
+  file(GLOB cli_tests ${PROJECT_SOURCE_DIR}/tests/cli/*_test.sh)
+  foreach(t IN LISTS cli_tests)
+    get_filename_component(n ${t} NAME_WE)
+    add_test(NAME cli.${n} COMMAND bash ${t} $<TARGET_FILE:ctamp_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.${n} PROPERTIES LABELS "e2e;cli" TIMEOUT 600)
+  endforeach()
+endif()

@@ -1,0 +1,33 @@
+#pragma once
+
+// The small framework every `ctamp` subcommand uses: a subcommand registers one action that
+// returns the process exit code (0 solved/consistent/ok, 1 a normal negative answer,
+// 2 bad input, 3 internal error; see docs/CLI.md).
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace ctamp::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitNegative = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 3;
+
+/// Makes `action` the body of subcommand `sub`; its return value becomes the exit code.
+void SetAction(CLI::App* sub, std::function<int()> action);
+
+/// Options shared by the commands that load a robot.
+struct RobotFiles {
+  std::string urdf;     ///< --robot; empty: the default robot in data/robots/.
+  std::string profile;  ///< --profile; empty: the profile beside the default robot.
+};
+/// Adds --robot and --profile to `sub`.
+void AddRobotOptions(CLI::App* sub, RobotFiles* files);
+RobotFiles ResolveRobotFiles(const RobotFiles& files);
+
+// One registration function per command family, each in its own *_command.cc.
+
+
+}  // namespace ctamp::cli

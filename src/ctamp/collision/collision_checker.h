@@ -1,0 +1,21 @@
+#pragma once
+
+// The collision backend interface (STYLE.md): one method, so that search tests can use a
+// scripted fake. The FCL implementation is FclCollisionWorld in fcl_world.h.
+
+#include "ctamp/collision/world_state.h"
+
+namespace ctamp {
+
+/// Decides whether a world state is in collision.
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+  /// True when any two bodies that may not touch overlap: robot links with each other (the
+  /// two arms, an arm with the torso beyond adjacent links), robot links with fixed bodies and
+  /// movable objects, held objects with everything but the hand holding them, and movable
+  /// objects with each other except an object and the one it stands on.
+  virtual bool InCollision(const WorldState& state) const = 0;
+};
+
+}  // namespace ctamp

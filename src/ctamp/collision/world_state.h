@@ -1,0 +1,22 @@
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <vector>
+
+#include "ctamp/robot/arm.h"
+
+namespace ctamp {
+
+/// Everything that moves, at one instant: both arm configurations, the pose of every movable
+/// object of the scene (indexed like Scene::objects) and which object each hand holds.
+/// A held object's pose is X_WT * X_TO of its hand and its entry in X_WO is ignored.
+struct WorldState {
+  std::array<JointVector, 2> q{JointVector::Zero(), JointVector::Zero()};  // by Index(arm)
+  std::vector<Eigen::Isometry3d> X_WO;
+  std::array<int, 2> held{-1, -1};  ///< object index per arm, -1 for an empty hand
+  std::array<Eigen::Isometry3d, 2> X_TO{Eigen::Isometry3d::Identity(),
+                                        Eigen::Isometry3d::Identity()};  ///< grasp, TCP frame
+};
+
+}  // namespace ctamp

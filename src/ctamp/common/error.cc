@@ -1,0 +1,34 @@
+#include "ctamp/common/error.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace ctamp {
+namespace {
+
+std::string FormatInputError(const std::string& file, int line, const std::string& field,
+                             const std::string& what) {
+  std::string out = file;
+  if (line > 0) out += ":" + std::to_string(line);
+  out += ": ";
+  if (!field.empty()) out += field + ": ";
+  out += what;
+  return out;
+}
+
+}  // namespace
+
+InputError::InputError(std::string file, int line, std::string field, const std::string& what)
+    : std::runtime_error(FormatInputError(file, line, field, what)),
+      file_(std::move(file)),
+      line_(line),
+      field_(std::move(field)) {}
+
+void DemandFailed(const char* condition, const char* file, int line, const std::string& message) {
+  std::fprintf(stderr, "ctamp: internal error: %s:%d: CTAMP_DEMAND(%s) failed%s%s\n", file, line,
+               condition, message.empty() ? "" : ": ", message.c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+}  // namespace ctamp

@@ -1,0 +1,37 @@
+#pragma once
+
+// Inverse kinematics of one arm for a TCP pose in the world frame. A small backend interface
+// (STYLE.md) so that the search runs on scripted fakes in tests.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "ctamp/robot/robot_model.h"
+
+namespace ctamp {
+
+/// IK for one arm. Implementations: AnalyticSrsIk (exact, for SRS chains) and NumericIk.
+class IkSolver {
+ public:
+  virtual ~IkSolver() = default;
+
+  /// True when some configuration within the joint limits puts the TCP at X_WT.
+  /// Exact for the analytic solver; the numeric solver may miss solutions.
+  virtual bool HasSolution(const Eigen::Isometry3d& X_WT) const = 0;
+
+  /// The solution within limits closest to q_near (Euclidean in joint space), or nullopt
+  /// when there is none.
+  virtual std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
+                                                  const JointVector& q_near) const = 0;
+
+  /// True for the exact analytic solver.
+  virtual bool IsAnalytic() const = 0;
+};
+
+/// The IK for arm `a` of `robot`: analytic when the chain's geometry is SRS (detected from the
+/// joint axes and origins, not from a flag), numeric otherwise. `robot` must outlive it.
+std::unique_ptr<IkSolver> MakeIkSolver(const RobotModel& robot, Arm a);
+
+}  // namespace ctamp

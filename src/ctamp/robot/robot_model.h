@@ -1,0 +1,110 @@
+#pragma once
+
+// The robot: a URDF (loaded with urdfdom) plus a robot profile YAML naming the two 7-DoF arm
+// chains, their TCP offsets and hand shapes. Immutable once loaded (the "model" of the
+// model/data split); forward kinematics are const member functions writing into caller storage.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ctamp/robot/arm.h"
+
+namespace ctamp {
+
+/// A collision primitive attached to a link.
+struct CollisionShape {
+  enum class Type { kBox, kCylinder, kSphere, kCapsule };
+  Type type = Type::kBox;
+  /// Box: full extents (x, y, z). Cylinder and capsule: (radius, length, 0) along the shape's
+  /// z axis. Sphere: (radius, 0, 0). Metres.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  /// The shape's frame S in its link frame L.
+  Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+};
+
+/// One link of the kinematic tree.
+struct RobotLink {
+  std::string name;
+  /// Index of the parent link in RobotModel::links(), -1 for the root.
+  int parent = -1;
+  /// The joint frame J in the parent link frame P at zero joint angle (URDF <origin>).
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();
+  /// Revolute joints rotate the child about `axis` (in J); fixed joints have `movable` false.
+  bool movable = false;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  /// For a movable joint on an arm chain: which arm and which of its 7 joints; -1 otherwise
+  /// (other movable joints, e.g. fingers, are held at 0).
+  int arm = -1;
+  int arm_joint = -1;
+  std::vector<CollisionShape> shapes;
+};
+
+/// One revolute joint of an arm chain.
+struct ArmJoint {
+  std::string name;  ///< the URDF joint name
+  double lower = 0;  ///< radians
+  double upper = 0;  ///< radians
+};
+
+/// One 7-DoF arm as the profile names it.
+struct ArmChain {
+  Arm arm = Arm::kLeft;
+  std::string base_link;  ///< the chain's first (fixed) link
+  std::string tip_link;   ///< the flange link, after the 7th joint
+  std::array<ArmJoint, kArmDofs> joints;
+  /// The TCP frame T in the tip (flange) frame F: the profile's TCP offset.
+  Eigen::Isometry3d X_FT = Eigen::Isometry3d::Identity();
+  /// Indices into RobotModel::links() of the links moved by this arm, from base to tip.
+  std::vector<int> links;
+  /// A box around the hand, in the TCP frame, for collisions and for the viewer: the
+  /// profile's hand shape. Its name is "<arm>_hand".
+  CollisionShape hand;
+  /// An upper bound on the distance from the shoulder (the first joint's origin) to the TCP.
+  double reach = 0;
+
+  JointVector LowerLimits() const;
+  JointVector UpperLimits() const;
+  /// True when every joint angle lies within its limits (with `slack` radians).
+  bool WithinLimits(const JointVector& q, double slack = 0.0) const;
+};
+
+/// A loaded robot. Cheap to copy is not a goal; share it by const reference.
+class RobotModel {
+ public:
+  /// Loads a URDF and its robot profile.
+  /// @throws InputError naming the file, the line or key and the field when either file is
+  ///         malformed or inconsistent (missing link, an arm chain that is not 7 revolute
+  ///         joints, NaN, a negative size, an unknown key).
+  static RobotModel Load(const std::filesystem::path& urdf, const std::filesystem::path& profile);
+
+  /// The shipped default robot: data/robots/justin_torso.urdf and its profile.
+  static RobotModel LoadDefault();
+
+  const std::string& name() const { return name_; }
+  /// A hash of the URDF and profile contents: the robot's identity for map files.
+  const std::string& identity() const { return identity_; }
+  const std::vector<RobotLink>& links() const { return links_; }
+  const ArmChain& arm(Arm a) const { return arms_[Index(a)]; }
+
+  /// Forward kinematics of one arm: the flange pose X_WF in the world.
+  Eigen::Isometry3d FlangePose(Arm a, const JointVector& q) const;
+  /// Forward kinematics of one arm: the TCP pose X_WT = X_WF * X_FT.
+  Eigen::Isometry3d TcpPose(Arm a, const JointVector& q) const;
+  /// The pose of the arm's base link in the world (fixed).
+  const Eigen::Isometry3d& ArmBasePose(Arm a) const { return X_WB_[Index(a)]; }
+  /// World poses of every link for the given arm configurations, indexed like links().
+  void LinkPoses(const JointVector& q_left, const JointVector& q_right,
+                 std::vector<Eigen::Isometry3d>* X_WL) const;
+
+ private:
+  std::string name_;
+  std::string identity_;
+  std::vector<RobotLink> links_;
+  std::array<ArmChain, 2> arms_;
+  std::array<Eigen::Isometry3d, 2> X_WB_;
+};
+
+}  // namespace ctamp

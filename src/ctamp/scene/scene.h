@@ -1,0 +1,96 @@
+#pragma once
+
+// A scene: fixed bodies (table, rack, tray) as boxes, locations with placement rectangles
+// (§V-C), and movable objects (cups, glass, bottle) as cylinders with their grasp parameters
+// (§V-A) and stackability (§V-D). Loaded from YAML (docs/FORMATS.md). Immutable.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctamp/geometry/orientation.h"
+
+namespace ctamp {
+
+/// A fixed box-shaped body.
+struct FixedBody {
+  std::string name;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< the box centre
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< full extents, metres
+};
+
+/// A place where objects can be put down: a rectangle on a horizontal surface (§V-C).
+struct Location {
+  std::string name;
+  /// The rectangle's frame: origin at its centre, on the surface, z up (yaw only).
+  Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+  /// Half the rectangle's extents along the frame's x and y, metres.
+  Eigen::Vector2d half_size = Eigen::Vector2d::Zero();
+  /// The fixed body the surface belongs to (allowed contact while standing), may be empty.
+  std::string body;
+};
+
+/// Grasp parameters of one grasp type (§V-A, Fig. 6): in the object frame the TCP lies at
+/// height `delta` (top: above the base; side: the grasp height; bottom: -delta below the base)
+/// and within `epsilon` of the main axis (side grasps: the TCP's distance from the axis).
+struct GraspParams {
+  double delta = 0;
+  double epsilon = 0;
+};
+
+/// A movable rigid object, a cylinder whose frame origin is the centre of its base.
+struct MovableObject {
+  std::string name;
+  std::string kind;  ///< free text: "cup", "glass", "bottle"
+  double radius = 0;
+  double height = 0;
+  /// Grasp types this object allows, with their parameters; missing means not allowed.
+  std::array<std::optional<GraspParams>, 3> grasps;  // indexed by GraspType
+  /// Whether other objects may be stacked on top of this one.
+  bool stackable = false;
+  /// Height of the origin of an object stacked on this one above this one's origin.
+  double stack_height = 0;
+  /// Whether a stack needs equal orientations (cups with handles, §V-D equation (3)).
+  bool stack_same_orientation = true;
+  /// Initial state: where it stands, its coarse orientation and its pose.
+  std::string initial_location;
+  Orientation initial_orientation = Orientation::kOz1;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+
+  const std::optional<GraspParams>& grasp(GraspType g) const {
+    return grasps[static_cast<int>(g)];
+  }
+};
+
+/// A loaded scene.
+struct Scene {
+  std::string name;
+  std::filesystem::path file;  ///< the YAML it came from, for messages
+  std::vector<FixedBody> bodies;
+  std::vector<Location> locations;
+  std::vector<MovableObject> objects;
+
+  /// nullptr when there is no such object / location / body.
+  const MovableObject* FindObject(std::string_view name) const;
+  const Location* FindLocation(std::string_view name) const;
+  const FixedBody* FindBody(std::string_view name) const;
+};
+
+/// Loads a scene file.
+/// @throws InputError naming the file, the line and the key for a malformed or inconsistent
+///         scene (unknown key, missing field, NaN, a negative size, an unknown location,
+///         duplicate names, an object that does not stand on its location).
+Scene LoadScene(const std::filesystem::path& file);
+
+/// Parses a scene from YAML text; `file` is used in messages only.
+Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
+
+/// Replaces an object's initial pose by (x, y, z, yaw) in the world, keeping its coarse
+/// orientation (the CLI's --object NAME=x,y,z,yaw).
+/// @throws InputError when the object is unknown.
+void OverrideObjectPose(Scene* scene, std::string_view object, const Eigen::Vector4d& xyz_yaw);
+
+}  // namespace ctamp
