@@ -17,6 +17,9 @@ struct WorldState {
   std::array<int, 2> held{-1, -1};  ///< object index per arm, -1 for an empty hand
   std::array<Eigen::Isometry3d, 2> X_TO{Eigen::Isometry3d::Identity(),
                                         Eigen::Isometry3d::Identity()};  ///< grasp, TCP frame
+  /// Per arm, an object the hand may touch although it does not hold it: the object it is
+  /// about to grasp or has just released (-1 for none).
+  std::array<int, 2> touching{-1, -1};
 };
 
 }  // namespace ctamp
