@@ -20,6 +20,9 @@ struct WorldState {
   /// Per arm, an object the hand may touch although it does not hold it: the object it is
   /// about to grasp or has just released (-1 for none).
   std::array<int, 2> touching{-1, -1};
+  /// Per movable object, the object it stands on (stacked cups nest and may overlap it), or
+  /// -1 when it stands on a fixed body or is held. Empty means -1 for all.
+  std::vector<int> stands_on;
 };
 
 }  // namespace ctamp
