@@ -2,16 +2,19 @@
 
 // A scene: fixed bodies (table, rack, tray) as boxes, locations with placement rectangles
 // (§V-C), and movable objects (cups, glass, bottle) as cylinders with their grasp parameters
-// (§V-A) and stackability (§V-D). Loaded from YAML (docs/FORMATS.md). Immutable.
+// (§V-A) and stackability (§V-D). Loaded from YAML (docs/formats/scene.md). Immutable.
 
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "ctamp/geometry/box.h"
 #include "ctamp/geometry/orientation.h"
+#include "ctamp/robot/arm.h"
 
 namespace ctamp {
 
@@ -41,6 +44,13 @@ struct GraspParams {
   double epsilon = 0;
 };
 
+/// Pouring parameters of a bottle (DESIGN.md "Pour", Fig. 13, C_Pour1): before pouring, the
+/// position of the TCP holding the bottle relative to the target's origin, p_WT - p_WG, lies in
+/// `tcp_offset` (world axes).
+struct PourParams {
+  Box3 tcp_offset;
+};
+
 /// A movable rigid object, a cylinder whose frame origin is the centre of its base.
 struct MovableObject {
   std::string name;
@@ -58,7 +68,12 @@ struct MovableObject {
   /// Initial state: where it stands, its coarse orientation and its pose.
   std::string initial_location;
   Orientation initial_orientation = Orientation::kOz1;
+  /// X_WO = [Rot(u_k, gamma) * O_p | p] with u_k, O_p of initial_orientation (§IV-A).
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  /// gamma of the initial pose: the angle about the orientation's reference axis ("yaw").
+  double initial_angle = 0;
+  /// Present for objects that can pour into another (a bottle).
+  std::optional<PourParams> pour;
 
   const std::optional<GraspParams>& grasp(GraspType g) const {
     return grasps[static_cast<int>(g)];
@@ -72,12 +87,25 @@ struct Scene {
   std::vector<FixedBody> bodies;
   std::vector<Location> locations;
   std::vector<MovableObject> objects;
+  /// The arms' configuration in the initial state, by Index(arm) (YAML `initial_q`, zero
+  /// when absent).
+  std::array<JointVector, 2> initial_q{JointVector::Zero(), JointVector::Zero()};
 
   /// nullptr when there is no such object / location / body.
   const MovableObject* FindObject(std::string_view name) const;
   const Location* FindLocation(std::string_view name) const;
   const FixedBody* FindBody(std::string_view name) const;
+  /// Index into `objects`, -1 when there is no such object.
+  int FindObjectIndex(std::string_view name) const;
 };
+
+/// Height of the origin of `object` above the surface it rests on in coarse orientation `o`:
+/// 0 upright (Oz1), its height upside down (Oz2), its radius lying (Ox*, Oy*).
+double RestingHeight(const MovableObject& object, Orientation o);
+
+/// The pose of an object in the hybrid representation (§IV-A): position p, template frame and
+/// reference axis of `o`, angle `gamma` about that axis.
+Eigen::Isometry3d ObjectPose(const Eigen::Vector3d& p, Orientation o, double gamma);
 
 /// Loads a scene file.
 /// @throws InputError naming the file, the line and the key for a malformed or inconsistent
@@ -89,8 +117,9 @@ Scene LoadScene(const std::filesystem::path& file);
 Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
 
 /// Replaces an object's initial pose by (x, y, z, yaw) in the world, keeping its coarse
-/// orientation (the CLI's --object NAME=x,y,z,yaw).
-/// @throws InputError when the object is unknown.
+/// orientation (the CLI's --object NAME=x,y,z,yaw); yaw is the angle about the orientation's
+/// reference axis, as in the scene file. The location is kept and not re-checked.
+/// @throws InputError ("--object") when the object is unknown or a value is not finite.
 void OverrideObjectPose(Scene* scene, std::string_view object, const Eigen::Vector4d& xyz_yaw);
 
 }  // namespace ctamp
