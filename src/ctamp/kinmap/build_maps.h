@@ -1,0 +1,86 @@
+#pragma once
+
+// The offline build of the kinematic maps (§V-E): for every arm, map pair, grid cell and angle
+// sample, the exact IK existence test; per cell the covering arc of the feasible angles, then
+// the arcs unwrapped across the grid. Cells are scheduled dynamically across threads and each
+// result goes to its own slot, so the maps do not depend on thread timing.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctamp/kinmap/kinematic_maps.h"
+#include "ctamp/robot/ik.h"
+
+namespace ctamp {
+
+/// A necessary condition for IK on an arm whose shoulder and wrist are spherical: the distance
+/// from the shoulder centre to the wrist centre must lie in [d_min, d_max] (it depends only on
+/// the elbow joint). The wrist centre of a TCP pose X_WT is X_WT * p_TW.
+struct WristFilter {
+  Eigen::Vector3d p_WS = Eigen::Vector3d::Zero();  ///< shoulder centre, world
+  Eigen::Vector3d p_TW = Eigen::Vector3d::Zero();  ///< wrist centre in the TCP frame
+  double d_min = 0;
+  double d_max = 0;
+};
+
+/// What the build needs to know of one arm.
+struct ArmSetup {
+  /// Centre of the ball that bounds the TCP positions (the shoulder) and its radius.
+  Eigen::Vector3d p_W_shoulder = Eigen::Vector3d::Zero();
+  double reach = 0;
+  /// Makes one IK solver; called once per thread, so solvers need not be thread-safe.
+  std::function<std::unique_ptr<IkSolver>()> make_ik;
+  /// Applied before each IK call when present. Must be a necessary condition for IK.
+  std::optional<WristFilter> wrist;
+};
+
+/// Options of BuildKinematicMaps.
+struct KinmapOptions {
+  /// Edge of a grid cell, metres. In [0.005, 1].
+  double resolution = 0.05;
+  /// Requested angle step, radians; the build uses 2π / n with n = AngleSampleCount(step).
+  /// In [0.001, π].
+  double angle_step = 0.1;
+  /// Names of the pairs to build (see AllMapPairs); empty for all of them.
+  std::vector<std::string> pairs;
+  /// Worker threads; 0 for std::thread::hardware_concurrency().
+  int threads = 0;
+  /// A progress bar on stderr (only drawn when stderr is a terminal).
+  bool progress = true;
+  /// @throws InputError naming the option when a value is out of range or a pair unknown.
+  void Validate() const;
+};
+
+/// What a build did.
+struct KinmapSummary {
+  double build_time_s = 0;
+  int threads = 0;
+  int pairs = 0;
+  std::int64_t cells = 0;            ///< grid cells of both arms (per pair counted once)
+  std::int64_t cells_in_reach = 0;   ///< cells whose centre lies in the reach ball
+  std::int64_t cell_tests = 0;       ///< (cell in reach, pair) combinations tested
+  std::int64_t angle_tests = 0;      ///< (cell, pair, angle) samples
+  std::int64_t ik_calls = 0;         ///< of those, the samples that passed the wrist filter
+  std::int64_t reachable_cells = 0;  ///< (cell, pair) combinations with a feasible angle
+  std::array<bool, 2> wrist_filter{false, false};
+  /// Cells (per pair) tested per second of wall time.
+  double CellsPerSecond() const;
+  /// A few lines for the command line.
+  std::string BriefReport() const;
+};
+
+/// Builds the maps of both arms.
+/// @param arms     the left and the right arm.
+/// @param robot_name, robot_identity  stored in the maps (RobotModel::name(), identity()).
+/// @throws InputError when the options are invalid.
+KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::string robot_name,
+                                 std::string robot_identity, const KinmapOptions& options,
+                                 KinmapSummary* summary = nullptr);
+
+}  // namespace ctamp

@@ -1,0 +1,144 @@
+#pragma once
+
+// Kinematic maps (§V-E): for each arm and map pair, per cell of a 3-D grid of TCP positions,
+// the arc [gamma_min, gamma_max] covering every angle at which the TCP template frame rotated
+// about the reference axis has an IK solution, and the linear outer approximations
+// h_min / h_max over a box of TCP positions. Built by BuildKinematicMaps (build_maps.h), stored
+// in one binary file per robot (docs/formats/kinmap.md).
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ctamp/geometry/box.h"
+#include "ctamp/kinmap/covering_arc.h"
+#include "ctamp/kinmap/kinematic_bounds.h"
+#include "ctamp/kinmap/map_pair.h"
+#include "ctamp/robot/arm.h"
+
+namespace ctamp {
+
+/// The format version Save writes and Load accepts.
+inline constexpr std::uint32_t kKinmapFormatVersion = 1;
+
+/// The cell grid of one arm: axis-aligned in the world, cell (i, j, k) centred at
+/// resolution * (origin + (i, j, k)) and spanning ± resolution / 2 about its centre, so that the
+/// grids of all arms and maps of one resolution share their cell boundaries.
+struct MapGrid {
+  double resolution = 0.05;
+  Eigen::Vector3i origin = Eigen::Vector3i::Zero();  ///< world index of cell (0, 0, 0)
+  Eigen::Vector3i size = Eigen::Vector3i::Zero();    ///< cells per axis
+
+  int CellCount() const { return size.x() * size.y() * size.z(); }
+  int Index(int i, int j, int k) const { return (k * size.y() + j) * size.x() + i; }
+  Eigen::Vector3i Coords(int index) const;
+  Eigen::Vector3d Centre(int index) const;
+  /// The index of the cell containing p (the nearest centre); nullopt outside the grid.
+  std::optional<int> CellOf(const Eigen::Vector3d& p) const;
+  /// The grid covering the ball of `radius` around `centre`.
+  static MapGrid Covering(const Eigen::Vector3d& centre, double radius, double resolution);
+};
+
+/// One map: per cell of its arm's grid, reachable or not, and its arc. gamma values are
+/// unwrapped (continuous across neighbouring cells) and may leave [-π, π]; a cell whose
+/// gamma_max - gamma_min >= 2π admits every angle. Unreachable cells hold 0, 0.
+struct KinematicMap {
+  std::vector<std::uint8_t> reachable;
+  std::vector<float> gamma_min;  ///< rounded down from the double arc
+  std::vector<float> gamma_max;  ///< rounded up from the double arc
+
+  int ReachableCount() const;
+  /// The cell's arc; nullopt for an unreachable cell.
+  std::optional<Arc> CellArc(int index) const;
+};
+
+/// The maps of one arm.
+struct ArmMaps {
+  MapGrid grid;
+  Eigen::Vector3d p_W_shoulder = Eigen::Vector3d::Zero();  ///< the centre of the reach ball
+  double reach = 0;                                        ///< its radius
+  std::vector<KinematicMap> maps;                          ///< indexed like KinematicMaps::pairs()
+};
+
+/// Options of Linearize.
+struct LinearizeOptions {
+  /// Boxes that touch more cells than this get constant bounds (min gamma_min, max gamma_max of
+  /// their reachable cells) instead of fitted planes. At least 1.
+  int max_fit_cells = 512;
+  /// @throws InputError when out of range.
+  void Validate() const;
+};
+
+/// All kinematic maps of one robot.
+class KinematicMaps final : public KinematicBounds {
+ public:
+  /// Assembles maps; every ArmMaps must hold one map per pair, sized like its grid.
+  KinematicMaps(std::string robot_name, std::string robot_identity, double resolution,
+                double angle_step, std::vector<MapPair> pairs, std::array<ArmMaps, 2> arms,
+                double build_time_s);
+
+  const std::string& robot_name() const { return robot_name_; }
+  /// The identity (RobotModel::identity()) of the robot the maps were built for.
+  const std::string& robot_identity() const { return robot_identity_; }
+  double resolution() const { return resolution_; }
+  /// The effective angle step 2π / n, n = AngleSampleCount(requested step).
+  double angle_step() const { return angle_step_; }
+  const std::vector<MapPair>& pairs() const { return pairs_; }
+  /// Index into pairs() of the pair named `name`, -1 when absent.
+  int PairIndex(std::string_view name) const;
+  const ArmMaps& arm(Arm a) const { return arms_[Index(a)]; }
+  const KinematicMap& map(Arm a, int pair_index) const;
+  double build_time_s() const { return build_time_s_; }
+
+  const LinearizeOptions& linearize_options() const { return linearize_options_; }
+  /// @throws InputError when the options are out of range.
+  void set_linearize_options(const LinearizeOptions& options);
+
+  /// True when the map says gamma (modulo 2π) may have an IK solution with the TCP in the cell
+  /// containing p_WT: the cell is reachable and gamma + 2πk lies in its arc for some k.
+  /// @throws InputError when the pair is unknown.
+  bool MayBeFeasible(Arm a, std::string_view pair, const Eigen::Vector3d& p_WT,
+                     double gamma) const;
+
+  /// h_min and h_max of §V-E over the box of TCP positions. The cells used are every cell the
+  /// box intersects (the cell containing a TCP position may have its centre outside the box).
+  /// Over those cells' reachable members, least-squares planes through gamma_max and gamma_min
+  /// are shifted up (down) until f_max(r) >= gamma_max(c) and f_min(r) <= gamma_min(c) for every
+  /// r in the intersection of cell c with the box: conservative for the map read as constant
+  /// over each cell. More than max_fit_cells cells, or too few for a plane: constant bounds.
+  /// No reachable cell: feasible = false. An empty box (lo > hi on an axis) is infeasible.
+  /// @throws InputError for an unknown pair or a NaN bound.
+  LinearBounds Linearize(Arm arm, std::string_view pair, const Box3& box) const override;
+
+  /// Writes the maps to `path` (docs/formats/kinmap.md) through a temporary file in the same
+  /// folder renamed into place, so that an interrupted write never leaves a loadable file.
+  /// @throws InputError when the file cannot be written.
+  void Save(const std::filesystem::path& path) const;
+
+  /// Reads maps written by Save. With a non-empty `expected_identity`, also demands that they
+  /// were built for that robot.
+  /// @throws InputError naming the file and what is wrong: missing, not a map file (magic),
+  ///         version V not supported, truncated at byte N, checksum mismatch, built for robot
+  ///         hash H but the robot is H', or an inconsistent header.
+  static KinematicMaps Load(const std::filesystem::path& path,
+                            std::string_view expected_identity = {});
+
+ private:
+  int PairIndexOrThrow(std::string_view name) const;
+
+  std::string robot_name_;
+  std::string robot_identity_;
+  double resolution_;
+  double angle_step_;
+  std::vector<MapPair> pairs_;
+  std::array<ArmMaps, 2> arms_;
+  double build_time_s_;
+  LinearizeOptions linearize_options_;
+};
+
+}  // namespace ctamp

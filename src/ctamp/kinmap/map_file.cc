@@ -1,0 +1,292 @@
+// KinematicMaps::Save and ::Load: the binary map file of docs/formats/kinmap.md.
+
+#include <unistd.h>
+#include <zlib.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <sstream>
+
+#include "ctamp/common/error.h"
+#include "ctamp/kinmap/kinematic_maps.h"
+
+namespace ctamp {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "the map file is little-endian and written with memcpy");
+
+constexpr char kMagic[8] = {'C', 'T', 'K', 'I', 'N', 'M', 'A', 'P'};
+// magic, version, file size.
+constexpr std::size_t kFixedHeaderBytes = 8 + 4 + 8;
+constexpr std::size_t kChecksumBytes = 4;
+// Sanity limits on header counts, so that a corrupted count cannot ask for gigabytes.
+constexpr std::uint32_t kMaxStringBytes = 1 << 16;
+constexpr std::uint32_t kMaxPairs = 1024;
+constexpr int kMaxCellsPerAxis = 4096;
+
+class Writer {
+ public:
+  template <typename T>
+  void Put(const T& value) {
+    const auto* bytes = reinterpret_cast<const char*>(&value);
+    out_.append(bytes, sizeof(T));
+  }
+  void PutString(const std::string& s) {
+    Put(static_cast<std::uint32_t>(s.size()));
+    out_.append(s);
+  }
+  template <typename T>
+  void PutArray(const std::vector<T>& v) {
+    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& file, const std::string& data) : file_(file), data_(data) {}
+
+  template <typename T>
+  T Get(const char* field) {
+    Need(sizeof(T), field);
+    T value;
+    std::memcpy(&value, data_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return value;
+  }
+  std::string GetString(const char* field) {
+    const auto n = Get<std::uint32_t>(field);
+    if (n > kMaxStringBytes) Fail(field, "string length " + std::to_string(n) + " is too large");
+    Need(n, field);
+    std::string s = data_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  template <typename T>
+  std::vector<T> GetArray(std::size_t count, const char* field) {
+    Need(count * sizeof(T), field);
+    std::vector<T> v(count);
+    std::memcpy(v.data(), data_.data() + pos_, count * sizeof(T));
+    pos_ += count * sizeof(T);
+    return v;
+  }
+  double GetFinite(const char* field) {
+    const double v = Get<double>(field);
+    if (!std::isfinite(v)) Fail(field, "is not finite");
+    return v;
+  }
+  std::size_t pos() const { return pos_; }
+  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
+    throw InputError(file_, 0, field, what + " (at byte " + std::to_string(pos_) + ")");
+  }
+
+ private:
+  void Need(std::size_t n, const char* field) const {
+    if (n > data_.size() - pos_) {
+      throw InputError(file_, 0, field,
+                       "truncated at byte " + std::to_string(data_.size()) + " (needs " +
+                           std::to_string(pos_ + n) + " bytes)");
+    }
+  }
+
+  const std::string& file_;
+  const std::string& data_;
+  std::size_t pos_ = 0;
+};
+
+std::uint32_t Crc32(const char* data, std::size_t size) {
+  return static_cast<std::uint32_t>(
+      crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), size));
+}
+
+std::string Hex(std::uint32_t v) {
+  std::ostringstream s;
+  s << "0x" << std::hex << v;
+  return s.str();
+}
+
+}  // namespace
+
+void KinematicMaps::Save(const std::filesystem::path& path) const {
+  Writer w;
+  w.bytes().append(kMagic, sizeof(kMagic));
+  w.Put(kKinmapFormatVersion);
+  w.Put(std::uint64_t{0});  // the file size, filled in below
+  w.PutString(robot_name_);
+  w.PutString(robot_identity_);
+  w.Put(resolution_);
+  w.Put(angle_step_);
+  w.Put(static_cast<std::uint32_t>(AngleSampleCount(angle_step_)));
+  w.Put(build_time_s_);
+  w.Put(static_cast<std::uint32_t>(pairs_.size()));
+  for (const MapPair& p : pairs_) {
+    w.PutString(p.name);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) w.Put(p.R_p(r, c));
+    }
+    for (int r = 0; r < 3; ++r) w.Put(p.axis[r]);
+  }
+  for (const ArmMaps& a : arms_) {
+    for (int d = 0; d < 3; ++d) w.Put(static_cast<std::int32_t>(a.grid.origin[d]));
+    for (int d = 0; d < 3; ++d) w.Put(static_cast<std::int32_t>(a.grid.size[d]));
+    for (int d = 0; d < 3; ++d) w.Put(a.p_W_shoulder[d]);
+    w.Put(a.reach);
+    for (const KinematicMap& m : a.maps) {
+      w.Put(static_cast<std::uint32_t>(m.ReachableCount()));
+      w.PutArray(m.reachable);
+      w.PutArray(m.gamma_min);
+      w.PutArray(m.gamma_max);
+    }
+  }
+  std::string& bytes = w.bytes();
+  const std::uint64_t total = bytes.size() + kChecksumBytes;
+  std::memcpy(bytes.data() + 12, &total, sizeof(total));
+  const std::uint32_t crc = Crc32(bytes.data(), bytes.size());
+  w.Put(crc);
+
+  const std::string where = path.string();
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  // A temporary file beside the target, renamed over it when complete (rename is atomic
+  // within one file system).
+  std::filesystem::path tmp = path;
+  tmp += ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(where, 0, "", "cannot write " + tmp.string());
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw InputError(where, 0, "", "cannot write " + tmp.string() + " (disk full?)");
+    }
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(where, 0, "", "cannot rename the temporary file into place: " + ec.message());
+  }
+}
+
+KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
+                                  std::string_view expected_identity) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(file, 0, "", "cannot open the kinematic map file");
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(file, 0, "", "read error");
+
+  if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
+    throw InputError(file, 0, "magic", "not a ctamp kinematic map file (bad magic)");
+  }
+  if (data.size() < kFixedHeaderBytes) {
+    throw InputError(file, 0, "header",
+                     "truncated at byte " + std::to_string(data.size()) + " (the header has " +
+                         std::to_string(kFixedHeaderBytes) + " bytes)");
+  }
+  std::uint32_t version;
+  std::memcpy(&version, data.data() + 8, sizeof(version));
+  if (version != kKinmapFormatVersion) {
+    throw InputError(file, 0, "version",
+                     "format version " + std::to_string(version) +
+                         " not supported (this ctamp reads version " +
+                         std::to_string(kKinmapFormatVersion) + "); rebuild with `ctamp kinmap build`");
+  }
+  std::uint64_t declared;
+  std::memcpy(&declared, data.data() + 12, sizeof(declared));
+  if (data.size() < declared) {
+    throw InputError(file, 0, "size",
+                     "truncated at byte " + std::to_string(data.size()) + " (the header declares " +
+                         std::to_string(declared) + " bytes)");
+  }
+  if (data.size() > declared || declared < kFixedHeaderBytes + kChecksumBytes) {
+    throw InputError(file, 0, "size",
+                     "file has " + std::to_string(data.size()) + " bytes but the header declares " +
+                         std::to_string(declared));
+  }
+  const std::size_t body = data.size() - kChecksumBytes;
+  std::uint32_t stored;
+  std::memcpy(&stored, data.data() + body, sizeof(stored));
+  const std::uint32_t computed = Crc32(data.data(), body);
+  if (stored != computed) {
+    throw InputError(file, 0, "checksum",
+                     "checksum mismatch (stored " + Hex(stored) + ", computed " + Hex(computed) +
+                         "): the file is corrupted");
+  }
+
+  // The checksum holds, so what follows can only fail for a file written by a broken writer;
+  // still every count and value is checked.
+  Reader r(file, data);
+  r.GetArray<char>(kFixedHeaderBytes, "header");
+  std::string robot_name = r.GetString("robot_name");
+  std::string identity = r.GetString("robot_identity");
+  const double resolution = r.GetFinite("resolution");
+  if (!(resolution > 0)) r.Fail("resolution", "must be positive");
+  const double angle_step = r.GetFinite("angle_step");
+  if (!(angle_step > 0 && angle_step <= 2 * std::numbers::pi)) r.Fail("angle_step", "out of range");
+  const auto samples = r.Get<std::uint32_t>("angle_samples");
+  if (static_cast<int>(samples) != AngleSampleCount(angle_step)) {
+    r.Fail("angle_samples", "does not match angle_step");
+  }
+  const double build_time_s = r.GetFinite("build_time_s");
+  const auto pair_count = r.Get<std::uint32_t>("pair_count");
+  if (pair_count == 0 || pair_count > kMaxPairs) r.Fail("pair_count", "out of range");
+  std::vector<MapPair> pairs(pair_count);
+  for (MapPair& p : pairs) {
+    p.name = r.GetString("pair.name");
+    for (int row = 0; row < 3; ++row) {
+      for (int c = 0; c < 3; ++c) p.R_p(row, c) = r.GetFinite("pair.R_p");
+    }
+    for (int row = 0; row < 3; ++row) p.axis[row] = r.GetFinite("pair.axis");
+    if (!(p.R_p.transpose() * p.R_p).isIdentity(1e-9) || std::abs(p.axis.norm() - 1) > 1e-9) {
+      r.Fail("pair." + p.name, "template frame not orthonormal or axis not a unit vector");
+    }
+  }
+  std::array<ArmMaps, 2> arms;
+  for (ArmMaps& a : arms) {
+    a.grid.resolution = resolution;
+    for (int d = 0; d < 3; ++d) a.grid.origin[d] = r.Get<std::int32_t>("grid.origin");
+    for (int d = 0; d < 3; ++d) {
+      a.grid.size[d] = r.Get<std::int32_t>("grid.size");
+      if (a.grid.size[d] < 1 || a.grid.size[d] > kMaxCellsPerAxis) r.Fail("grid.size", "out of range");
+    }
+    for (int d = 0; d < 3; ++d) a.p_W_shoulder[d] = r.GetFinite("shoulder");
+    a.reach = r.GetFinite("reach");
+    const auto n = static_cast<std::size_t>(a.grid.CellCount());
+    a.maps.resize(pair_count);
+    for (KinematicMap& m : a.maps) {
+      const auto count = r.Get<std::uint32_t>("reachable_count");
+      m.reachable = r.GetArray<std::uint8_t>(n, "reachable");
+      m.gamma_min = r.GetArray<float>(n, "gamma_min");
+      m.gamma_max = r.GetArray<float>(n, "gamma_max");
+      std::uint32_t actual = 0;
+      for (std::size_t c = 0; c < n; ++c) {
+        if (m.reachable[c] > 1) r.Fail("reachable", "flag is neither 0 nor 1");
+        if (!std::isfinite(m.gamma_min[c]) || !std::isfinite(m.gamma_max[c]) ||
+            m.gamma_min[c] > m.gamma_max[c]) {
+          r.Fail("gamma", "cell " + std::to_string(c) + " has an invalid arc");
+        }
+        actual += m.reachable[c];
+      }
+      if (actual != count) r.Fail("reachable_count", "does not match the cells");
+    }
+  }
+  if (r.pos() != body) r.Fail("end", "extra bytes before the checksum");
+  if (!expected_identity.empty() && identity != expected_identity) {
+    throw InputError(file, 0, "robot_identity",
+                     "built for robot hash " + identity + " but the robot is " +
+                         std::string(expected_identity) + "; rebuild with `ctamp kinmap build`");
+  }
+  return KinematicMaps(std::move(robot_name), std::move(identity), resolution, angle_step,
+                       std::move(pairs), std::move(arms), build_time_s);
+}
+
+}  // namespace ctamp
