@@ -98,13 +98,31 @@ class RobotModel {
   /// World poses of every link for the given arm configurations, indexed like links().
   void LinkPoses(const JointVector& q_left, const JointVector& q_right,
                  std::vector<Eigen::Isometry3d>* X_WL) const;
+  /// The TCP pose X_WT and the geometric Jacobian: rows 0-2 the linear velocity of the TCP
+  /// point, rows 3-5 the angular velocity, both in the world frame; one column per joint.
+  Eigen::Isometry3d TcpPoseAndJacobian(Arm a, const JointVector& q,
+                                       Eigen::Matrix<double, 6, kArmDofs>* J_W) const;
+  /// The world pose of joint i's frame (its URDF origin, before its own rotation) and its unit
+  /// axis in the world, at configuration q. For IK geometry checks.
+  void JointAxes(Arm a, const JointVector& q, std::array<Eigen::Vector3d, kArmDofs>* p_WJ,
+                 std::array<Eigen::Vector3d, kArmDofs>* axis_W) const;
 
  private:
+  /// The hot-path form of one arm's chain, fixed joints merged: T = X_prev_J[0] * R_0(q_0) *
+  /// X_prev_J[1] * ... * R_6(q_6) * X_7F is the flange pose.
+  struct ArmFk {
+    std::array<Eigen::Isometry3d, kArmDofs> X_prev_J;
+    std::array<Eigen::Vector3d, kArmDofs> axis;
+    Eigen::Isometry3d X_7F = Eigen::Isometry3d::Identity();
+  };
+  friend class RobotModelLoader;
+
   std::string name_;
   std::string identity_;
   std::vector<RobotLink> links_;
   std::array<ArmChain, 2> arms_;
   std::array<Eigen::Isometry3d, 2> X_WB_;
+  std::array<ArmFk, 2> fk_;
 };
 
 }  // namespace ctamp

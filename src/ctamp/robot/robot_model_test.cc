@@ -1,0 +1,225 @@
+#include "ctamp/robot/robot_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "ctamp/common/error.h"
+
+namespace ctamp {
+namespace {
+
+const std::filesystem::path kRobots = std::filesystem::path(CTAMP_DATA_DIR) / "robots";
+const std::filesystem::path kBad = std::filesystem::path(CTAMP_TEST_DATA_DIR) / "bad" / "robot";
+const std::filesystem::path kUrdf = kRobots / "justin_torso.urdf";
+const std::filesystem::path kProfile = kRobots / "justin_torso.profile.yaml";
+
+constexpr double kDeg = M_PI / 180.0;
+// Distances of the default robot (DESIGN.md "Robot").
+constexpr double kTcpFromShoulder = 0.40 + 0.39 + 0.118 + 0.10;
+
+// The left shoulder and the left arm's base z axis (out of the torso, tilted 30° down).
+const Eigen::Vector3d kLeftShoulder(0.25, 0.256, 1.48);
+const Eigen::Vector3d kLeftZ(0, std::cos(30 * kDeg), -std::sin(30 * kDeg));
+
+TEST(RobotModelTest, LoadsDefaultRobotWithTwoSevenJointArms) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  EXPECT_EQ(robot.name(), "justin_torso");
+  EXPECT_EQ(robot.identity().size(), 16u);
+  for (Arm a : kBothArms) {
+    const ArmChain& chain = robot.arm(a);
+    EXPECT_EQ(chain.arm, a);
+    EXPECT_EQ(chain.base_link, std::string(ToString(a)) + "_arm_base");
+    EXPECT_EQ(chain.joints[0].name, std::string(ToString(a)) + "_arm_joint1");
+    EXPECT_EQ(chain.joints[6].name, std::string(ToString(a)) + "_arm_joint7");
+    EXPECT_NEAR(chain.joints[5].lower, -45 * kDeg, 1e-9);
+    EXPECT_NEAR(chain.joints[5].upper, 80 * kDeg, 1e-9);
+    EXPECT_NEAR(chain.joints[6].upper, 135 * kDeg, 1e-9);
+    EXPECT_NEAR(chain.joints[1].upper, 120 * kDeg, 1e-9);
+    EXPECT_NEAR(chain.reach, kTcpFromShoulder, 1e-9);
+    EXPECT_EQ(chain.links.size(), 8u);  // link1..link7 and the flange
+    EXPECT_EQ(chain.hand.type, CollisionShape::Type::kBox);
+    EXPECT_NEAR(chain.hand.size.y(), 0.16, 1e-12);
+    EXPECT_NEAR(chain.X_FT.translation().z(), 0.10, 1e-12);
+    for (int li : chain.links) EXPECT_EQ(robot.links()[li].name.rfind(ToString(a), 0), 0u);
+  }
+  // Parents precede children.
+  for (std::size_t i = 0; i < robot.links().size(); ++i) {
+    EXPECT_LT(robot.links()[i].parent, static_cast<int>(i));
+  }
+}
+
+TEST(RobotModelTest, IdentityChangesWithProfileContents) {
+  const RobotModel a = RobotModel::Load(kUrdf, kProfile);
+  const RobotModel b = RobotModel::LoadDefault();
+  EXPECT_EQ(a.identity(), b.identity());
+  const std::filesystem::path copy =
+      std::filesystem::temp_directory_path() / "ctamp_robot_model_test_profile.yaml";
+  std::filesystem::copy_file(kProfile, copy, std::filesystem::copy_options::overwrite_existing);
+  { std::ofstream(copy, std::ios::app) << "# a comment\n"; }
+  EXPECT_NE(RobotModel::Load(kUrdf, copy).identity(), a.identity());
+  std::filesystem::remove(copy);
+}
+
+TEST(RobotModelTest, ZeroConfigurationStretchesLeftArmAlongTiltedBaseAxis) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  const Eigen::Isometry3d X_WT = robot.TcpPose(Arm::kLeft, JointVector::Zero());
+  EXPECT_TRUE(X_WT.translation().isApprox(kLeftShoulder + kTcpFromShoulder * kLeftZ, 1e-12));
+  EXPECT_TRUE(X_WT.linear().col(2).isApprox(kLeftZ, 1e-12));
+  EXPECT_TRUE(X_WT.linear().col(0).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  const Eigen::Isometry3d X_WF = robot.FlangePose(Arm::kLeft, JointVector::Zero());
+  EXPECT_TRUE(
+      X_WF.translation().isApprox(kLeftShoulder + (kTcpFromShoulder - 0.10) * kLeftZ, 1e-12));
+  // The base pose: the shoulder point.
+  EXPECT_TRUE(robot.ArmBasePose(Arm::kLeft).translation().isApprox(kLeftShoulder, 1e-12));
+}
+
+TEST(RobotModelTest, ShoulderPitchOfNinetyDegreesPointsArmForward) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  JointVector q = JointVector::Zero();
+  q[1] = 90 * kDeg;  // about y_B: z_B turns into x_B = world x
+  for (Arm a : kBothArms) {
+    const Eigen::Vector3d shoulder(0.25, a == Arm::kLeft ? 0.256 : -0.256, 1.48);
+    const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
+    EXPECT_TRUE(X_WT.translation().isApprox(shoulder + Eigen::Vector3d(kTcpFromShoulder, 0, 0),
+                                            1e-12))
+        << X_WT.translation().transpose();
+    EXPECT_TRUE(X_WT.linear().col(2).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  }
+}
+
+TEST(RobotModelTest, ElbowBendMovesForearmAlongBaseX) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  JointVector q = JointVector::Zero();
+  q[3] = 90 * kDeg;
+  const Eigen::Vector3d expected =
+      kLeftShoulder + 0.40 * kLeftZ + (0.39 + 0.118 + 0.10) * Eigen::Vector3d::UnitX();
+  EXPECT_TRUE(robot.TcpPose(Arm::kLeft, q).translation().isApprox(expected, 1e-12));
+}
+
+TEST(RobotModelTest, LinkPosesAgreeWithFlangePose) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::vector<Eigen::Isometry3d> X_WL;
+  for (int k = 0; k < 20; ++k) {
+    JointVector ql, qr;
+    for (int i = 0; i < kArmDofs; ++i) {
+      ql[i] = u(rng);
+      qr[i] = u(rng);
+    }
+    robot.LinkPoses(ql, qr, &X_WL);
+    ASSERT_EQ(X_WL.size(), robot.links().size());
+    for (Arm a : kBothArms) {
+      const int tip = robot.arm(a).links.back();
+      EXPECT_EQ(robot.links()[tip].name, robot.arm(a).tip_link);
+      const Eigen::Isometry3d X_WF = robot.FlangePose(a, a == Arm::kLeft ? ql : qr);
+      EXPECT_TRUE(X_WL[tip].isApprox(X_WF, 1e-12));
+    }
+  }
+}
+
+TEST(RobotModelTest, JacobianMatchesFiniteDifferences) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  JointVector q;
+  q << 0.3, -0.7, 0.4, 1.1, -0.2, 0.5, 0.9;
+  Eigen::Matrix<double, 6, kArmDofs> J;
+  const Eigen::Isometry3d X = robot.TcpPoseAndJacobian(Arm::kRight, q, &J);
+  const double h = 1e-6;
+  for (int i = 0; i < kArmDofs; ++i) {
+    JointVector qh = q;
+    qh[i] += h;
+    const Eigen::Isometry3d Xh = robot.TcpPose(Arm::kRight, qh);
+    const Eigen::Vector3d v = (Xh.translation() - X.translation()) / h;
+    const Eigen::AngleAxisd d(Xh.linear() * X.linear().transpose());
+    const Eigen::Vector3d w = d.axis() * d.angle() / h;
+    EXPECT_LT((v - J.block<3, 1>(0, i)).norm(), 1e-5) << i;
+    EXPECT_LT((w - J.block<3, 1>(3, i)).norm(), 1e-5) << i;
+  }
+}
+
+TEST(RobotModelTest, ChainsWithinLimitsCheck) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  const ArmChain& c = robot.arm(Arm::kLeft);
+  JointVector q = 0.5 * (c.LowerLimits() + c.UpperLimits());
+  EXPECT_TRUE(c.WithinLimits(q));
+  q[5] = c.joints[5].upper + 1e-6;
+  EXPECT_FALSE(c.WithinLimits(q));
+  EXPECT_TRUE(c.WithinLimits(q, 1e-5));
+  q[5] = std::nan("");
+  EXPECT_FALSE(c.WithinLimits(q, 1.0));
+}
+
+// Loads and returns the InputError, failing the test when none is thrown.
+InputError LoadError(const std::filesystem::path& urdf, const std::filesystem::path& profile) {
+  try {
+    RobotModel::Load(urdf, profile);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError for " << urdf << " + " << profile;
+  return InputError("", 0, "", "");
+}
+
+TEST(RobotModelTest, RejectsUnknownTipLink) {
+  const InputError e = LoadError(kUrdf, kBad / "missing_link.profile.yaml");
+  EXPECT_EQ(e.field(), "arms.left.tip_link");
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_NE(std::string(e.what()).find("left_arm_palm"), std::string::npos);
+}
+
+TEST(RobotModelTest, RejectsChainWithSixJoints) {
+  const InputError e = LoadError(kUrdf, kBad / "six_joints.profile.yaml");
+  EXPECT_EQ(e.field(), "arms.left");
+  EXPECT_NE(std::string(e.what()).find("6 revolute joints"), std::string::npos);
+}
+
+TEST(RobotModelTest, RejectsUnknownProfileKeyWithItsLine) {
+  const InputError e = LoadError(kUrdf, kBad / "unknown_key.profile.yaml");
+  EXPECT_EQ(e.field(), "arms.left.colour");
+  EXPECT_EQ(e.line(), 6);
+  EXPECT_NE(e.file().find("unknown_key.profile.yaml"), std::string::npos);
+}
+
+TEST(RobotModelTest, RejectsNegativeHandSize) {
+  const InputError e = LoadError(kUrdf, kBad / "negative_size.profile.yaml");
+  EXPECT_EQ(e.field(), "arms.left.hand.size");
+  EXPECT_EQ(e.line(), 10);
+}
+
+TEST(RobotModelTest, RejectsNanAndNonNumbers) {
+  EXPECT_EQ(LoadError(kUrdf, kBad / "nan_offset.profile.yaml").field(),
+            "arms.left.tcp_offset.xyz[1]");
+  const InputError e = LoadError(kUrdf, kBad / "not_a_number.profile.yaml");
+  EXPECT_EQ(e.field(), "arms.left.tcp_offset.xyz[1]");
+  EXPECT_EQ(e.line(), 8);
+  EXPECT_NE(std::string(e.what()).find("zero"), std::string::npos);
+}
+
+TEST(RobotModelTest, RejectsMalformedYamlWithLine) {
+  const InputError e = LoadError(kUrdf, kBad / "malformed.profile.yaml");
+  EXPECT_GT(e.line(), 0);
+}
+
+TEST(RobotModelTest, RejectsPrismaticJointInArmChain) {
+  const InputError e = LoadError(kBad / "prismatic_joint.urdf", kProfile);
+  EXPECT_EQ(e.field(), "joint 'left_arm_joint4'");
+}
+
+TEST(RobotModelTest, RejectsMalformedUrdfAndNegativeShape) {
+  EXPECT_EQ(LoadError(kBad / "malformed.urdf", kProfile).field(), "robot");
+  const InputError e = LoadError(kBad / "negative_box.urdf", kProfile);
+  EXPECT_NE(std::string(e.what()).find("base_plate"), std::string::npos) << e.what();
+}
+
+TEST(RobotModelTest, RejectsUnreadableFile) {
+  const InputError e = LoadError(kRobots / "no_such_robot.urdf", kProfile);
+  EXPECT_EQ(e.field(), "file");
+  EXPECT_NE(e.file().find("no_such_robot.urdf"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ctamp

@@ -1,0 +1,107 @@
+#pragma once
+
+// Analytic inverse kinematics of SRS 7-DoF arms (spherical shoulder, revolute elbow, spherical
+// wrist) with joint limits, after Shimizu et al., "Analytical inverse kinematic computation for
+// 7-DOF redundant manipulators with joint limits and its application to redundancy resolution",
+// IEEE T-RO 24(5), 2008. The self-motion is parametrised by the arm angle psi, the rotation of
+// the elbow about the shoulder-wrist line. For a fixed elbow sign every shoulder and wrist joint
+// is atan2/acos of functions A sin(psi) + B cos(psi) + C, so each joint limit maps to at most
+// a few psi intervals; the existence test is exact (no psi sampling). See DESIGN.md
+// "Analytic IK" and docs/formats/robot_profile.md "SRS detection".
+
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "ctamp/robot/ik.h"
+#include "ctamp/robot/robot_model.h"
+
+namespace ctamp {
+
+/// The canonical SRS form of one arm chain. In the canonical frame C (origin at the shoulder
+/// centre S, z from S to the wrist centre W at q = 0, y along joint 2's axis at q = 0) the
+/// chain is R(q) = Rz(q1) Ry(q2) Rz(q3) Ry(q4) Rz(q5) Ry(q6) Rz(q7), the elbow is d_se along
+/// z after the shoulder and the wrist d_ew after the elbow, with q_canonical = sign .* q.
+struct SrsGeometry {
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  ///< C in the world
+  double d_se = 0;                                         ///< shoulder to elbow, metres
+  double d_ew = 0;                                         ///< elbow to wrist, metres
+  std::array<double, kArmDofs> sign{1, 1, 1, 1, 1, 1, 1};  ///< URDF axis vs canonical axis
+  /// The TCP T in the canonical wrist frame (at W, rotated by R(q)).
+  Eigen::Isometry3d X_7T = Eigen::Isometry3d::Identity();
+};
+
+/// Detects the SRS structure from the joint axes at q = 0 (not from a flag): axes 1-2-3 meet
+/// in one point S and 5-6-7 in one point W; axes 1, 3, 5, 7 lie on the line SW; axes 2, 4, 6
+/// are parallel, perpendicular to SW and cross it (4 strictly between S and W).
+/// @param tolerance  metres and radians (as sines) allowed for numerical noise in the URDF.
+/// @returns nullopt when the chain is not SRS in this sense.
+std::optional<SrsGeometry> DetectSrsGeometry(const RobotModel& robot, Arm a,
+                                             double tolerance = 1e-7);
+
+/// One arc of feasible arm angles for one branch: all psi in [lo, hi] (lo in [-pi, pi),
+/// hi >= lo, possibly beyond pi when the arc wraps) give solutions within the joint limits.
+struct ArmAngleInterval {
+  int elbow = 1;     ///< sign of the canonical elbow angle q4
+  int shoulder = 1;  ///< sign of the canonical q2
+  int wrist = 1;     ///< sign of the canonical q6
+  double lo = 0;
+  double hi = 0;
+};
+
+/// One solution on the sampled arm-angle grid.
+struct ArmAngleSolution {
+  double psi = 0;
+  int elbow = 1, shoulder = 1, wrist = 1;
+  JointVector q = JointVector::Zero();  ///< URDF joint angles, within limits
+};
+
+/// The exact analytic IK of one SRS arm. `robot` must outlive it.
+class AnalyticSrsIk final : public IkSolver {
+ public:
+  AnalyticSrsIk(const RobotModel& robot, Arm a, const SrsGeometry& geometry);
+
+  /// Exact: true iff some psi and branch give joint angles within the limits (up to arcs of
+  /// measure zero, i.e. tangential contact with a limit). Rejects on the wrist distance first.
+  bool HasSolution(const Eigen::Isometry3d& X_WT) const override;
+  /// The solution closest to q_near: a psi grid over every feasible arc of every branch, then
+  /// a golden-section refinement of the best one.
+  std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
+                                          const JointVector& q_near) const override;
+  bool IsAnalytic() const override { return true; }
+
+  /// The feasible arm-angle arcs of every branch, merged per branch, sorted by branch then lo.
+  std::vector<ArmAngleInterval> FeasibleIntervals(const Eigen::Isometry3d& X_WT) const;
+  /// All solutions within limits at psi = -pi + 2 pi k / samples, k = 0..samples-1, for every
+  /// branch (at most 8 per psi).
+  std::vector<ArmAngleSolution> SampledSolutions(const Eigen::Isometry3d& X_WT,
+                                                 int samples) const;
+
+  const SrsGeometry& geometry() const { return g_; }
+
+ private:
+  struct Branch;
+  // Sets up the elbow branch with canonical elbow sign `elbow` for the canonical wrist target.
+  bool MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d& p_CW, int elbow,
+                  Branch* b) const;
+  // Bit mask of feasible (shoulder, wrist) sign pairs at psi: bit 0/1 shoulder +/-, bit 2/3
+  // wrist +/-; writes the canonical joint angles of the + branches when q is given.
+  int Feasibility(const Branch& b, double psi, std::array<double, kArmDofs>* q_plus) const;
+  // Sorted critical arm angles of a branch (limit crossings and singular points).
+  int CriticalAngles(const Branch& b, double* out) const;
+  // Canonical wrist target; false when the wrist is out of reach for both elbow signs.
+  bool WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* R07, Eigen::Vector3d* p_CW) const;
+  // URDF joint angles of branch (b, shoulder, wrist) at psi, wrapped into the limits nearest
+  // q_near. False when outside the limits.
+  bool JointsAt(const Branch& b, double psi, int shoulder, int wrist, const JointVector& q_near,
+                JointVector* q) const;
+
+  const RobotModel& robot_;
+  Arm arm_;
+  SrsGeometry g_;
+  std::array<double, kArmDofs> lo_, hi_;  // canonical limits
+  double d2_min_ = 0, d2_max_ = 0;        // squared wrist distance range over the q4 limits
+};
+
+}  // namespace ctamp
