@@ -1,1 +1,1 @@
-ctamp_module(NAME symbolic SOURCES sequence.cc DEPS ctamp_geometry ctamp_common)
+ctamp_module(NAME symbolic SOURCES sequence.cc DEPS ctamp_geometry ctamp_common ctamp_scene)
