@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
+#include <functional>
+#include <queue>
+#include <utility>
 #include <numbers>
 
 #include "ctamp/common/error.h"
@@ -72,87 +74,70 @@ void UnwrapArcs(const Eigen::Vector3i& size, std::span<const std::uint8_t> reach
   CTAMP_DEMAND(static_cast<int>(reachable.size()) == count);
   CTAMP_DEMAND(static_cast<int>(arcs->size()) == count);
   std::vector<Arc>& a = *arcs;
-  auto coords = [&](int c) { return Eigen::Vector3i(c % nx, (c / nx) % ny, c / (nx * ny)); };
-
-  // Connected components first, to seed each at its cell closest to its centroid.
-  std::vector<int> component(count, -1);
-  std::vector<int> seeds;
-  std::deque<int> queue;
   const int offsets[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   auto for_neighbours = [&](int c, auto&& f) {
-    const Eigen::Vector3i ijk = coords(c);
+    const int i0 = c % nx, j0 = (c / nx) % ny, k0 = c / (nx * ny);
     for (const auto& o : offsets) {
-      const int i = ijk.x() + o[0], j = ijk.y() + o[1], k = ijk.z() + o[2];
+      const int i = i0 + o[0], j = j0 + o[1], k = k0 + o[2];
       if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) continue;
       const int d = (k * ny + j) * nx + i;
       if (reachable[d]) f(d);
     }
   };
-  int components = 0;
+  auto width = [&](int c) { return a[c].hi - a[c].lo; };
+
+  // Quality-guided flood fill (as in phase unwrapping): narrow arcs, whose position is well
+  // defined, are placed first; wide arcs last, so that where the field winds round a line (a
+  // top grasp's angle follows the azimuth round the shoulder) the unavoidable cut falls where
+  // the arcs are widest. Each component is seeded at its narrowest arc, which keeps its value.
+  using Entry = std::pair<double, int>;  // (width, cell); ties broken by cell index
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> frontier;
+  std::vector<std::uint8_t> state(count, 0);  // 0 untouched, 1 queued, 2 placed
+  std::vector<int> order;
+  order.reserve(count);
   for (int c = 0; c < count; ++c) {
-    if (!reachable[c] || component[c] >= 0) continue;
-    std::vector<int> members{c};
-    component[c] = components;
-    queue.push_back(c);
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    while (!queue.empty()) {
-      const int u = queue.front();
-      queue.pop_front();
-      sum += coords(u).cast<double>();
-      for_neighbours(u, [&](int d) {
-        if (component[d] < 0) {
-          component[d] = components;
-          members.push_back(d);
-          queue.push_back(d);
+    if (reachable[c]) order.push_back(c);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return width(x) < width(y); });
+  for (int seed : order) {
+    if (state[seed] != 0) continue;
+    state[seed] = 2;
+    for_neighbours(seed, [&](int d) {
+      if (state[d] == 0) {
+        state[d] = 1;
+        frontier.push({width(d), d});
+      }
+    });
+    while (!frontier.empty()) {
+      const int u = frontier.top().second;
+      frontier.pop();
+      double sum_mid = 0;
+      int n = 0;
+      for_neighbours(u, [&](int e) {
+        if (state[e] == 2) {
+          sum_mid += 0.5 * (a[e].lo + a[e].hi);
+          ++n;
         }
       });
-    }
-    const Eigen::Vector3d centroid = sum / static_cast<double>(members.size());
-    int seed = members.front();
-    double best = 1e300;
-    for (int m : members) {
-      const double d2 = (coords(m).cast<double>() - centroid).squaredNorm();
-      if (d2 < best) {
-        best = d2;
-        seed = m;
+      CTAMP_DEMAND(n > 0);
+      const double ref = sum_mid / n;
+      Arc& arc = a[u];
+      if (arc.IsFull()) {
+        const double w = arc.hi - arc.lo;
+        arc.lo = ref - 0.5 * w;
+        arc.hi = ref + 0.5 * w;
+      } else {
+        const double mid = 0.5 * (arc.lo + arc.hi);
+        const double shift = kTwoPi * std::round((ref - mid) / kTwoPi);
+        arc.lo += shift;
+        arc.hi += shift;
       }
-    }
-    seeds.push_back(seed);
-    ++components;
-  }
-
-  std::vector<std::uint8_t> done(count, 0);
-  for (int seed : seeds) {
-    // The seed keeps its arc as CoveringArc returned it (midpoint within about [-π, π]).
-    done[seed] = 1;
-    queue.push_back(seed);
-    while (!queue.empty()) {
-      const int u = queue.front();
-      queue.pop_front();
+      state[u] = 2;
       for_neighbours(u, [&](int d) {
-        if (done[d]) return;
-        double sum_mid = 0;
-        int n = 0;
-        for_neighbours(d, [&](int e) {
-          if (done[e]) {
-            sum_mid += 0.5 * (a[e].lo + a[e].hi);
-            ++n;
-          }
-        });
-        const double ref = sum_mid / n;
-        Arc& arc = a[d];
-        if (arc.IsFull()) {
-          const double width = arc.hi - arc.lo;
-          arc.lo = ref - 0.5 * width;
-          arc.hi = ref + 0.5 * width;
-        } else {
-          const double mid = 0.5 * (arc.lo + arc.hi);
-          const double shift = kTwoPi * std::round((ref - mid) / kTwoPi);
-          arc.lo += shift;
-          arc.hi += shift;
+        if (state[d] == 0) {
+          state[d] = 1;
+          frontier.push({width(d), d});
         }
-        done[d] = 1;
-        queue.push_back(d);
       });
     }
   }

@@ -34,10 +34,12 @@ int AngleSampleCount(double angle_step);
 std::optional<Arc> CoveringArc(std::span<const std::uint8_t> feasible);
 
 /// Shifts each reachable cell's arc by a multiple of 2π so that neighbouring cells (6-connected)
-/// are continuous: a flood fill from seed cells, the reachable cells closest to the centroid of
-/// their connected component first, each newly reached cell taking the shift whose midpoint is
-/// closest to the mean midpoint of its already shifted neighbours. Full arcs are centred on that
-/// mean. Deterministic. `size` is the grid size, cell index (k * size.y + j) * size.x + i.
+/// are continuous. A quality-guided flood fill: each connected component is seeded at its
+/// narrowest arc, which keeps its value; then the narrowest arc next to the placed cells is
+/// placed next, taking the shift whose midpoint is closest to the mean midpoint of its placed
+/// neighbours (full arcs are centred on that mean). Where the angle field winds round a line, no
+/// unwrapping is continuous everywhere; this puts the cut where the arcs are widest.
+/// Deterministic. `size` is the grid size, cell index (k * size.y + j) * size.x + i.
 void UnwrapArcs(const Eigen::Vector3i& size, std::span<const std::uint8_t> reachable,
                 std::vector<Arc>* arcs);
 

@@ -127,16 +127,42 @@ TEST(UnwrapArcsTest, MakesNeighboursContinuousAndKeepsEachArcModuloTwoPi) {
   }
 }
 
+TEST(UnwrapArcsTest, UnwrapsAThreeDimensionalFieldThatWrapsManyTimes) {
+  const Eigen::Vector3i size(9, 8, 7);
+  const int count = size.prod();
+  std::vector<std::uint8_t> reachable(count, 1);
+  std::vector<Arc> arcs(count);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int wrapped_jumps = 0;
+  for (int c = 0; c < count; ++c) {
+    const int i = c % 9, j = (c / 9) % 8, k = c / 72;
+    const double mid = std::remainder(0.9 * i - 0.7 * j + 0.5 * k, kTwoPi);
+    const double half = 0.2 + 1.5 * unit(rng);  // mixed widths change the fill order
+    arcs[c] = Arc{mid - half, mid + half};
+    if (i > 0 && std::abs(mid - 0.5 * (arcs[c - 1].lo + arcs[c - 1].hi)) > kPi) ++wrapped_jumps;
+  }
+  EXPECT_GT(wrapped_jumps, 20);
+  UnwrapArcs(size, reachable, &arcs);
+  for (int c = 0; c < count; ++c) {
+    const int i = c % 9, j = (c / 9) % 8;
+    const double mid = 0.5 * (arcs[c].lo + arcs[c].hi);
+    if (i > 0) EXPECT_NEAR(mid - 0.5 * (arcs[c - 1].lo + arcs[c - 1].hi), 0.9, 1e-9);
+    if (j > 0) EXPECT_NEAR(mid - 0.5 * (arcs[c - 9].lo + arcs[c - 9].hi), -0.7, 1e-9);
+    if (c >= 72) EXPECT_NEAR(mid - 0.5 * (arcs[c - 72].lo + arcs[c - 72].hi), 0.5, 1e-9);
+  }
+}
+
 TEST(UnwrapArcsTest, CentresFullArcsOnTheirNeighbours) {
   const Eigen::Vector3i size(5, 1, 1);
   std::vector<std::uint8_t> reachable(5, 1);
-  // Cell 2 is the seed (closest to the centroid); cell 4 is given wrapped.
-  std::vector<Arc> arcs = {{2.5, 3.0}, {2.7, 3.2}, {2.9, 3.4}, {-kPi, kPi},
+  // Cell 2 is the seed (the narrowest arc); cell 4 is given wrapped.
+  std::vector<Arc> arcs = {{2.5, 3.0}, {2.7, 3.2}, {2.9, 3.3}, {-kPi, kPi},
                            {3.3 - kTwoPi, 3.8 - kTwoPi}};
   UnwrapArcs(size, reachable, &arcs);
   EXPECT_NEAR(arcs[2].lo, 2.9, 1e-12);
-  EXPECT_NEAR(arcs[3].lo, 3.15 - kPi, 1e-12);
-  EXPECT_NEAR(arcs[3].hi, 3.15 + kPi, 1e-12);
+  EXPECT_NEAR(arcs[3].lo, 3.1 - kPi, 1e-12);
+  EXPECT_NEAR(arcs[3].hi, 3.1 + kPi, 1e-12);
   EXPECT_NEAR(arcs[4].lo, 3.3, 1e-12);
   EXPECT_NEAR(arcs[0].lo, 2.5, 1e-12);
 }
