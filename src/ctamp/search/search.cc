@@ -1,0 +1,348 @@
+#include "ctamp/search/search.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <utility>
+
+#include "ctamp/common/error.h"
+#include "ctamp/geometry/hybrid_pose.h"
+#include "ctamp/search/instances.h"
+
+namespace ctamp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+// Lifts tried when a sampled angle is matched against the domains (§VI-D): the network's
+// angles live in [-3π, 3π] plus the maps' unwrapping, so ±2 turns cover every domain.
+constexpr int kMaxTurns = 2;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Adds the time of a scope to an accumulator.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double* total) : total_(total), start_(Clock::now()) {}
+  ~ScopedTimer() { *total_ += SecondsSince(start_); }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double* total_;
+  Clock::time_point start_;
+};
+
+// The search state after some prefix of the actions.
+struct Node {
+  SymbolicGeometricState state;
+  // SAF: the domains narrowed by every assignment so far (empty for DFS).
+  DomainList domains;
+};
+
+class SearchRun {
+ public:
+  SearchRun(const SearchProblem& problem, const SearchOptions& options, const TraceSink& trace)
+      : problem_(problem),
+        options_(options),
+        trace_(trace),
+        saf_(options.algorithm == Algorithm::kSaf),
+        start_(Clock::now()) {
+    if (options_.time_limit_s > 0) {
+      deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(options_.time_limit_s));
+    }
+  }
+
+  SearchResult Run() {
+    SearchResult result;
+    Node root{.state = InitialState(*problem_.scene, problem_.q_start), .domains = {}};
+    if (saf_) {
+      ScopedTimer timer(&summary_.overhead_s);
+      root.state.AttachVariables(*problem_.network);
+      root.domains = InitialDomains(*problem_.network);
+      summary_.domains_created = static_cast<int>(root.domains.size());
+      const FilterSummary filtered =
+          FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, &root.domains);
+      summary_.lp_solves += filtered.lp_solves;
+      summary_.domains_kept = static_cast<int>(root.domains.size());
+    }
+    result.initial = root.state.world;
+    bool solved = false;
+    if (saf_ && root.domains.empty()) {
+      summary_.outcome = SearchOutcome::kRejected;
+      summary_.message = "the initial filtering is inconsistent: rejected without search";
+    } else {
+      solved = Expand(0, root);
+      if (solved) {
+        summary_.outcome = SearchOutcome::kSolved;
+        summary_.message = fmt::format("solved: {} actions", steps_.size());
+      } else if (stop_ == Stop::kCutoff) {
+        summary_.outcome = SearchOutcome::kCutoff;
+        summary_.message = fmt::format("cut off after {} configurations", summary_.configs);
+      } else if (stop_ == Stop::kTimeout) {
+        summary_.outcome = SearchOutcome::kTimeout;
+        summary_.message = fmt::format("time limit of {} s reached", options_.time_limit_s);
+      } else {
+        summary_.outcome = SearchOutcome::kRejected;
+        summary_.message = "search space exhausted: no instantiation at this resolution";
+      }
+    }
+    summary_.time_s = SecondsSince(start_);
+    result.summary = summary_;
+    if (solved) result.steps = std::move(steps_);
+    return result;
+  }
+
+ private:
+  enum class Stop { kNone, kCutoff, kTimeout };
+
+  bool OutOfTime() {
+    if (stop_ != Stop::kNone) return true;
+    if (Clock::now() >= deadline_) stop_ = Stop::kTimeout;
+    return stop_ != Stop::kNone;
+  }
+
+  void Trace(int action, const Instance& instance, std::string_view stage, std::string reason,
+             double path_time_s = 0) {
+    if (!trace_) return;
+    trace_(TraceEvent{.action = action,
+                      .instance = instance.index,
+                      .sampled = instance.sampled,
+                      .stage = std::string(stage),
+                      .reason = std::move(reason),
+                      .path_time_s = path_time_s});
+  }
+
+  // Lines 6-9 of Algorithm 2: the domain check of the instance's values and FilterDomainList
+  // after assigning them. Returns false when the instance is pruned.
+  bool CheckAndFilter(int depth, const Node& node, const Instance& instance, DomainList* next) {
+    const ActionVariables& vars = problem_.network->actions[depth];
+    if (!HasAssignedVariables(vars)) {  // move_away: nothing to check or propagate
+      *next = node.domains;
+      return true;
+    }
+    next->clear();
+    for (const Domain& domain : node.domains) {
+      for (int turns = -kMaxTurns; turns <= kMaxTurns; ++turns) {
+        std::vector<std::pair<int, double>> values;
+        if (!AssignedValues(node.state, instance, vars, domain, turns, &values)) continue;
+        bool inside = true;
+        for (const auto& [var, value] : values) {
+          if (value < domain.lo[var] - options_.domain_tolerance ||
+              value > domain.hi[var] + options_.domain_tolerance) {
+            inside = false;
+            break;
+          }
+        }
+        if (!inside) continue;
+        Domain assigned = domain;
+        for (const auto& [var, value] : values) assigned.lo[var] = assigned.hi[var] = value;
+        next->push_back(std::move(assigned));
+      }
+    }
+    if (next->empty()) {
+      ++summary_.rejected_domain;
+      Trace(depth, instance, "domain", "a sampled value lies outside every domain");
+      return false;
+    }
+    ++summary_.filter_calls;
+    FilterSummary filtered;
+    {
+      ScopedTimer timer(&summary_.filter_time_s);
+      filtered = FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, next);
+    }
+    summary_.lp_solves += filtered.lp_solves;
+    if (next->empty()) {
+      ++summary_.rejected_filter;
+      Trace(depth, instance, "filter", "filtering after the assignment left every domain empty");
+      return false;
+    }
+    return true;
+  }
+
+  bool Expand(int depth, const Node& node) {
+    const Sequence& sequence = *problem_.sequence;
+    if (depth == static_cast<int>(sequence.actions.size())) return true;
+    const Action& action = sequence.actions[depth];
+    const Arm arm = action.arm;
+    const int count = InstanceCount(*problem_.scene, node.state, action, options_);
+    for (int k = 0; k < count; ++k) {
+      if (OutOfTime()) return false;
+      const std::optional<Instance> instance =
+          MakeInstance(*problem_.scene, node.state, action, k, options_);
+      if (!instance) continue;
+      ++summary_.samples;
+
+      Node child;
+      if (saf_ && !CheckAndFilter(depth, node, *instance, &child.domains)) continue;
+
+      JointVector q_goal = problem_.q_home[Index(arm)];
+      if (!instance->to_home) {
+        std::optional<JointVector> q;
+        {
+          ScopedTimer timer(&summary_.ik_time_s);
+          ++summary_.ik_calls;
+          q = problem_.ik[Index(arm)]->SolveClosest(instance->X_WT, node.state.world.q[Index(arm)]);
+        }
+        if (!q) {
+          ++summary_.rejected_ik;
+          Trace(depth, *instance, "ik", "no IK solution within the joint limits");
+          continue;
+        }
+        q_goal = *q;
+      }
+
+      const Transition transition = Apply(*problem_.scene, node.state, action, *instance, q_goal);
+      bool collides = false;
+      {
+        ScopedTimer timer(&summary_.collision_time_s);
+        ++summary_.collision_checks;
+        collides = problem_.collision->InCollision(transition.at_goal);
+      }
+      if (collides) {
+        ++summary_.rejected_collision;
+        Trace(depth, *instance, "collision", "the configuration is in collision");
+        continue;
+      }
+
+      if (options_.max_configs > 0 && summary_.configs >= options_.max_configs) {
+        stop_ = Stop::kCutoff;
+        return false;
+      }
+      ++summary_.configs;
+      PathRequest request{.arm = arm,
+                          .q_start = node.state.world.q[Index(arm)],
+                          .q_goal = q_goal,
+                          .world = transition.during,
+                          .lower = problem_.lower[Index(arm)],
+                          .upper = problem_.upper[Index(arm)],
+                          .time_limit_s = options_.path_time_limit_s,
+                          .deadline = deadline_,
+                          .seed = options_.seed};
+      PathResult path;
+      {
+        ScopedTimer timer(&summary_.path_time_s);
+        path = problem_.planner->PlanPath(request);
+      }
+      if (!path.solved()) {
+        ++summary_.rejected_path;
+        Trace(depth, *instance, "path", path.message, path.planning_time_s);
+        if (Clock::now() >= deadline_) stop_ = Stop::kTimeout;
+        continue;
+      }
+      Trace(depth, *instance, "accepted", "", path.planning_time_s);
+
+      child.state = transition.after;
+      if (saf_) child.state.RecordAssignment(problem_.network->actions[depth], action);
+      steps_.push_back(PlanStep{.action = depth,
+                                .arm = arm,
+                                .instance = instance->index,
+                                .sampled = instance->sampled,
+                                .X_WT = instance->X_WT,
+                                .q = q_goal,
+                                .path = std::move(path.waypoints),
+                                .after = child.state.world});
+      during_.push_back(transition.during);
+      if (Expand(depth + 1, child)) return true;
+      steps_.pop_back();
+      during_.pop_back();
+      if (stop_ != Stop::kNone) return false;
+      ++summary_.backtracks;
+    }
+    return false;
+  }
+
+  const SearchProblem& problem_;
+  const SearchOptions& options_;
+  const TraceSink& trace_;
+  const bool saf_;
+  const Clock::time_point start_;
+  Clock::time_point deadline_ = Clock::time_point::max();
+  Stop stop_ = Stop::kNone;
+  SearchSummary summary_;
+  std::vector<PlanStep> steps_;
+  std::vector<WorldState> during_;
+};
+
+}  // namespace
+
+std::string_view ToString(Algorithm a) { return a == Algorithm::kDfs ? "dfs" : "saf"; }
+
+std::optional<Algorithm> ParseAlgorithm(std::string_view text) {
+  if (text == "dfs") return Algorithm::kDfs;
+  if (text == "saf") return Algorithm::kSaf;
+  return std::nullopt;
+}
+
+std::string_view ToString(SearchOutcome o) {
+  switch (o) {
+    case SearchOutcome::kSolved:
+      return "solved";
+    case SearchOutcome::kRejected:
+      return "rejected";
+    case SearchOutcome::kCutoff:
+      return "cutoff";
+    case SearchOutcome::kTimeout:
+      return "timeout";
+  }
+  CTAMP_DEMAND(false);
+}
+
+void SearchOptions::Validate() const {
+  const auto positive = [](int value, const char* name) {
+    if (value < 1) throw InputError(std::string("--") + name, 0, "", fmt::format("must be at least 1, got {}", value));
+  };
+  positive(pick_samples, "pick-samples");
+  positive(stack_samples, "stack-samples");
+  positive(place_samples, "place-samples");
+  positive(regrasp_samples, "regrasp-samples");
+  positive(pour_samples, "pour-samples");
+  if (max_configs < 0) {
+    throw InputError("--max-configs", 0, "", fmt::format("must be >= 0 (0: no cutoff), got {}", max_configs));
+  }
+  if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) {
+    throw InputError("--time-limit", 0, "", fmt::format("must be a finite number >= 0 (0: none), got {}", time_limit_s));
+  }
+  if (!(path_time_limit_s > 0) || !std::isfinite(path_time_limit_s)) {
+    throw InputError("--path-time-limit", 0, "", fmt::format("must be a finite number > 0, got {}", path_time_limit_s));
+  }
+  if (!(domain_tolerance >= 0)) {
+    throw InputError("domain_tolerance", 0, "", "must be >= 0");
+  }
+  if (!(regrasp_region.lo.array() <= regrasp_region.hi.array()).all()) {
+    throw InputError("regrasp_region", 0, "", "lo must not exceed hi");
+  }
+  filter.Validate();
+}
+
+std::string SearchSummary::BriefReport() const {
+  return fmt::format(
+      "{}: {}\n"
+      "  configs {}  samples {}  rejected: domain {} filter {} ik {} collision {} path {}  "
+      "backtracks {}\n"
+      "  time {:.3f} s (overhead {:.3f}, filter {:.3f}, ik {:.3f}, collision {:.3f}, paths {:.3f})"
+      "  LPs {}  domains {}/{}",
+      ToString(outcome), message, configs, samples, rejected_domain, rejected_filter, rejected_ik,
+      rejected_collision, rejected_path, backtracks, time_s, overhead_s, filter_time_s, ik_time_s,
+      collision_time_s, path_time_s, lp_solves, domains_kept, domains_created);
+}
+
+SearchResult Search(const SearchProblem& problem, const SearchOptions& options,
+                    const TraceSink& trace) {
+  options.Validate();
+  CTAMP_DEMAND(problem.scene != nullptr && problem.sequence != nullptr);
+  CTAMP_DEMAND(problem.collision != nullptr && problem.planner != nullptr);
+  for (Arm arm : kBothArms) CTAMP_DEMAND(problem.ik[Index(arm)] != nullptr);
+  if (options.algorithm == Algorithm::kSaf &&
+      (problem.network == nullptr || problem.bounds == nullptr)) {
+    throw InputError("--algorithm", 0, "", "saf needs the constraint network and kinematic maps");
+  }
+  SearchRun run(problem, options, trace);
+  return run.Run();
+}
+
+}  // namespace ctamp

@@ -1,0 +1,173 @@
+#pragma once
+
+// Geometric backtrack search (§VI-B): plain depth-first search (DFS, the paper's baseline)
+// and SearchAndFilter (SAF, Algorithm 2), which adds the domain check of each sampled
+// instance and FilterDomainList after assigning it. Both share one implementation, so that
+// the differences measured come from filtering alone (§VIII-B).
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ctamp/collision/collision_checker.h"
+#include "ctamp/constraints/network.h"
+#include "ctamp/filter/filter.h"
+#include "ctamp/geometry/box.h"
+#include "ctamp/kinmap/kinematic_bounds.h"
+#include "ctamp/motion/path_planner.h"
+#include "ctamp/robot/ik.h"
+#include "ctamp/scene/scene.h"
+#include "ctamp/symbolic/sequence.h"
+
+namespace ctamp {
+
+/// Which search.
+enum class Algorithm { kDfs, kSaf };
+std::string_view ToString(Algorithm a);
+/// "dfs" or "saf"; nullopt otherwise.
+std::optional<Algorithm> ParseAlgorithm(std::string_view text);
+
+/// How a search ended. Hitting a limit is an outcome, not an error.
+enum class SearchOutcome {
+  kSolved,    ///< every action instantiated, with paths
+  kRejected,  ///< proved infeasible at this resolution: the search space is exhausted or, for
+              ///< SAF, the initial filtering is inconsistent
+  kCutoff,    ///< max_configs configurations explored without a solution
+  kTimeout,   ///< time_limit_s spent without a solution
+};
+std::string_view ToString(SearchOutcome o);
+
+/// Options of one search. Defaults are the paper's (Table I).
+struct SearchOptions {
+  /// DFS or SAF.
+  Algorithm algorithm = Algorithm::kSaf;
+  /// Instances of pick and pick_regrasp: grasp angles θ (Table I: 10).
+  int pick_samples = 10;
+  /// Instances of stack when orientations need not match: θ (Table I: 10). With
+  /// stack_same_orientation the pose is determined and there is one instance.
+  int stack_samples = 10;
+  /// Instances of place: (x, y, θ) on the location's rectangle (Table I: 500).
+  int place_samples = 500;
+  /// Instances of place_regrasp: (x, y, z, θ) in regrasp_region (Table I: 2000).
+  int regrasp_samples = 2000;
+  /// Instances of pour_prepare: TCP positions (x, y, z) in the bottle's pouring box.
+  int pour_samples = 500;
+  /// The paper's cutoff: stop after this many configurations explored; 0 for none.
+  int max_configs = 0;
+  /// Wall-clock limit of the whole search, seconds; 0 for none.
+  double time_limit_s = 0;
+  /// Budget of one path-planning call, seconds.
+  double path_time_limit_s = 1.0;
+  /// Seeds the instance order offset and every path-planning call (history-independent: each
+  /// call's seed derives from this and the two configurations it connects).
+  std::uint64_t seed = 0;
+  /// Where hand-overs (place_regrasp) may happen, world frame.
+  Box3 regrasp_region{Eigen::Vector3d(0.35, -0.25, 0.95), Eigen::Vector3d(0.7, 0.25, 1.3)};
+  /// Slack of the domain check of a sampled value (line 6 of Alg. 2).
+  double domain_tolerance = 1e-6;
+  /// Options of FilterDomainList at every step (SAF only).
+  FilterOptions filter;
+
+  /// @throws InputError naming the option for impossible values.
+  void Validate() const;
+};
+
+/// Counts and times of one search (the CLI prints BriefReport; experiments write the fields).
+struct SearchSummary {
+  SearchOutcome outcome = SearchOutcome::kRejected;
+  std::string message;
+  /// Configurations explored: motion planning attempted towards them (DESIGN.md).
+  int configs = 0;
+  /// Geometric instances drawn.
+  int samples = 0;
+  /// Rejections by stage, in test order (Table II).
+  int rejected_domain = 0;
+  int rejected_filter = 0;
+  int rejected_ik = 0;
+  int rejected_collision = 0;
+  int rejected_path = 0;
+  /// Times a subtree failed and the search went on with the next instance of its parent.
+  int backtracks = 0;
+  int ik_calls = 0;
+  int collision_checks = 0;
+  int filter_calls = 0;
+  long lp_solves = 0;
+  /// Domain lists: created before the initial filtering, kept after it (SAF).
+  int domains_created = 0;
+  int domains_kept = 0;
+  /// The action (1-based) whose constraints first made the network empty; 0 if not rejected
+  /// by the initial filtering. Filled by callers that run the culprit analysis.
+  int culprit_action = 0;
+  /// Seconds: the whole search, set-up (building the network and the initial filtering),
+  /// filtering during search, IK, collision checks, path planning.
+  double time_s = 0;
+  double overhead_s = 0;
+  double filter_time_s = 0;
+  double ik_time_s = 0;
+  double collision_time_s = 0;
+  double path_time_s = 0;
+
+  /// Two or three lines for a terminal.
+  std::string BriefReport() const;
+};
+
+/// One instantiated action of a solution.
+struct PlanStep {
+  int action = 0;                ///< index into Sequence::actions
+  Arm arm = Arm::kLeft;
+  int instance = 0;              ///< k, the index of the geometric instance a_k
+  std::vector<double> sampled;   ///< its sampled values (θ | x, y, θ | x, y, z, θ | x, y, z)
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  ///< the TCP pose reached
+  JointVector q = JointVector::Zero();                     ///< the arm's configuration
+  std::vector<JointVector> path;  ///< from the arm's previous configuration to q
+  WorldState after;               ///< the world once the action is done
+};
+
+/// The result of Search.
+struct SearchResult {
+  SearchSummary summary;
+  std::vector<PlanStep> steps;  ///< one per action when solved
+  WorldState initial;
+};
+
+/// Everything a search needs. Pointers are borrowed and must outlive the call.
+struct SearchProblem {
+  const Scene* scene = nullptr;
+  const Sequence* sequence = nullptr;
+  std::array<const IkSolver*, 2> ik{nullptr, nullptr};  ///< by Index(arm)
+  const CollisionChecker* collision = nullptr;
+  const PathPlanner* planner = nullptr;
+  std::array<JointVector, 2> q_start{JointVector::Zero(), JointVector::Zero()};
+  /// Where move_away takes an arm.
+  std::array<JointVector, 2> q_home{JointVector::Zero(), JointVector::Zero()};
+  std::array<JointVector, 2> lower{JointVector::Zero(), JointVector::Zero()};
+  std::array<JointVector, 2> upper{JointVector::Zero(), JointVector::Zero()};
+  /// SAF only: the network of the sequence and the maps' linear bounds.
+  const ConstraintNetwork* network = nullptr;
+  const KinematicBounds* bounds = nullptr;
+};
+
+/// One line of the search trace: a sample and what became of it.
+struct TraceEvent {
+  int action = 0;    ///< index into Sequence::actions
+  int instance = 0;  ///< k
+  std::vector<double> sampled;
+  /// "domain", "filter", "ik", "collision", "path" (rejected there) or "accepted".
+  std::string stage;
+  std::string reason;
+  double path_time_s = 0;
+};
+using TraceSink = std::function<void(const TraceEvent&)>;
+
+/// Runs DFS or SAF on one problem. Deterministic: the same problem, options and seed give the
+/// same search tree and the same solution.
+/// @throws InputError when the options are invalid or SAF is asked for without a network.
+SearchResult Search(const SearchProblem& problem, const SearchOptions& options,
+                    const TraceSink& trace = {});
+
+}  // namespace ctamp

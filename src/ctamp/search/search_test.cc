@@ -1,0 +1,280 @@
+#include "ctamp/search/search.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "ctamp/constraints/build_network.h"
+#include "ctamp/motion/fake_path_planner.h"
+#include "ctamp/scene/grasp.h"
+#include "ctamp/search/instances.h"
+
+namespace ctamp {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// IK whose answer is a rule on the TCP pose; the configuration encodes the TCP position so
+// that tests can tell instances apart.
+class FakeIk final : public IkSolver {
+ public:
+  using Rule = std::function<bool(const Eigen::Isometry3d&)>;
+  explicit FakeIk(Rule rule = [](const Eigen::Isometry3d&) { return true; }) : rule_(std::move(rule)) {}
+  bool HasSolution(const Eigen::Isometry3d& X_WT) const override { return rule_(X_WT); }
+  std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
+                                          const JointVector&) const override {
+    if (!rule_(X_WT)) return std::nullopt;
+    JointVector q = JointVector::Zero();
+    q.head<3>() = X_WT.translation();
+    q[3] = Eigen::AngleAxisd(X_WT.linear()).angle();
+    return q;
+  }
+  bool IsAnalytic() const override { return true; }
+
+ private:
+  Rule rule_;
+};
+
+class FakeCollision final : public CollisionChecker {
+ public:
+  using Rule = std::function<bool(const WorldState&)>;
+  explicit FakeCollision(Rule rule = [](const WorldState&) { return false; }) : rule_(std::move(rule)) {}
+  bool InCollision(const WorldState& state) const override { return rule_(state); }
+
+ private:
+  Rule rule_;
+};
+
+// Accepts every TCP box with constant bounds, or rejects boxes by a rule.
+class FakeBounds final : public KinematicBounds {
+ public:
+  using Rule = std::function<bool(Arm, const Box3&)>;
+  explicit FakeBounds(Rule feasible = [](Arm, const Box3&) { return true; }) : feasible_(std::move(feasible)) {}
+  LinearBounds Linearize(Arm arm, std::string_view, const Box3& box) const override {
+    LinearBounds b;
+    b.feasible = feasible_(arm, box);
+    b.m_lo = -4 * kPi;
+    b.m_hi = 4 * kPi;
+    return b;
+  }
+
+ private:
+  Rule feasible_;
+};
+
+Scene TwoCupScene() {
+  Scene scene;
+  scene.name = "two cups";
+  scene.file = "two_cups.yaml";
+  FixedBody table{.name = "table", .size = {0.8, 1.2, 0.8}};
+  table.X_WB.translation() = Eigen::Vector3d(0.7, 0, 0.4);
+  scene.bodies.push_back(table);
+  Location top{.name = "table", .half_size = {0.3, 0.5}, .body = "table"};
+  top.X_WL.translation() = Eigen::Vector3d(0.7, 0, 0.8);
+  scene.locations.push_back(top);
+  for (const auto& [name, y] : {std::pair{"cup1", 0.2}, std::pair{"cup2", -0.2}}) {
+    MovableObject cup;
+    cup.name = name;
+    cup.kind = "cup";
+    cup.radius = 0.04;
+    cup.height = 0.1;
+    cup.grasps[static_cast<int>(GraspType::kTop)] = GraspParams{.delta = 0.12, .epsilon = 0.01};
+    cup.stackable = true;
+    cup.stack_height = 0.03;
+    cup.initial_location = "table";
+    cup.X_WO.translation() = Eigen::Vector3d(0.6, y, 0.8);
+    scene.objects.push_back(cup);
+  }
+  return scene;
+}
+
+struct Fixture {
+  Scene scene = TwoCupScene();
+  Sequence sequence;
+  FakeIk ik;
+  FakeCollision collision;
+  FakePathPlanner planner;
+  SearchProblem problem;
+
+  Fixture(const std::string& text, FakeIk::Rule ik_rule = {}, FakeCollision::Rule collision_rule = {},
+          FakePathPlanner::Rule path_rule = FakePathPlanner::SolveAll())
+      : ik(ik_rule ? ik_rule : [](const Eigen::Isometry3d&) { return true; }),
+        collision(collision_rule ? collision_rule : [](const WorldState&) { return false; }),
+        planner(std::move(path_rule)) {
+    sequence = ParseSequence(text, "test.txt", scene);
+    problem.scene = &scene;
+    problem.sequence = &sequence;
+    problem.ik = {&ik, &ik};
+    problem.collision = &collision;
+    problem.planner = &planner;
+    for (Arm arm : kBothArms) {
+      problem.lower[Index(arm)] = JointVector::Constant(-kPi);
+      problem.upper[Index(arm)] = JointVector::Constant(kPi);
+    }
+  }
+};
+
+SearchOptions DfsOptions(int picks, int places) {
+  return SearchOptions{.algorithm = Algorithm::kDfs, .pick_samples = picks, .place_samples = places};
+}
+
+constexpr const char* kPickPlace =
+    "pick left_hand top Oz1 cup1\n"
+    "place left_hand top table Oz1 cup1\n";
+
+TEST(SearchTest, SolvesWithoutBacktrackingWhenEverythingSucceeds) {
+  Fixture f(kPickPlace);
+  const SearchResult result = Search(f.problem, DfsOptions(3, 4));
+  EXPECT_EQ(result.summary.outcome, SearchOutcome::kSolved);
+  EXPECT_EQ(result.summary.configs, 2);
+  EXPECT_EQ(result.summary.samples, 2);
+  EXPECT_EQ(result.summary.backtracks, 0);
+  ASSERT_EQ(result.steps.size(), 2u);
+  EXPECT_EQ(f.planner.calls(), 2u);
+}
+
+TEST(SearchTest, TheGraspIsRigidFromPickToPlace) {
+  Fixture f(kPickPlace);
+  const SearchResult result = Search(f.problem, DfsOptions(3, 4));
+  ASSERT_EQ(result.steps.size(), 2u);
+  const Eigen::Isometry3d X_OT_pick = f.scene.objects[0].X_WO.inverse() * result.steps[0].X_WT;
+  const Eigen::Isometry3d& X_WO_placed = result.steps[1].after.X_WO[0];
+  const Eigen::Isometry3d X_OT_place = X_WO_placed.inverse() * result.steps[1].X_WT;
+  EXPECT_TRUE(X_OT_pick.isApprox(X_OT_place, 1e-12));
+  // The first grasp angle of the Van der Corput order is 0: the top grasp straight above.
+  EXPECT_TRUE(X_OT_pick.isApprox(GraspTransform(f.scene.objects[0], GraspType::kTop, 0.0), 1e-12));
+  // The cup stands on the table: its origin at the surface height.
+  EXPECT_NEAR(X_WO_placed.translation().z(), 0.8, 1e-12);
+  EXPECT_EQ(result.steps[1].after.held[Index(Arm::kLeft)], -1);
+}
+
+TEST(SearchTest, CountsIkRejectionsAndTriesTheNextGraspAngle) {
+  int calls = 0;
+  Fixture f(kPickPlace, [&calls](const Eigen::Isometry3d&) { return ++calls > 2; });
+  const SearchResult result = Search(f.problem, DfsOptions(5, 4));
+  EXPECT_EQ(result.summary.outcome, SearchOutcome::kSolved);
+  EXPECT_EQ(result.summary.rejected_ik, 2);
+  EXPECT_EQ(result.summary.samples, 4);
+  EXPECT_EQ(result.steps[0].instance, 2);
+}
+
+TEST(SearchTest, ExhaustsTheSearchSpaceChronologically) {
+  // Every place configuration collides: DFS tries each place instance under each grasp.
+  Fixture f(kPickPlace, {}, [](const WorldState& w) { return w.held[0] == -1 && w.touching[0] == 0 && w.X_WO[0].translation().x() != 0.6; });
+  const SearchResult result = Search(f.problem, DfsOptions(3, 4));
+  EXPECT_EQ(result.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(result.summary.samples, 3 + 3 * 4);
+  EXPECT_EQ(result.summary.rejected_collision, 12);
+  EXPECT_EQ(result.summary.configs, 3);
+  EXPECT_EQ(result.summary.backtracks, 3);
+  EXPECT_TRUE(result.steps.empty());
+}
+
+TEST(SearchTest, StopsAtTheConfigurationCutoff) {
+  // Paths towards every place fail: each pick is explored, then each place is explored.
+  Fixture f(kPickPlace, {}, {}, [](const PathRequest& r) {
+    return r.world.held[0] == 0 ? PathStatus::kTimeout : PathStatus::kSolved;
+  });
+  SearchOptions options = DfsOptions(3, 4);
+  options.max_configs = 7;
+  const SearchResult result = Search(f.problem, options);
+  EXPECT_EQ(result.summary.outcome, SearchOutcome::kCutoff);
+  EXPECT_EQ(result.summary.configs, 7);
+  // pick 1, its 4 places (failed), pick 2, its first place (failed): 7 configurations.
+  EXPECT_EQ(result.summary.rejected_path, 5);
+}
+
+TEST(SearchTest, StacksOntoTheObjectBelowWithItsOrientation) {
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "stack left_hand top cup1 Oz1 cup2\n");
+  const SearchResult result = Search(f.problem, DfsOptions(3, 4));
+  ASSERT_EQ(result.summary.outcome, SearchOutcome::kSolved);
+  const WorldState& after = result.steps[1].after;
+  EXPECT_TRUE(after.X_WO[1].translation().isApprox(
+      f.scene.objects[0].X_WO.translation() + Eigen::Vector3d(0, 0, 0.03), 1e-12));
+  EXPECT_TRUE(after.X_WO[1].linear().isApprox(f.scene.objects[0].X_WO.linear(), 1e-12));
+  EXPECT_EQ(result.summary.samples, 2);  // equal orientations: one stack instance
+}
+
+TEST(SearchTest, IsDeterministic) {
+  Fixture f(kPickPlace, [](const Eigen::Isometry3d& X) { return X.translation().y() < 0.25; });
+  const SearchResult a = Search(f.problem, DfsOptions(4, 20));
+  const SearchResult b = Search(f.problem, DfsOptions(4, 20));
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    EXPECT_EQ(a.steps[i].instance, b.steps[i].instance);
+    EXPECT_EQ(a.steps[i].q, b.steps[i].q);
+  }
+  EXPECT_EQ(a.summary.samples, b.summary.samples);
+}
+
+TEST(SearchTest, SafRejectsAnUnreachableSequenceWithoutSearch) {
+  Fixture f(kPickPlace);
+  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+  const FakeBounds unreachable([](Arm, const Box3& box) { return box.hi.y() < 0.1; });
+  f.problem.network = &network;
+  f.problem.bounds = &unreachable;
+  SearchOptions options = DfsOptions(3, 4);
+  options.algorithm = Algorithm::kSaf;
+  const SearchResult result = Search(f.problem, options);
+  EXPECT_EQ(result.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(result.summary.configs, 0);
+  EXPECT_EQ(result.summary.samples, 0);
+  EXPECT_EQ(f.planner.calls(), 0u);
+}
+
+TEST(SearchTest, SafAndDfsReturnTheSameSolutionWhenTheFilterPrunesNothing) {
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "stack left_hand top cup1 Oz1 cup2\n"
+      "move_away left_hand\n");
+  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+  const FakeBounds everywhere;
+  f.problem.network = &network;
+  f.problem.bounds = &everywhere;
+  SearchOptions options = DfsOptions(3, 4);
+  const SearchResult dfs = Search(f.problem, options);
+  options.algorithm = Algorithm::kSaf;
+  const SearchResult saf = Search(f.problem, options);
+  ASSERT_EQ(dfs.summary.outcome, SearchOutcome::kSolved);
+  ASSERT_EQ(saf.summary.outcome, SearchOutcome::kSolved) << saf.summary.BriefReport();
+  ASSERT_EQ(dfs.steps.size(), saf.steps.size());
+  for (std::size_t i = 0; i < dfs.steps.size(); ++i) EXPECT_EQ(dfs.steps[i].q, saf.steps[i].q);
+  EXPECT_EQ(saf.summary.rejected_domain, 0);
+  EXPECT_EQ(saf.summary.rejected_filter, 0);
+  EXPECT_GT(saf.summary.filter_calls, 0);
+}
+
+TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
+  // The right arm cannot reach y < 0.1, so cup2 must be placed at y >= 0.1 for the second
+  // pick (the first placement samples lie at y < 0.1). DFS learns it from IK failures after each placement; SAF's filter knows it.
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "place left_hand top table Oz1 cup2\n"
+      "move_away left_hand\n"
+      "pick right_hand top Oz1 cup2\n");
+  const FakeIk right_ik([](const Eigen::Isometry3d& X) { return X.translation().y() >= 0.1; });
+  f.problem.ik[Index(Arm::kRight)] = &right_ik;
+  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+  const FakeBounds right_reach(
+      [](Arm arm, const Box3& box) { return arm == Arm::kLeft || box.hi.y() >= 0.1; });
+  f.problem.network = &network;
+  f.problem.bounds = &right_reach;
+  SearchOptions options = DfsOptions(3, 40);
+  const SearchResult dfs = Search(f.problem, options);
+  options.algorithm = Algorithm::kSaf;
+  const SearchResult saf = Search(f.problem, options);
+  ASSERT_EQ(dfs.summary.outcome, SearchOutcome::kSolved);
+  ASSERT_EQ(saf.summary.outcome, SearchOutcome::kSolved) << saf.summary.BriefReport();
+  EXPECT_GT(saf.summary.rejected_domain + saf.summary.rejected_filter, 0);
+  EXPECT_EQ(saf.summary.rejected_ik, 0);
+  EXPECT_GT(dfs.summary.rejected_ik, 0);
+  EXPECT_LT(saf.summary.configs, dfs.summary.configs);
+  EXPECT_GE(saf.steps[1].after.X_WO[1].translation().y(), 0.1 - 0.011);
+}
+
+}  // namespace
+}  // namespace ctamp
