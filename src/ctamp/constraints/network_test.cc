@@ -10,6 +10,7 @@
 #include "ctamp/common/error.h"
 #include "ctamp/constraints/build_network.h"
 #include "ctamp/constraints/network.h"
+#include "ctamp/filter/filter.h"
 #include "ctamp/geometry/hybrid_pose.h"
 #include "ctamp/kinmap/kinematic_bounds.h"
 #include "ctamp/scene/grasp.h"
@@ -544,6 +545,81 @@ TEST(NetworkTest, InitialDomainsEnumerateEveryCombinationOfK) {
     seen.insert({d.lo[net.periodic[0]], d.lo[net.periodic[1]]});
   }
   EXPECT_EQ(seen.size(), 9u);
+}
+
+/// A kinematic map that cannot reach beyond x = 0.9 and allows any angle elsewhere.
+class ShortArmBounds : public KinematicBounds {
+ public:
+  LinearBounds Linearize(Arm, std::string_view, const Box3& box) const override {
+    ++calls;
+    if (box.lo.x() > 0.9) return {};  // no reachable cell in the box
+    return {.feasible = true, .m_lo = -2 * kPi, .m_hi = 2 * kPi};
+  }
+  mutable int calls = 0;
+};
+
+TEST(NetworkTest, UnreachableGraspIsInconsistentBeforeAnySearch) {
+  Scene scene = SevenCupScene();
+  scene.objects[1].X_WO.translation().x() = 1.2;  // cup2 out of reach
+  const Sequence seq = Parse(
+      "pick left_hand top Oz1 cup1\nplace left_hand top rack Oz1 cup1\n"
+      "pick left_hand top Oz1 cup2\nplace left_hand top rack Oz1 cup2\n",
+      scene);
+  const ConstraintNetwork net = BuildNetwork(scene, seq);
+  const ShortArmBounds bounds;
+  DomainList domains = InitialDomains(net);
+  const FilterSummary summary = FilterDomainList(net, bounds, FilterOptions{}, &domains);
+  EXPECT_FALSE(summary.consistent());
+  EXPECT_TRUE(domains.empty());
+  EXPECT_GT(bounds.calls, 0);
+  // The culprit is the third action, the first grasp of cup2.
+  const int culprit = FirstInconsistentPrefix(
+      static_cast<int>(seq.actions.size()),
+      [&](int k) { return BuildNetworkPrefix(scene, seq, k); }, bounds, FilterOptions{});
+  EXPECT_EQ(culprit, 3);
+  // With cup2 in reach the same sequence is consistent.
+  scene.objects[1].X_WO.translation().x() = 0.6;
+  const ConstraintNetwork ok = BuildNetwork(scene, seq);
+  domains = InitialDomains(ok);
+  EXPECT_TRUE(FilterDomainList(ok, bounds, FilterOptions{}, &domains).consistent());
+}
+
+/// §VI-D: the TCP can grasp the cup only at gamma = 1.3 and release it on the rack only at
+/// gamma = 1.3 + 2 pi (one extra turn of the wrist).
+class ExtraTurnBounds : public KinematicBounds {
+ public:
+  LinearBounds Linearize(Arm, std::string_view, const Box3& box) const override {
+    double lo = 1.3, hi = 1.3 + 2 * kPi;
+    if (box.hi.x() < 0.65) hi = 1.3;           // at the cup's initial place (x = 0.6)
+    if (box.lo.x() > 0.65) lo = 1.3 + 2 * kPi;  // on the rack
+    return {.feasible = true, .m_lo = lo, .m_hi = hi};
+  }
+};
+
+TEST(NetworkTest, WrapAroundOfSectionVIDIsConsistentThanksToTheDomainList) {
+  Scene scene = OneCupScene();
+  scene.objects[0].initial_angle = 2.5;
+  scene.objects[0].X_WO = ObjectPose({0.6, 0.25, 0.1}, Orientation::kOz1, 2.5);
+  const Sequence seq = Parse(
+      "pick left_hand top Oz1 cup1\nplace left_hand top rack Oz1 cup1\nfinal cup1 2.5\n", scene);
+  const ConstraintNetwork net = BuildNetwork(scene, seq);
+  const ExtraTurnBounds bounds;
+  DomainList domains = InitialDomains(net);
+  ASSERT_EQ(domains.size(), 3u);
+  const FilterSummary summary = FilterDomainList(net, bounds, FilterOptions{}, &domains);
+  ASSERT_TRUE(summary.consistent()) << summary.message;
+  ASSERT_EQ(domains.size(), 1u);
+  EXPECT_EQ(summary.domains_created, 3);
+  EXPECT_EQ(summary.domains_kept, 1);
+  // Only k = +1 survives: the cup ends at 2.5 + 2 pi.
+  const int k = net.periodic[0];
+  EXPECT_EQ(domains[0].lo[k], 1.0);
+  const int g2 = net.FindVariable("cup1.gamma@2");
+  EXPECT_NEAR(domains[0].lo[g2], 2.5 + 2 * kPi, 1e-5);
+  EXPECT_NEAR(domains[0].hi[g2], 2.5 + 2 * kPi, 1e-5);
+  // The k = 0 domain alone (no domain list) would reject the sequence.
+  DomainList only_k0 = {InitialDomains(net)[1]};
+  EXPECT_FALSE(FilterDomainList(net, bounds, FilterOptions{}, &only_k0).consistent());
 }
 
 }  // namespace
