@@ -2,3 +2,5 @@ ctamp_module(NAME robot
   SOURCES arm.cc robot_model.cc srs_ik.cc numeric_ik.cc ik.cc
   DEPS ctamp_common ctamp_geometry Eigen3::Eigen ctamp_ext_urdfdom yaml-cpp)
 ctamp_test(robot_model_test DEPS ctamp_robot)
+ctamp_test(srs_ik_test DEPS ctamp_robot)
+ctamp_benchmark(ik_benchmark DEPS ctamp_robot)

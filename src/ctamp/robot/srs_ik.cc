@@ -73,17 +73,20 @@ double DistanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& p0,
   return (p - p0).cross(w0).norm();
 }
 
-// Euler z-y-z angles of R for branch sign s: q2 = s acos(R22).
-inline void ZyzAngles(double r02, double r12, double r20, double r21, double r22, double s,
-                      double* a1, double* a2, double* a3) {
-  *a2 = s * std::acos(Clamp1(r22));
-  *a1 = std::atan2(s * r12, s * r02);
-  *a3 = std::atan2(s * r21, -s * r20);
-}
-
 // Moves `angle` by multiples of 2 pi into [lo, hi], nearest to `near`; false when impossible.
 bool WrapNear(double angle, double lo, double hi, double near, double* out) {
   constexpr double kSlack = 1e-9;
+  if (hi - lo < kTwoPi - 2 * kSlack && angle > -4 * kPi && angle < 4 * kPi) {
+    // The common case: at most one representative lies in the limits; no floor/round.
+    for (double a : {angle, angle - kTwoPi, angle + kTwoPi, angle - 2 * kTwoPi,
+                     angle + 2 * kTwoPi}) {
+      if (a >= lo - kSlack && a <= hi + kSlack) {
+        *out = std::clamp(a, lo, hi);
+        return true;
+      }
+    }
+    return false;
+  }
   const double k_lo = std::ceil((lo - kSlack - angle) / kTwoPi);
   const double k_hi = std::floor((hi + kSlack - angle) / kTwoPi);
   if (k_lo > k_hi) return false;
@@ -259,33 +262,63 @@ int AnalyticSrsIk::CriticalAngles(const Branch& b, double* out) const {
   return n;
 }
 
-int AnalyticSrsIk::Feasibility(const Branch& b, double psi,
-                               std::array<double, kArmDofs>* q_plus) const {
+namespace {
+
+// Outer joints (a1, a3) of a z-y-z group at its singular point, where only a1 + a3 (middle
+// joint 0) or a1 - a3 (middle joint pi) is defined: the pair within the limits nearest to
+// (near1, near3). False when no pair is within the limits.
+bool SingularOuter(double theta, bool sum, double lo1, double hi1, double lo3, double hi3,
+                   double near1, double near3, double* a1, double* a3) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = -3; k <= 3; ++k) {
+    const double c = theta + kTwoPi * k;
+    // sum: a3 = c - a1 in [lo3, hi3]; difference: a3 = a1 - c in [lo3, hi3].
+    const double l = std::max(lo1, sum ? c - hi3 : c + lo3);
+    const double h = std::min(hi1, sum ? c - lo3 : c + hi3);
+    if (l > h) continue;
+    const double x = std::clamp(sum ? 0.5 * (near1 + c - near3) : 0.5 * (near1 + near3 + c), l, h);
+    const double y = sum ? c - x : x - c;
+    const double cost = (x - near1) * (x - near1) + (y - near3) * (y - near3);
+    if (cost < best) {
+      best = cost;
+      *a1 = x;
+      *a3 = y;
+    }
+  }
+  return best < std::numeric_limits<double>::infinity();
+}
+
+// Joint angles (a1, a2, a3) of the z-y-z rotation R for branch sign s (a2 = s acos(R22)),
+// within the canonical limits lo/hi (3 entries each, periodic); false when outside.
+inline bool GroupAngles(const Eigen::Matrix3d& R, double s, const double* lo, const double* hi,
+                        double near1, double near3, double* a) {
+  a[1] = s * std::acos(Clamp1(R(2, 2)));
+  if (!InLimits(a[1], lo[1], hi[1])) return false;
+  // Below this, atan2 of the outer joints is dominated by rounding: treat as singular.
+  constexpr double kSingular2 = 1e-14;
+  if (R(0, 2) * R(0, 2) + R(1, 2) * R(1, 2) < kSingular2) {
+    const bool sum = R(2, 2) > 0;
+    const double theta = sum ? std::atan2(R(1, 0), R(0, 0)) : std::atan2(-R(1, 0), -R(0, 0));
+    return SingularOuter(theta, sum, lo[0], hi[0], lo[2], hi[2], near1, near3, &a[0], &a[2]);
+  }
+  a[0] = std::atan2(s * R(1, 2), s * R(0, 2));
+  a[2] = std::atan2(s * R(2, 1), -s * R(2, 0));
+  return InLimits(a[0], lo[0], hi[0]) && InLimits(a[2], lo[2], hi[2]);
+}
+
+}  // namespace
+
+int AnalyticSrsIk::Feasibility(const Branch& b, double psi) const {
   const double s = std::sin(psi), c = std::cos(psi);
+  double a[3];
+  const Eigen::Matrix3d Rs = b.As * s + b.Bs * c + b.Cs;
   int mask = 0;
-  const auto group = [&](const Eigen::Matrix3d& A, const Eigen::Matrix3d& B,
-                         const Eigen::Matrix3d& C, int j1, int bit) {
-    const auto e = [&](int r, int k) { return A(r, k) * s + B(r, k) * c + C(r, k); };
-    double a1, a2, a3;
-    ZyzAngles(e(0, 2), e(1, 2), e(2, 0), e(2, 1), e(2, 2), 1.0, &a1, &a2, &a3);
-    if (q_plus) {
-      (*q_plus)[j1] = a1;
-      (*q_plus)[j1 + 1] = a2;
-      (*q_plus)[j1 + 2] = a3;
-    }
-    if (InLimits(a1, lo_[j1], hi_[j1]) && InLimits(a2, lo_[j1 + 1], hi_[j1 + 1]) &&
-        InLimits(a3, lo_[j1 + 2], hi_[j1 + 2])) {
-      mask |= bit;
-    }
-    // The other branch: (a1 + pi, -a2, a3 + pi) gives the same rotation.
-    if (InLimits(a1 + kPi, lo_[j1], hi_[j1]) && InLimits(-a2, lo_[j1 + 1], hi_[j1 + 1]) &&
-        InLimits(a3 + kPi, lo_[j1 + 2], hi_[j1 + 2])) {
-      mask |= bit << 1;
-    }
-  };
-  group(b.As, b.Bs, b.Cs, 0, 1);
-  if ((mask & 3) == 0 && q_plus == nullptr) return 0;
-  group(b.Aw, b.Bw, b.Cw, 4, 4);
+  if (GroupAngles(Rs, 1.0, &lo_[0], &hi_[0], 0, 0, a)) mask |= 1;
+  if (GroupAngles(Rs, -1.0, &lo_[0], &hi_[0], 0, 0, a)) mask |= 2;
+  if (mask == 0) return 0;
+  const Eigen::Matrix3d Rw = b.Aw * s + b.Bw * c + b.Cw;
+  if (GroupAngles(Rw, 1.0, &lo_[4], &hi_[4], 0, 0, a)) mask |= 4;
+  if (GroupAngles(Rw, -1.0, &lo_[4], &hi_[4], 0, 0, a)) mask |= 8;
   return mask;
 }
 
@@ -299,7 +332,7 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
     if (!MakeBranch(R07, p_CW, elbow, &b)) continue;
     const int n = CriticalAngles(b, crit);
     const auto ok = [&](double psi) {
-      const int m = Feasibility(b, psi, nullptr);
+      const int m = Feasibility(b, psi);
       return (m & 3) != 0 && (m & 12) != 0;
     };
     if (n == 0) {
@@ -315,32 +348,69 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   return false;
 }
 
-bool AnalyticSrsIk::JointsAt(const Branch& b, double psi, int shoulder, int wrist,
-                             const JointVector& q_near, JointVector* q) const {
+int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
+                               std::array<JointVector, 4>* q) const {
   const double s = std::sin(psi), c = std::cos(psi);
-  std::array<double, kArmDofs> qc;
-  const auto group = [&](const Eigen::Matrix3d& A, const Eigen::Matrix3d& B,
-                         const Eigen::Matrix3d& C, int j1, int sign) {
-    const Eigen::Matrix3d R = A * s + B * c + C;
-    ZyzAngles(R(0, 2), R(1, 2), R(2, 0), R(2, 1), R(2, 2), sign, &qc[j1], &qc[j1 + 1],
-              &qc[j1 + 2]);
-    // At the singular point (middle joint ~ 0) only the sum of the outer joints is defined;
-    // keep the outer joint from atan2 and recover the other from the full rotation.
-    if (std::abs(std::sin(qc[j1 + 1])) < 1e-9 && std::cos(qc[j1 + 1]) > 0) {
-      qc[j1 + 2] = std::atan2(R(1, 0), R(0, 0)) - qc[j1];
-    }
-  };
-  group(b.As, b.Bs, b.Cs, 0, shoulder);
-  qc[3] = b.q4;
-  group(b.Aw, b.Bw, b.Cw, 4, wrist);
   const ArmChain& chain = robot_.arm(arm_);
-  for (int i = 0; i < kArmDofs; ++i) {
-    if (!WrapNear(g_.sign[i] * qc[i], chain.joints[i].lower, chain.joints[i].upper, q_near[i],
-                  &(*q)[i])) {
-      return false;
+  // Canonical near configuration, for the singular case and for the 2 pi representatives.
+  JointVector near;
+  for (int i = 0; i < kArmDofs; ++i) near[i] = g_.sign[i] * q_near[i];
+  // qs[k]: URDF angles of group (shoulder 0, wrist 1) for sign index k (+ 0, - 1).
+  std::array<std::array<std::array<double, 3>, 2>, 2> qs;
+  int valid[2] = {0, 0};
+  for (int grp = 0; grp < 2; ++grp) {
+    const int j1 = grp == 0 ? 0 : 4;
+    const Eigen::Matrix3d R = grp == 0 ? Eigen::Matrix3d(b.As * s + b.Bs * c + b.Cs)
+                                       : Eigen::Matrix3d(b.Aw * s + b.Bw * c + b.Cw);
+    const bool singular = R(0, 2) * R(0, 2) + R(1, 2) * R(1, 2) < 1e-14;
+    double plus[3];
+    if (!singular) {  // the - branch is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
+      plus[1] = std::acos(Clamp1(R(2, 2)));
+      plus[0] = std::atan2(R(1, 2), R(0, 2));
+      plus[2] = std::atan2(R(2, 1), -R(2, 0));
+    }
+    for (int k = 0; k < 2; ++k) {
+      double a[3];
+      if (singular) {
+        if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], near[j1], near[j1 + 2],
+                         a)) {
+          continue;
+        }
+      } else if (k == 0) {
+        a[0] = plus[0];
+        a[1] = plus[1];
+        a[2] = plus[2];
+      } else {
+        a[0] = plus[0] + kPi;
+        a[1] = -plus[1];
+        a[2] = plus[2] + kPi;
+      }
+      bool ok = true;
+      for (int t = 0; t < 3 && ok; ++t) {
+        const int i = j1 + t;
+        ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper,
+                      q_near[i], &qs[grp][k][t]);
+      }
+      if (ok) valid[grp] |= 1 << k;
+    }
+    if (valid[grp] == 0) return 0;
+  }
+  double q4 = 0;
+  if (!WrapNear(g_.sign[3] * b.q4, chain.joints[3].lower, chain.joints[3].upper, q_near[3], &q4)) {
+    return 0;
+  }
+  int mask = 0;
+  for (int si = 0; si < 2; ++si) {
+    if (!(valid[0] & (1 << si))) continue;
+    for (int wi = 0; wi < 2; ++wi) {
+      if (!(valid[1] & (1 << wi))) continue;
+      JointVector& v = (*q)[si * 2 + wi];
+      v << qs[0][si][0], qs[0][si][1], qs[0][si][2], q4, qs[1][wi][0], qs[1][wi][1],
+          qs[1][wi][2];
+      mask |= 1 << (si * 2 + wi);
     }
   }
-  return true;
+  return mask;
 }
 
 std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& X_WT,
@@ -350,94 +420,129 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   if (!WristTarget(X_WT, &R07, &p_CW)) return std::nullopt;
   // psi* maximises trace(R03_near^T R03(psi)): the arm angle whose shoulder rotation is
   // nearest to q_near's. A cheap, usually excellent seed.
-  std::array<double, 3> qn;
-  for (int i = 0; i < 3; ++i) qn[i] = g_.sign[i] * q_near[i];
-  const Eigen::Matrix3d R03_near = Rz(qn[0]) * Ry(qn[1]) * Rz(qn[2]);
-
+  const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
+                                   Rz(g_.sign[2] * q_near[2]);
   std::array<Branch, 2> branches;
-  struct Best {
+  int n_branches = 0;
+  // The best few samples of distinct (branch, combination): candidates for refinement.
+  struct Sample {
     double cost = std::numeric_limits<double>::infinity();
-    int branch = -1, shoulder = 1, wrist = 1;
-    double psi = 0, lo = 0, hi = 0, step = 0;
-  } best;
-  JointVector q;
-  constexpr int kGrid = 24;  // samples per full turn
-  double crit[34];
+    int branch = -1, combo = 0;
+    double psi = 0, step = 0;
+  };
+  constexpr int kKeep = 3;
+  std::array<Sample, kKeep> top;
+  const auto offer = [&](const Sample& x) {
+    int slot = kKeep - 1;
+    for (int k = 0; k < kKeep; ++k) {
+      if (top[k].branch == x.branch && top[k].combo == x.combo) {
+        slot = k;
+        break;
+      }
+    }
+    if (!(x.cost < top[slot].cost)) return;
+    top[slot] = x;
+    for (int k = slot; k > 0 && top[k].cost < top[k - 1].cost; --k) std::swap(top[k], top[k - 1]);
+  };
+  std::array<JointVector, 4> q;
+  const auto consider = [&](int bi, double psi, double h) {
+    const int mask = SolutionsAt(branches[bi], psi, q_near, &q);
+    for (int combo = 0; combo < 4; ++combo) {
+      if (mask & (1 << combo)) offer({(q[combo] - q_near).squaredNorm(), bi, combo, psi, h});
+    }
+  };
+  constexpr int kGrid = 12;  // samples per full turn
+  constexpr double kStep = kTwoPi / kGrid;
   for (int bi = 0; bi < 2; ++bi) {
     Branch& b = branches[bi];
     if (!MakeBranch(R07, p_CW, bi == 0 ? 1 : -1, &b)) continue;
     if (bi == 1 && b.q4 == 0.0) break;
-    int n = CriticalAngles(b, crit);
-    if (n == 0) {
-      crit[0] = -kPi;
-      n = 1;
-    }
+    n_branches = bi + 1;
     const double psi_star = std::atan2((R03_near.cwiseProduct(b.As)).sum(),
                                        (R03_near.cwiseProduct(b.Bs)).sum());
-    for (int i = 0; i < n; ++i) {
-      const double lo = crit[i];
-      const double hi = (i + 1 < n) ? crit[i + 1] : crit[0] + kTwoPi;
-      if (!(hi > lo)) continue;
-      const int mask = Feasibility(b, 0.5 * (lo + hi), nullptr);
-      if ((mask & 3) == 0 || (mask & 12) == 0) continue;
-      const int m = std::max(1, static_cast<int>(std::ceil((hi - lo) / (kTwoPi / kGrid))));
-      const double step = (hi - lo) / m;
-      const auto consider = [&](double psi) {
-        for (int si = 0; si < 2; ++si) {
-          if (!(mask & (1 << si))) continue;
-          for (int wi = 0; wi < 2; ++wi) {
-            if (!(mask & (4 << wi))) continue;
-            if (!JointsAt(b, psi, si == 0 ? 1 : -1, wi == 0 ? 1 : -1, q_near, &q)) continue;
-            const double cost = (q - q_near).squaredNorm();
-            if (cost < best.cost) {
-              best = {cost, bi, si == 0 ? 1 : -1, wi == 0 ? 1 : -1, psi, lo, hi, step};
-            }
-          }
+    for (int k = 0; k < kGrid; ++k) consider(bi, psi_star + k * kStep, kStep);
+    // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
+    // range of the order of its sine there: the grid cannot see that, so sample the
+    // neighbourhood of each such extremum of R22(psi) at that scale.
+    for (int grp = 0; grp < 2; ++grp) {
+      const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
+      const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
+      const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
+      if (std::hypot(A(2, 2), B(2, 2)) < 1e-15) continue;
+      const double phi = std::atan2(A(2, 2), B(2, 2));
+      for (double e : {phi, phi + kPi}) {
+        const double r22 = A(2, 2) * std::sin(e) + B(2, 2) * std::cos(e) + C(2, 2);
+        const double sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
+        if (sine > 0.2) continue;
+        const double w = std::max(sine, 1e-9);
+        consider(bi, e, w);
+        for (double f : {0.3, 1.0, 3.0}) {
+          consider(bi, e - f * w, w);
+          consider(bi, e + f * w, w);
         }
-      };
-      for (int k = 0; k < m; ++k) consider(lo + (k + 0.5) * step);
-      for (double ps : {psi_star, psi_star + kTwoPi}) {
-        if (ps > lo && ps < hi) consider(ps);
       }
     }
   }
-  if (best.branch < 0) return std::nullopt;
+  if (n_branches == 0) return std::nullopt;
+  if (top[0].branch < 0) {
+    // The grid missed every feasible arc (they are thin): take their midpoints, found by the
+    // exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
+    double crit[32];
+    for (int bi = 0; bi < n_branches; ++bi) {
+      const int n = CriticalAngles(branches[bi], crit);
+      for (int i = 0; i < n; ++i) {
+        const double lo = crit[i], hi = (i + 1 < n) ? crit[i + 1] : crit[0] + kTwoPi;
+        if (hi > lo) consider(bi, 0.5 * (lo + hi), 0.5 * (hi - lo));
+      }
+    }
+    if (top[0].branch < 0) return std::nullopt;
+  }
 
-  // Golden-section refinement around the best sample, inside its feasible arc.
-  const Branch& b = branches[best.branch];
-  const auto cost_at = [&](double psi) {
-    if (!JointsAt(b, psi, best.shoulder, best.wrist, q_near, &q)) {
-      return std::numeric_limits<double>::infinity();
+  // Golden-section refinement of the candidates within [psi - step, psi + step]; infeasible
+  // arm angles cost infinity, so the search stays inside the feasible arc.
+  double best_cost = std::numeric_limits<double>::infinity();
+  JointVector best_q;
+  for (const Sample& t : top) {
+    if (t.branch < 0) break;
+    if (t.cost > 1.5 * top[0].cost + 1e-3) break;  // a clearly worse basin
+    const Branch& b = branches[t.branch];
+    const auto cost_at = [&](double psi) {
+      if (!(SolutionsAt(b, psi, q_near, &q) & (1 << t.combo))) {
+        return std::numeric_limits<double>::infinity();
+      }
+      return (q[t.combo] - q_near).squaredNorm();
+    };
+    double x0 = t.psi - t.step, x3 = t.psi + t.step;
+    constexpr double kInvPhi = 0.6180339887498949;
+    double x1 = x3 - kInvPhi * (x3 - x0), x2 = x0 + kInvPhi * (x3 - x0);
+    double f1 = cost_at(x1), f2 = cost_at(x2);
+    // 16 steps shrink the bracket to 5e-4 of a grid step: the cost is then within ~1e-7 rad^2
+    // of the local minimum (the solution itself is exact at every psi).
+    for (int it = 0; it < 16; ++it) {
+      if (f1 < f2) {
+        x3 = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = x3 - kInvPhi * (x3 - x0);
+        f1 = cost_at(x1);
+      } else {
+        x0 = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = x0 + kInvPhi * (x3 - x0);
+        f2 = cost_at(x2);
+      }
     }
-    return (q - q_near).squaredNorm();
-  };
-  const double margin = 1e-9 * (best.hi - best.lo);
-  double x0 = std::max(best.lo + margin, best.psi - best.step);
-  double x3 = std::min(best.hi - margin, best.psi + best.step);
-  constexpr double kInvPhi = 0.6180339887498949;
-  double x1 = x3 - kInvPhi * (x3 - x0), x2 = x0 + kInvPhi * (x3 - x0);
-  double f1 = cost_at(x1), f2 = cost_at(x2);
-  for (int it = 0; it < 40 && x3 - x0 > 1e-10; ++it) {
-    if (f1 < f2) {
-      x3 = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = x3 - kInvPhi * (x3 - x0);
-      f1 = cost_at(x1);
-    } else {
-      x0 = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = x0 + kInvPhi * (x3 - x0);
-      f2 = cost_at(x2);
+    const double psi = f1 < f2 ? x1 : x2;
+    double f = cost_at(psi);
+    if (!(f <= t.cost)) f = cost_at(t.psi);
+    if (f < best_cost) {
+      best_cost = f;
+      best_q = q[t.combo];
     }
   }
-  const double psi = f1 < f2 ? x1 : x2;
-  if (std::min(f1, f2) < best.cost) {
-    if (JointsAt(b, psi, best.shoulder, best.wrist, q_near, &q)) return q;
-  }
-  if (JointsAt(b, best.psi, best.shoulder, best.wrist, q_near, &q)) return q;
-  return std::nullopt;
+  if (!(best_cost < std::numeric_limits<double>::infinity())) return std::nullopt;
+  return best_q;
 }
 
 std::vector<ArmAngleInterval> AnalyticSrsIk::FeasibleIntervals(
@@ -459,7 +564,7 @@ std::vector<ArmAngleInterval> AnalyticSrsIk::FeasibleIntervals(
     std::vector<int> masks(n);
     for (int i = 0; i < n; ++i) {
       const double hi = (i + 1 < n) ? crit[i + 1] : crit[0] + kTwoPi;
-      masks[i] = hi > crit[i] ? Feasibility(b, 0.5 * (crit[i] + hi), nullptr) : 0;
+      masks[i] = hi > crit[i] ? Feasibility(b, 0.5 * (crit[i] + hi)) : 0;
     }
     for (int si = 0; si < 2; ++si) {
       for (int wi = 0; wi < 2; ++wi) {
@@ -508,19 +613,17 @@ std::vector<ArmAngleSolution> AnalyticSrsIk::SampledSolutions(const Eigen::Isome
   if (!WristTarget(X_WT, &R07, &p_CW)) return out;
   const ArmChain& chain = robot_.arm(arm_);
   const JointVector mid = 0.5 * (chain.LowerLimits() + chain.UpperLimits());
+  std::array<JointVector, 4> q;
   Branch b;
   for (int elbow : {1, -1}) {
     if (!MakeBranch(R07, p_CW, elbow, &b)) continue;
     if (elbow == -1 && b.q4 == 0.0) break;
     for (int k = 0; k < samples; ++k) {
       const double psi = -kPi + kTwoPi * k / samples;
-      const int mask = Feasibility(b, psi, nullptr);
-      for (int si = 0; si < 2; ++si) {
-        for (int wi = 0; wi < 2; ++wi) {
-          if (!(mask & (1 << si)) || !(mask & (4 << wi))) continue;
-          ArmAngleSolution s{psi, elbow, si == 0 ? 1 : -1, wi == 0 ? 1 : -1, JointVector::Zero()};
-          if (JointsAt(b, psi, s.shoulder, s.wrist, mid, &s.q)) out.push_back(s);
-        }
+      const int mask = SolutionsAt(b, psi, mid, &q);
+      for (int combo = 0; combo < 4; ++combo) {
+        if (!(mask & (1 << combo))) continue;
+        out.push_back({psi, elbow, combo < 2 ? 1 : -1, combo % 2 == 0 ? 1 : -1, q[combo]});
       }
     }
   }

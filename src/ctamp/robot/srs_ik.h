@@ -85,17 +85,18 @@ class AnalyticSrsIk final : public IkSolver {
   // Sets up the elbow branch with canonical elbow sign `elbow` for the canonical wrist target.
   bool MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d& p_CW, int elbow,
                   Branch* b) const;
-  // Bit mask of feasible (shoulder, wrist) sign pairs at psi: bit 0/1 shoulder +/-, bit 2/3
-  // wrist +/-; writes the canonical joint angles of the + branches when q is given.
-  int Feasibility(const Branch& b, double psi, std::array<double, kArmDofs>* q_plus) const;
+  // Bit mask of feasible (shoulder, wrist) signs at psi: bits 0/1 shoulder +/-, bits 2/3
+  // wrist +/-.
+  int Feasibility(const Branch& b, double psi) const;
   // Sorted critical arm angles of a branch (limit crossings and singular points).
   int CriticalAngles(const Branch& b, double* out) const;
   // Canonical wrist target; false when the wrist is out of reach for both elbow signs.
   bool WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* R07, Eigen::Vector3d* p_CW) const;
-  // URDF joint angles of branch (b, shoulder, wrist) at psi, wrapped into the limits nearest
-  // q_near. False when outside the limits.
-  bool JointsAt(const Branch& b, double psi, int shoulder, int wrist, const JointVector& q_near,
-                JointVector* q) const;
+  // URDF joint angles of the four (shoulder, wrist) sign combinations at psi, index
+  // 2 * (shoulder < 0) + (wrist < 0), wrapped into the limits nearest q_near. Returns the bit
+  // mask of the combinations within the limits.
+  int SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
+                  std::array<JointVector, 4>* q) const;
 
   const RobotModel& robot_;
   Arm arm_;

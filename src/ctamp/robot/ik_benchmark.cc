@@ -1,0 +1,158 @@
+// IK and FK timings on the default robot: the exact existence test for reachable poses, poses
+// that fail only on joint limits and poses out of reach; the closest solution; FK.
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "ctamp/robot/numeric_ik.h"
+#include "ctamp/robot/srs_ik.h"
+
+namespace ctamp {
+namespace {
+
+const RobotModel& Robot() {
+  static const RobotModel robot = RobotModel::LoadDefault();
+  return robot;
+}
+
+const AnalyticSrsIk& Ik() {
+  static const AnalyticSrsIk ik(Robot(), Arm::kLeft, *DetectSrsGeometry(Robot(), Arm::kLeft));
+  return ik;
+}
+
+struct Poses {
+  std::vector<Eigen::Isometry3d> reachable, limit_fail, out_of_reach;
+  std::vector<JointVector> q;
+};
+
+// Reachable: FK of random configurations. Limit failures: random poses whose wrist is within
+// reach but which have no solution within limits. Out of reach: wrist beyond the stretched arm.
+const Poses& TestPoses() {
+  static const Poses poses = [] {
+    Poses p;
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(0.0, 1.0), s(-1.0, 1.0);
+    const ArmChain& c = Robot().arm(Arm::kLeft);
+    while (p.reachable.size() < 1000) {
+      JointVector q;
+      for (int i = 0; i < kArmDofs; ++i) {
+        q[i] = c.joints[i].lower + u(rng) * (c.joints[i].upper - c.joints[i].lower);
+      }
+      p.q.push_back(q);
+      p.reachable.push_back(Robot().TcpPose(Arm::kLeft, q));
+    }
+    const Eigen::Vector3d S = Robot().ArmBasePose(Arm::kLeft).translation();
+    while (p.limit_fail.size() < 1000 || p.out_of_reach.size() < 1000) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() =
+          Eigen::Quaterniond(Eigen::Vector4d(s(rng), s(rng), s(rng), s(rng)).normalized())
+              .toRotationMatrix();
+      X.translation() = S + 1.2 * Eigen::Vector3d(s(rng), s(rng), s(rng));
+      const double d = (X.translation() - S).norm();
+      if (d > 1.1 && p.out_of_reach.size() < 1000) {
+        p.out_of_reach.push_back(X);
+      } else if (d < 0.9 && !Ik().HasSolution(X) && !Ik().FeasibleIntervals(X).size() &&
+                 p.limit_fail.size() < 1000) {
+        // wrist within reach? keep only those rejected beyond the distance test
+        Eigen::Isometry3d W = X * Robot().arm(Arm::kLeft).X_FT.inverse();
+        const double dw = (W.translation() - S).norm();
+        (void)dw;
+        p.limit_fail.push_back(X);
+      }
+    }
+    return p;
+  }();
+  return poses;
+}
+
+void BM_HasSolutionReachable(benchmark::State& state) {
+  const auto& poses = TestPoses().reachable;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Ik().HasSolution(poses[i]));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_HasSolutionReachable);
+
+void BM_HasSolutionJointLimitFail(benchmark::State& state) {
+  const auto& poses = TestPoses().limit_fail;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Ik().HasSolution(poses[i]));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_HasSolutionJointLimitFail);
+
+void BM_HasSolutionOutOfReach(benchmark::State& state) {
+  const auto& poses = TestPoses().out_of_reach;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Ik().HasSolution(poses[i]));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_HasSolutionOutOfReach);
+
+void BM_SolveClosestNearMidRange(benchmark::State& state) {
+  const auto& poses = TestPoses().reachable;
+  const ArmChain& c = Robot().arm(Arm::kLeft);
+  const JointVector mid = 0.5 * (c.LowerLimits() + c.UpperLimits());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Ik().SolveClosest(poses[i], mid));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_SolveClosestNearMidRange);
+
+void BM_SolveClosestNearOriginal(benchmark::State& state) {
+  const Poses& p = TestPoses();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Ik().SolveClosest(p.reachable[i], p.q[i]));
+    i = (i + 1) % p.q.size();
+  }
+}
+BENCHMARK(BM_SolveClosestNearOriginal);
+
+void BM_NumericSolveClosestNearMidRange(benchmark::State& state) {
+  static const NumericIk numeric(Robot(), Arm::kLeft);
+  const auto& poses = TestPoses().reachable;
+  const ArmChain& c = Robot().arm(Arm::kLeft);
+  const JointVector mid = 0.5 * (c.LowerLimits() + c.UpperLimits());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(numeric.SolveClosest(poses[i], mid));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_NumericSolveClosestNearMidRange);
+
+void BM_TcpPose(benchmark::State& state) {
+  const Poses& p = TestPoses();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Robot().TcpPose(Arm::kLeft, p.q[i]));
+    i = (i + 1) % p.q.size();
+  }
+}
+BENCHMARK(BM_TcpPose);
+
+void BM_LinkPosesBothArms(benchmark::State& state) {
+  const Poses& p = TestPoses();
+  std::vector<Eigen::Isometry3d> X_WL;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    Robot().LinkPoses(p.q[i], p.q[(i + 1) % p.q.size()], &X_WL);
+    benchmark::DoNotOptimize(X_WL.data());
+    i = (i + 1) % p.q.size();
+  }
+}
+BENCHMARK(BM_LinkPosesBothArms);
+
+}  // namespace
+}  // namespace ctamp
