@@ -1,7 +1,7 @@
 #pragma once
 
-// The collision backend interface (STYLE.md): one method, so that search tests can use a
-// scripted fake. The FCL implementation is FclCollisionWorld in fcl_world.h.
+// The collision backend interface (STYLE.md): one method to implement, so that search tests can
+// use a scripted fake. The FCL implementation is FclCollisionWorld in fcl_world.h.
 
 #include "ctamp/collision/world_state.h"
 
@@ -16,6 +16,14 @@ class CollisionChecker {
   /// movable objects, held objects with everything but the hand holding them, and movable
   /// objects with each other except an object and the one it stands on.
   virtual bool InCollision(const WorldState& state) const = 0;
+
+  /// The same question when only `arm` (with what it holds) has moved since a collision-free
+  /// state: implementations may check just the bodies moving with that arm (motion planning
+  /// validity checks). The default checks everything.
+  virtual bool ArmInCollision(const WorldState& state, Arm arm) const {
+    (void)arm;
+    return InCollision(state);
+  }
 };
 
 }  // namespace ctamp
