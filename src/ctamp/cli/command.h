@@ -28,6 +28,7 @@ void AddRobotOptions(CLI::App* sub, RobotFiles* files);
 RobotFiles ResolveRobotFiles(const RobotFiles& files);
 
 // One registration function per command family, each in its own *_command.cc.
+void AddKinmapCommand(CLI::App& app);
 
 
 }  // namespace ctamp::cli

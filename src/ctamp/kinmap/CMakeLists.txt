@@ -1,6 +1,7 @@
 find_package(ZLIB REQUIRED)
 ctamp_module(NAME kinmap
   SOURCES map_pair.cc covering_arc.cc kinematic_maps.cc map_file.cc build_maps.cc check_maps.cc
-  DEPS ctamp_common ctamp_geometry Eigen3::Eigen fmt::fmt ZLIB::ZLIB Threads::Threads)
+          robot_maps.cc
+  DEPS ctamp_common ctamp_geometry ctamp_robot Eigen3::Eigen fmt::fmt ZLIB::ZLIB Threads::Threads)
 ctamp_test(covering_arc_test DEPS ctamp_kinmap)
 ctamp_test(kinematic_maps_test DEPS ctamp_kinmap)

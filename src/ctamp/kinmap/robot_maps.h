@@ -1,0 +1,38 @@
+#pragma once
+
+// Kinematic maps of a loaded robot: the build inputs taken from a RobotModel, and the map cache
+// (docs/formats/kinmap.md "Cache").
+
+#include <filesystem>
+
+#include "ctamp/kinmap/build_maps.h"
+#include "ctamp/kinmap/kinematic_maps.h"
+#include "ctamp/robot/robot_model.h"
+
+namespace ctamp {
+
+/// The build inputs of arm `a`: IK from MakeIkSolver (one solver per thread). For an SRS arm
+/// (DetectSrsGeometry) the reach ball is centred on the shoulder centre S with radius
+/// max |SW| + |WT| and the wrist filter is on, with [d_min, d_max] the range of |SW| over the
+/// elbow joint's limits; otherwise the ball is the chain's first joint origin and
+/// ArmChain::reach, without a wrist filter. `robot` must outlive the setup.
+ArmSetup MakeArmSetup(const RobotModel& robot, Arm a);
+
+/// BuildKinematicMaps for both arms of `robot`.
+/// @throws InputError when the options are invalid.
+KinematicMaps BuildKinematicMaps(const RobotModel& robot, const KinmapOptions& options,
+                                 KinmapSummary* summary = nullptr);
+
+/// The cache file of the full maps of `robot` at the options' resolution and angle step:
+/// CacheDir() / "kinmap-<robot name>-<identity>-r<resolution>-a<angle step>.ctkm".
+std::filesystem::path MapCachePath(const RobotModel& robot, const KinmapOptions& options);
+
+/// The maps a command needs. With a non-empty `path_or_empty` (--maps FILE): loads that file,
+/// which must be for this robot. Otherwise loads MapCachePath(robot, options); when that file
+/// is missing or unusable (e.g. written by another format version), builds every pair (the
+/// options' pair list is ignored), says so on stderr, and saves the maps to the cache.
+/// @throws InputError when the given file is bad or the options are invalid.
+KinematicMaps LoadOrBuildMaps(const RobotModel& robot, const KinmapOptions& options,
+                              const std::filesystem::path& path_or_empty);
+
+}  // namespace ctamp
