@@ -20,9 +20,39 @@ double ToClp(double v) {
   return v;
 }
 
+// Constructing a ClpSimplex builds CLP's message tables (CoinMessages: hundreds of strings),
+// which costs more than solving the small LPs of a whole filter call; the search creates
+// solvers at every step. So finished ClpSimplex objects go to a per-thread free list and are
+// reloaded in place (loadProblem replaces the whole model; Rebuild resets the basis).
+// (ClpSimplex(emptyMessages = true) would skip the tables but asserts inside CLP.)
+constexpr std::size_t kMaxPooled = 64;
+thread_local std::vector<std::unique_ptr<ClpSimplex>> t_simplex_pool;
+
+std::unique_ptr<ClpSimplex> TakeSimplex() {
+  if (!t_simplex_pool.empty()) {
+    std::unique_ptr<ClpSimplex> s = std::move(t_simplex_pool.back());
+    t_simplex_pool.pop_back();
+    return s;
+  }
+  auto s = std::make_unique<ClpSimplex>();
+  s->setLogLevel(0);
+  s->messageHandler()->setLogLevel(0);
+  return s;
+}
+
+void ReturnSimplex(std::unique_ptr<ClpSimplex> s) {
+  if (s != nullptr && t_simplex_pool.size() < kMaxPooled) t_simplex_pool.push_back(std::move(s));
+}
+
 class ClpLpSolver final : public LpSolver {
  public:
   explicit ClpLpSolver(const ClpOptions& options) : options_(options) {}
+  ~ClpLpSolver() override {
+    ReleaseWorkAreas();
+    ReturnSimplex(std::move(simplex_));
+  }
+  ClpLpSolver(const ClpLpSolver&) = delete;
+  ClpLpSolver& operator=(const ClpLpSolver&) = delete;
 
   void Load(const LpModel& model) override {
     model_ = model;
@@ -33,7 +63,7 @@ class ClpLpSolver final : public LpSolver {
     CTAMP_DEMAND(col >= 0 && col < model_.num_cols());
     model_.col_lo[col] = lo;
     model_.col_hi[col] = hi;
-    if (!dirty_) simplex_->setColumnBounds(col, ToClp(lo), ToClp(hi));
+    if (!dirty_) simplex_->setColumnBounds(col, ToClp(lo), ToClp(hi));  // keeps work areas
   }
 
   void SetRow(int row, const LpRow& data) override {
@@ -52,8 +82,14 @@ class ClpLpSolver final : public LpSolver {
     simplex_->setObjectiveCoefficient(col, 1.0);
     objective_col_ = col;
     simplex_->setOptimizationDirection(maximize ? -1.0 : 1.0);
-    if (!warm_start) simplex_->allSlackBasis(true);
-    simplex_->primal();
+    if (!warm_start) {
+      ReleaseWorkAreas();
+      simplex_->allSlackBasis(true);
+    }
+    // startFinishOptions 1: keep the work areas and the factorisation for the next solve;
+    // 2: reuse that factorisation (same rows, only the objective or bounds changed).
+    simplex_->primal(0, work_areas_kept_ ? 3 : 1);
+    work_areas_kept_ = true;
     LpResult result;
     result.iterations = simplex_->numberIterations();
     if (simplex_->isProvenOptimal()) {
@@ -74,11 +110,17 @@ class ClpLpSolver final : public LpSolver {
   std::span<const double> Solution() const override { return solution_; }
 
  private:
+  // Frees what startFinishOptions 1 kept, before the model changes under it.
+  void ReleaseWorkAreas() {
+    if (work_areas_kept_ && simplex_ != nullptr) simplex_->finish(0);
+    work_areas_kept_ = false;
+  }
+
   void Rebuild(bool keep_basis) {
     std::vector<unsigned char> status;
     const int n = model_.num_cols();
     const int m = static_cast<int>(model_.rows.size());
-    if (keep_basis && simplex_->statusArray() != nullptr &&
+    if (keep_basis && simplex_ != nullptr && simplex_->statusArray() != nullptr &&
         simplex_->numberColumns() == n && simplex_->numberRows() == m) {
       status.assign(simplex_->statusArray(), simplex_->statusArray() + n + m);
     }
@@ -101,23 +143,27 @@ class ClpLpSolver final : public LpSolver {
       col_lo[c] = ToClp(model_.col_lo[c]);
       col_hi[c] = ToClp(model_.col_hi[c]);
     }
-    simplex_ = std::make_unique<ClpSimplex>();
-    simplex_->setLogLevel(0);
-    simplex_->messageHandler()->setLogLevel(0);
+    ReleaseWorkAreas();
+    if (simplex_ == nullptr) simplex_ = TakeSimplex();
     simplex_->setMaximumIterations(options_.max_iterations);
     simplex_->loadProblem(matrix, col_lo.data(), col_hi.data(), objective.data(), row_lo.data(),
                          row_hi.data());
-    if (!status.empty()) simplex_->copyinStatus(status.data());
+    if (!status.empty()) {
+      simplex_->copyinStatus(status.data());
+    } else {
+      simplex_->allSlackBasis(true);  // nothing of a previous model survives a Load
+    }
     objective_col_ = -1;
     dirty_ = false;
   }
 
   ClpOptions options_;
   LpModel model_;
-  std::unique_ptr<ClpSimplex> simplex_ = std::make_unique<ClpSimplex>();
+  std::unique_ptr<ClpSimplex> simplex_;
   std::vector<double> solution_;
   int objective_col_ = -1;
   bool dirty_ = false;
+  bool work_areas_kept_ = false;
 };
 
 }  // namespace
