@@ -92,6 +92,7 @@ class SearchRun {
       }
     }
     summary_.time_s = SecondsSince(start_);
+    if (solved && options_.smooth) Smooth();
     result.summary = summary_;
     if (solved) result.steps = std::move(steps_);
     return result;
@@ -99,6 +100,21 @@ class SearchRun {
 
  private:
   enum class Stop { kNone, kCutoff, kTimeout };
+
+  // §VIII-B: each raw path of the solution is shortcut in the world it was planned in.
+  void Smooth() {
+    ScopedTimer timer(&summary_.smoothing_time_s);
+    for (std::size_t i = 0; i < steps_.size(); ++i) {
+      PlanStep& step = steps_[i];
+      if (step.path.size() < 3) continue;
+      SmoothingOptions smoothing = options_.smoothing;
+      smoothing.seed = PathSeed(options_.seed, step.arm, step.path.front(), step.path.back());
+      const SmoothingSummary smoothed = SmoothPath(
+          step.path, MakeArmValidity(*problem_.collision, during_[i], step.arm),
+          problem_.lower[Index(step.arm)], problem_.upper[Index(step.arm)], smoothing);
+      step.path = smoothed.waypoints;
+    }
+  }
 
   bool OutOfTime() {
     if (stop_ != Stop::kNone) return true;
@@ -317,6 +333,7 @@ void SearchOptions::Validate() const {
     throw InputError("regrasp_region", 0, "", "lo must not exceed hi");
   }
   filter.Validate();
+  smoothing.Validate();
 }
 
 std::string SearchSummary::BriefReport() const {
@@ -325,10 +342,10 @@ std::string SearchSummary::BriefReport() const {
       "  configs {}  samples {}  rejected: domain {} filter {} ik {} collision {} path {}  "
       "backtracks {}\n"
       "  time {:.3f} s (overhead {:.3f}, filter {:.3f}, ik {:.3f}, collision {:.3f}, paths {:.3f})"
-      "  LPs {}  domains {}/{}",
+      "  LPs {}  domains {}/{}  smoothing {:.3f} s",
       ToString(outcome), message, configs, samples, rejected_domain, rejected_filter, rejected_ik,
       rejected_collision, rejected_path, backtracks, time_s, overhead_s, filter_time_s, ik_time_s,
-      collision_time_s, path_time_s, lp_solves, domains_kept, domains_created);
+      collision_time_s, path_time_s, lp_solves, domains_kept, domains_created, smoothing_time_s);
 }
 
 SearchResult Search(const SearchProblem& problem, const SearchOptions& options,

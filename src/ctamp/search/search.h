@@ -20,6 +20,7 @@
 #include "ctamp/geometry/box.h"
 #include "ctamp/kinmap/kinematic_bounds.h"
 #include "ctamp/motion/path_planner.h"
+#include "ctamp/motion/smoothing.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/scene/scene.h"
 #include "ctamp/symbolic/sequence.h"
@@ -72,6 +73,11 @@ struct SearchOptions {
   double domain_tolerance = 1e-6;
   /// Options of FilterDomainList at every step (SAF only).
   FilterOptions filter;
+  /// Shortcut-smooth every path once a whole solution is found (§VIII-B); raw paths during
+  /// the search. Smoothing time is reported apart from time_s, as in the paper.
+  bool smooth = true;
+  /// Options of the smoothing; its seed is derived from `seed` and the step.
+  SmoothingOptions smoothing;
 
   /// @throws InputError naming the option for impossible values.
   void Validate() const;
@@ -111,6 +117,8 @@ struct SearchSummary {
   double ik_time_s = 0;
   double collision_time_s = 0;
   double path_time_s = 0;
+  /// Seconds spent smoothing the solution's paths (not part of time_s).
+  double smoothing_time_s = 0;
 
   /// Two or three lines for a terminal.
   std::string BriefReport() const;

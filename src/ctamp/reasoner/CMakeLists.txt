@@ -1,0 +1,3 @@
+ctamp_module(NAME reasoner SOURCES reasoner.cc
+  DEPS ctamp_search ctamp_collision ctamp_kinmap ctamp_motion ctamp_constraints ctamp_filter
+       ctamp_robot)

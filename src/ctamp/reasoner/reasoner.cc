@@ -1,0 +1,74 @@
+#include "ctamp/reasoner/reasoner.h"
+
+#include <chrono>
+
+#include "ctamp/filter/filter.h"
+
+namespace ctamp {
+
+std::unique_ptr<RobotSetup> LoadRobotSetup(const std::filesystem::path& urdf,
+                                           const std::filesystem::path& profile,
+                                           const std::filesystem::path& maps_file,
+                                           const KinmapOptions& kinmap_options) {
+  RobotModel robot = urdf.empty() && profile.empty() ? RobotModel::LoadDefault()
+                                                     : RobotModel::Load(urdf, profile);
+  KinematicMaps maps = LoadOrBuildMaps(robot, kinmap_options, maps_file);
+  auto setup = std::make_unique<RobotSetup>(
+      RobotSetup{.robot = std::move(robot), .maps = std::move(maps), .ik = {}});
+  // The solvers refer to the robot, so make them once it has its final address.
+  for (Arm arm : kBothArms) setup->ik[Index(arm)] = MakeIkSolver(setup->robot, arm);
+  return setup;
+}
+
+void FillArmData(const RobotModel& robot, const Scene& scene, SearchProblem* problem) {
+  for (Arm arm : kBothArms) {
+    const int a = Index(arm);
+    problem->q_start[a] = scene.initial_q[a];
+    problem->q_home[a] = scene.initial_q[a];
+    problem->lower[a] = robot.arm(arm).LowerLimits();
+    problem->upper[a] = robot.arm(arm).UpperLimits();
+  }
+}
+
+SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Sequence& sequence,
+                          const SolveOptions& options, const TraceSink& trace) {
+  using Clock = std::chrono::steady_clock;
+  options.search.Validate();
+  const FclCollisionWorld world(setup.robot, scene, options.collision);
+  const OmplPathPlanner planner(world, options.planner);
+
+  SearchProblem problem;
+  problem.scene = &scene;
+  problem.sequence = &sequence;
+  problem.ik = {setup.ik[0].get(), setup.ik[1].get()};
+  problem.collision = &world;
+  problem.planner = &planner;
+  FillArmData(setup.robot, scene, &problem);
+
+  SolveReport report;
+  ConstraintNetwork network;
+  const bool saf = options.search.algorithm == Algorithm::kSaf;
+  if (saf) {
+    const Clock::time_point start = Clock::now();
+    network = BuildNetwork(scene, sequence, options.network);
+    report.network_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    report.num_variables = static_cast<int>(network.variables.size());
+    report.num_constraints = CountPaperRows(network);
+    problem.network = &network;
+    problem.bounds = &setup.maps;
+  }
+  report.result = Search(problem, options.search, trace);
+  SearchSummary& summary = report.result.summary;
+  summary.overhead_s += report.network_time_s;
+  summary.time_s += report.network_time_s;
+  if (saf && options.explain_rejection && summary.outcome == SearchOutcome::kRejected &&
+      summary.samples == 0) {
+    summary.culprit_action = FirstInconsistentPrefix(
+        static_cast<int>(sequence.actions.size()),
+        [&](int k) { return BuildNetworkPrefix(scene, sequence, k, options.network); }, setup.maps,
+        options.search.filter);
+  }
+  return report;
+}
+
+}  // namespace ctamp

@@ -1,0 +1,68 @@
+#pragma once
+
+// The geometric reasoner end to end: what `ctamp solve`, `ctamp filter`, the experiments and
+// the demo share. A RobotSetup (robot, kinematic maps, IK) is loaded once per robot; each
+// solve builds the scene's collision world and path planner, the sequence's constraint network
+// (SAF), and runs Search.
+
+#include <array>
+#include <filesystem>
+#include <memory>
+
+#include "ctamp/collision/fcl_world.h"
+#include "ctamp/constraints/build_network.h"
+#include "ctamp/kinmap/robot_maps.h"
+#include "ctamp/motion/ompl_path_planner.h"
+#include "ctamp/robot/ik.h"
+#include "ctamp/search/search.h"
+
+namespace ctamp {
+
+/// A robot ready to reason with: its model, its kinematic maps and one IK solver per arm.
+/// Immutable once loaded; safe to share between threads (IkSolver and KinematicMaps are const).
+struct RobotSetup {
+  RobotModel robot;
+  KinematicMaps maps;
+  std::array<std::unique_ptr<IkSolver>, 2> ik;
+};
+
+/// Loads a robot and its maps (LoadOrBuildMaps: `maps_file`, or the cache, building when
+/// missing). Empty urdf/profile paths mean the shipped default robot.
+/// @throws InputError for a bad robot, profile or map file.
+std::unique_ptr<RobotSetup> LoadRobotSetup(const std::filesystem::path& urdf,
+                                           const std::filesystem::path& profile,
+                                           const std::filesystem::path& maps_file,
+                                           const KinmapOptions& kinmap_options = {});
+
+/// Options of one end-to-end solve.
+struct SolveOptions {
+  SearchOptions search;
+  NetworkOptions network;
+  OmplPlannerOptions planner;
+  FclWorldOptions collision;
+  /// When SAF rejects in the initial filtering, find the culprit action
+  /// (FirstInconsistentPrefix); costs about log2(n) + 1 more filterings.
+  bool explain_rejection = true;
+};
+
+/// The result of SolveSequence.
+struct SolveReport {
+  SearchResult result;
+  /// The network's size (SAF; 0 for DFS).
+  int num_variables = 0;
+  int num_constraints = 0;
+  /// Seconds building the network, included in result.summary.overhead_s and time_s.
+  double network_time_s = 0;
+};
+
+/// Solves one sequence in one scene with DFS or SAF. The summary's overhead_s covers building
+/// the network and the initial filtering (§VIII-B's "overhead"), and time_s includes it.
+/// @throws InputError when the scene and sequence disagree or the options are invalid.
+SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Sequence& sequence,
+                          const SolveOptions& options, const TraceSink& trace = {});
+
+/// The search problem's arm data from a robot and a scene: start = home = the scene's initial
+/// configuration, joint limits from the robot.
+void FillArmData(const RobotModel& robot, const Scene& scene, SearchProblem* problem);
+
+}  // namespace ctamp
