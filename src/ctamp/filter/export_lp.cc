@@ -45,7 +45,8 @@ std::string Sanitize(const std::string& raw) {
   return s;
 }
 
-std::string Number(double v) { return fmt::format("{:.17g}", v); }
+// Shortest representation that reads back to the same double.
+std::string Number(double v) { return fmt::format("{}", v); }
 
 // " + 2 x - 1 y" with the first sign written as "-" or nothing.
 std::string Expression(const std::vector<LinearRow::Term>& terms,

@@ -73,7 +73,8 @@ struct ReducedRow {
   int source;  // index into Filter::rows_
 };
 
-// The LP solver of one component, kept across the passes of one FilterDomain call.
+// The LP solver of one set of dirty components (solved together), kept across the passes of
+// one FilterDomain call and reused while the same columns and rows come back.
 struct ComponentLp {
   std::unique_ptr<LpSolver> solver;
   std::vector<int> cols;         // root variables, local column order
@@ -461,6 +462,10 @@ class Filter {
     std::vector<std::vector<int>> members(n_);
     for (int i = 0; i < n_; ++i) members[Find(i).root].push_back(i);
 
+    // The dirty components are solved together, as one block-diagonal LP: an optimal vertex
+    // then certifies bounds (trick 6) in every block at once, which saves more LPs than
+    // separate, smaller models would (measured, docs/filtering.md).
+    std::vector<int> lp_cols, lp_rows;
     for (int c = 0; c < n_; ++c) {
       if (comp_rows[c].empty()) {
         // No row: the columns' bounds are already exact.
@@ -491,9 +496,13 @@ class Filter {
         continue;
       }
       ++summary_.components_solved;
-      if (!SolveComponent(cols, comp_rows[c])) return false;
+      for (int v : cols) {
+        if (std::find(lp_cols.begin(), lp_cols.end(), v) == lp_cols.end()) lp_cols.push_back(v);
+      }
+      lp_rows.insert(lp_rows.end(), comp_rows[c].begin(), comp_rows[c].end());
     }
-    return true;
+    if (lp_rows.empty()) return true;
+    return SolveComponent(lp_cols, lp_rows);
   }
 
   bool SolveComponent(const std::vector<int>& cols, const std::vector<int>& rows) {

@@ -2,7 +2,7 @@
 // +4 variables per pick, +8 per place, +9 per stack; grasp boxes with a height equality,
 // transfer rows (2), placement boxes, stack equalities (3) with their k, one C_K per TCP from a
 // fake map of planes (constant bounds over boxes wider than 0.1 m, planes through the box
-// centre otherwise). Each speed-up off against all on, initial filtering against one search
+// centre otherwise; reachable within [-2.5, 2.5]^3). Each speed-up off against all on, initial filtering against one search
 // step (action 1's variables fixed, the rest as the initial filtering left them).
 //
 //   build-filter/bench/filter_benchmark --benchmark_filter=Scaling
@@ -31,7 +31,7 @@ class PlaneMap final : public KinematicBounds {
  public:
   LinearBounds Linearize(Arm, std::string_view, const Box3& box) const override {
     LinearBounds b;
-    b.feasible = (box.hi.array() >= -1.5).all() && (box.lo.array() <= 1.5).all();
+    b.feasible = (box.hi.array() >= -2.5).all() && (box.lo.array() <= 2.5).all();
     if (!b.feasible) return b;
     if (!box.lo.allFinite() || !box.hi.allFinite() || box.Size().maxCoeff() > 0.1) {
       b.m_lo = -2 * kPi;
