@@ -13,6 +13,7 @@
 
 #include "ctamp/common/error.h"
 #include "ctamp/common/progress.h"
+#include "ctamp/geometry/orientation.h"
 
 namespace ctamp {
 namespace {
@@ -39,6 +40,29 @@ struct WorkCell {
   int arm;
   int cell;
 };
+
+// How a pair's arcs follow from an earlier pair's: Rot(a_p, gamma) R_p = Rot(a_q, gamma') R_q
+// with gamma' = gamma + delta (same axis) or gamma' = delta - gamma (reversed axis).
+struct PairSource {
+  int pair = -1;  // -1: tested itself
+  bool reversed = false;
+  double delta = 0;
+};
+
+std::optional<PairSource> RelatePairs(const MapPair& p, const MapPair& q) {
+  const double dot = p.axis.dot(q.axis);
+  if (std::abs(std::abs(dot) - 1) > 1e-12) return std::nullopt;
+  // R_p R_q^T must be a rotation about a_q: Rot(a_q, delta).
+  const Eigen::Matrix3d D = p.R_p * q.R_p.transpose();
+  const Eigen::Vector3d u = q.axis;
+  if ((D * u - u).norm() > 1e-12) return std::nullopt;
+  const Eigen::Vector3d e = u.unitOrthogonal();
+  const Eigen::Vector3d De = D * e;
+  const double delta = std::atan2(u.cross(e).dot(De), e.dot(De));
+  if ((Rotation(u, delta) - D).cwiseAbs().maxCoeff() > 1e-12) return std::nullopt;
+  // gamma' for q: Rot(a_p, gamma) Rot(a_q, delta) = Rot(a_q, ±gamma + delta).
+  return PairSource{.pair = -1, .reversed = dot < 0, .delta = delta};
+}
 
 struct Counters {
   std::int64_t angle_tests = 0;
@@ -76,10 +100,10 @@ double KinmapSummary::CellsPerSecond() const {
 
 std::string KinmapSummary::BriefReport() const {
   return fmt::format(
-      "built {} pairs x 2 arms in {:.2f} s on {} threads: {} cells in reach of {} per pair, "
-      "{} cell tests ({:.0f} cells/s), {} angle samples, {} IK calls ({} skipped by the wrist "
-      "filter; filter left {}, right {}), {} reachable cells",
-      pairs, build_time_s, threads, cells_in_reach, cells, cell_tests, CellsPerSecond(),
+      "built {} pairs x 2 arms ({} tested, the rest equivalent) in {:.2f} s on {} threads: {} "
+      "cells in reach of {} per pair, {} cell tests ({:.0f} cells/s), {} angle samples, {} IK "
+      "calls ({} skipped by the wrist filter; filter left {}, right {}), {} reachable cells",
+      pairs, tested_pairs, build_time_s, threads, cells_in_reach, cells, cell_tests, CellsPerSecond(),
       angle_tests, ik_calls, angle_tests - ik_calls, wrist_filter[0] ? "on" : "off",
       wrist_filter[1] ? "on" : "off", reachable_cells);
 }
@@ -97,6 +121,24 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     }
   }
   const int num_pairs = static_cast<int>(pairs.size());
+  // Pairs that describe the same set of TCP orientations as an earlier pair (same axis up to
+  // sign, template frames differing by a rotation about it) are not tested again: their arcs
+  // follow exactly from the earlier pair's (e.g. top/Oz1 and bottom/Oz2 are one family).
+  std::vector<PairSource> source(num_pairs);
+  for (int p = 0; p < num_pairs; ++p) {
+    for (int q = 0; q < p && source[p].pair < 0; ++q) {
+      if (source[q].pair >= 0) continue;
+      if (const auto relation = RelatePairs(pairs[p], pairs[q])) {
+        source[p] = *relation;
+        source[p].pair = q;
+      }
+    }
+  }
+  std::vector<int> tested;
+  for (int p = 0; p < num_pairs; ++p) {
+    if (source[p].pair < 0) tested.push_back(p);
+  }
+  const int num_tested = static_cast<int>(tested.size());
   const int samples = AngleSampleCount(options.angle_step);
   const double step = 2 * kPi / samples;
   int threads = options.threads;
@@ -157,7 +199,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
         const Eigen::Vector3d p = grids[a].Centre(cell);
         X_WT.translation() = p;
         const WristFilter* wrist = arms[a].wrist ? &*arms[a].wrist : nullptr;
-        for (int pr = 0; pr < num_pairs; ++pr) {
+        for (int pr : tested) {
           for (int k = 0; k < samples; ++k) {
             const std::size_t r = static_cast<std::size_t>(pr) * samples + k;
             if (wrist != nullptr) {
@@ -199,6 +241,23 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     progress.Finish();
   }
 
+  // Arcs of the pairs not tested, from their source pair's raw arcs.
+  for (int a = 0; a < 2; ++a) {
+    const std::size_t n = grids[a].CellCount();
+    for (int pr = 0; pr < num_pairs; ++pr) {
+      const PairSource& src = source[pr];
+      if (src.pair < 0) continue;
+      for (std::size_t c = 0; c < n; ++c) {
+        const std::size_t from = src.pair * n + c, to = pr * n + c;
+        reachable[a][to] = reachable[a][from];
+        if (!reachable[a][from]) continue;
+        const Arc& arc = arcs[a][from];
+        arcs[a][to] = src.reversed ? Arc{src.delta - arc.hi, src.delta - arc.lo}
+                                   : Arc{arc.lo - src.delta, arc.hi - src.delta};
+      }
+    }
+  }
+
   std::array<ArmMaps, 2> arm_maps;
   for (int a = 0; a < 2; ++a) {
     ArmMaps& am = arm_maps[a];
@@ -230,7 +289,8 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
   }
   s.threads = threads;
   s.pairs = num_pairs;
-  s.cell_tests = s.cells_in_reach * num_pairs;
+  s.tested_pairs = num_tested;
+  s.cell_tests = s.cells_in_reach * num_tested;
   s.build_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (summary != nullptr) *summary = s;
   return KinematicMaps(std::move(robot_name), std::move(robot_identity), options.resolution, step,

@@ -62,9 +62,11 @@ struct KinmapSummary {
   double build_time_s = 0;
   int threads = 0;
   int pairs = 0;
+  /// Pairs tested with IK; the others describe the same orientations as a tested pair.
+  int tested_pairs = 0;
   std::int64_t cells = 0;            ///< grid cells of both arms (per pair counted once)
   std::int64_t cells_in_reach = 0;   ///< cells whose centre lies in the reach ball
-  std::int64_t cell_tests = 0;       ///< (cell in reach, pair) combinations tested
+  std::int64_t cell_tests = 0;       ///< (cell in reach, tested pair) combinations
   std::int64_t angle_tests = 0;      ///< (cell, pair, angle) samples
   std::int64_t ik_calls = 0;         ///< of those, the samples that passed the wrist filter
   std::int64_t reachable_cells = 0;  ///< (cell, pair) combinations with a feasible angle

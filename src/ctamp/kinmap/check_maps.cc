@@ -47,7 +47,9 @@ std::string CheckSummary::BriefReport() const {
         what, c.samples, c.feasible, c.violations_cells, 100 * c.CellRate(), c.violations_linear,
         100 * c.LinearRate());
   };
-  return line("at cell centres", on_grid) + line("off the centres", off_grid) +
+  std::string examples;
+  for (const std::string& e : on_grid.examples) examples += "  at a centre: " + e + "\n";
+  return line("at cell centres", on_grid) + examples + line("off the centres", off_grid) +
          fmt::format("checked in {:.2f} s\n", time_s);
 }
 
@@ -70,7 +72,16 @@ CheckSummary CheckKinematicMaps(const KinematicMaps& maps,
     X_WT.translation() = p;
     if (!ik[Index(arm)]->HasSolution(X_WT)) return;
     ++counts->feasible;
-    if (!maps.MayBeFeasible(arm, mp.name, p, gamma)) ++counts->violations_cells;
+    auto note = [&](const char* what) {
+      if (counts->examples.size() >= 5) return;
+      counts->examples.push_back(fmt::format("{} {} p=({:.4f}, {:.4f}, {:.4f}) gamma={:.6f}: {}",
+                                             arm == Arm::kLeft ? "left" : "right", mp.name, p.x(),
+                                             p.y(), p.z(), gamma, what));
+    };
+    if (!maps.MayBeFeasible(arm, mp.name, p, gamma)) {
+      ++counts->violations_cells;
+      note("outside the cell's arc");
+    }
     Box3 box;
     for (int d = 0; d < 3; ++d) {
       const double size = options.box_min + (options.box_max - options.box_min) * unit(rng);
@@ -79,6 +90,7 @@ CheckSummary CheckKinematicMaps(const KinematicMaps& maps,
     }
     if (!WithinLinearBounds(maps.Linearize(arm, mp.name, box), p, gamma)) {
       ++counts->violations_linear;
+      note("outside the linear bounds");
     }
   };
 

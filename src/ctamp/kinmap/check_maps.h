@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "ctamp/kinmap/kinematic_maps.h"
 #include "ctamp/robot/ik.h"
@@ -32,6 +33,8 @@ struct CheckCounts {
   std::int64_t feasible = 0;           ///< samples with an IK solution
   std::int64_t violations_cells = 0;   ///< feasible, but gamma outside its cell's arc
   std::int64_t violations_linear = 0;  ///< feasible, but outside Linearize's planes
+  /// The first few violations, readable: "left top/Oz1 p=(x, y, z) gamma=g: cell|linear".
+  std::vector<std::string> examples;
   double CellRate() const;             ///< violations_cells / feasible (0 without feasible)
   double LinearRate() const;           ///< violations_linear / feasible
 };
