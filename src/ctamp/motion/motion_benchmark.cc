@@ -1,8 +1,11 @@
 // RRTConnect and RRT from OmplPathPlanner in a fake 7-D world: obstacles are boxes in the
 // arm's joint space, as a cluttered workspace produces (they constrain two or three of the
-// proximal joints and span the distal ones). Each iteration plans a different problem of a
-// fixed, seeded set; counters report the median and 90th percentile per call, the fraction
-// solved and the validity checks per call.
+// proximal joints and span the distal ones). The argument is the number of boxes. Each
+// iteration plans a different problem of a fixed, seeded set of 64; counters report the
+// median and 90th percentile per call, the fraction solved (within 1 s, 2 s for RRT; some
+// problems with many boxes have no solution) and the validity checks per call. A box check
+// costs nanoseconds, so times here are OMPL's own cost; with a real collision checker add
+// checks x the cost of one check.
 
 #include <benchmark/benchmark.h>
 
@@ -99,13 +102,13 @@ void RunPlanner(benchmark::State& state, PlannerAlgorithm algorithm, double reso
 }
 
 void BM_RrtConnect(benchmark::State& state) {
-  RunPlanner(state, PlannerAlgorithm::kRrtConnect, 0.005, true, 10.0);
+  RunPlanner(state, PlannerAlgorithm::kRrtConnect, 0.005, true, 1.0);
 }
 void BM_RrtConnectNoStraightLine(benchmark::State& state) {
-  RunPlanner(state, PlannerAlgorithm::kRrtConnect, 0.005, false, 10.0);
+  RunPlanner(state, PlannerAlgorithm::kRrtConnect, 0.005, false, 1.0);
 }
 void BM_RrtConnectResolution1pct(benchmark::State& state) {
-  RunPlanner(state, PlannerAlgorithm::kRrtConnect, 0.01, true, 10.0);
+  RunPlanner(state, PlannerAlgorithm::kRrtConnect, 0.01, true, 1.0);
 }
 void BM_Rrt(benchmark::State& state) {
   RunPlanner(state, PlannerAlgorithm::kRrt, 0.005, true, 2.0);
@@ -121,7 +124,7 @@ void BM_SmoothPath(benchmark::State& state) {
                                      .q_goal = p.to,
                                      .lower = JointVector::Constant(-kPi),
                                      .upper = JointVector::Constant(kPi),
-                                     .time_limit_s = 10,
+                                     .time_limit_s = 1,
                                      .seed = 1});
     if (r.solved()) paths.push_back(std::move(r.waypoints));
   }
@@ -137,13 +140,13 @@ void BM_SmoothPath(benchmark::State& state) {
   state.counters["length_ratio"] = ratio / static_cast<double>(i);
 }
 
-BENCHMARK(BM_RrtConnect)->Arg(0)->Arg(12)->Arg(24)->Iterations(256)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RrtConnectNoStraightLine)->Arg(12)->Arg(24)->Iterations(256)
+BENCHMARK(BM_RrtConnect)->Arg(0)->Arg(24)->Arg(48)->Arg(96)->Iterations(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RrtConnectNoStraightLine)->Arg(24)->Arg(48)->Iterations(64)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RrtConnectResolution1pct)->Arg(12)->Arg(24)->Iterations(256)
+BENCHMARK(BM_RrtConnectResolution1pct)->Arg(24)->Arg(48)->Iterations(64)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Rrt)->Arg(12)->Iterations(64)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SmoothPath)->Arg(12)->Iterations(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rrt)->Arg(24)->Arg(48)->Iterations(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SmoothPath)->Arg(24)->Arg(48)->Iterations(64)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ctamp

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <ompl/util/RandomNumbers.h>
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -211,6 +213,8 @@ TEST(OmplPathPlannerTest, SameRequestGivesTheSamePathWhateverWasPlannedBefore) {
   ASSERT_FALSE(first.straight_line);
   const PathResult other = planner.PlanPath(b);
   ASSERT_TRUE(other.solved());
+  // Draw from OMPL's process-wide seed stream, as any other OMPL user in the process would.
+  for (int i = 0; i < 10; ++i) ompl::RNG().uniform01();
   const PathResult again = planner.PlanPath(a);
   EXPECT_EQ(again.waypoints, first.waypoints);
   EXPECT_EQ(again.validity_checks, first.validity_checks);
