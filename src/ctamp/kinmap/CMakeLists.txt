@@ -5,3 +5,5 @@ ctamp_module(NAME kinmap
   DEPS ctamp_common ctamp_geometry ctamp_robot Eigen3::Eigen fmt::fmt ZLIB::ZLIB Threads::Threads)
 ctamp_test(covering_arc_test DEPS ctamp_kinmap)
 ctamp_test(kinematic_maps_test DEPS ctamp_kinmap)
+ctamp_test(linearize_test DEPS ctamp_kinmap)
+ctamp_test(map_file_test DEPS ctamp_kinmap)

@@ -93,7 +93,7 @@ TEST(KinematicMapsTest, ArcsCoverEveryFeasibleAngleAtCellCentres) {
   for (Arm a : kBothArms) {
     const ArmMaps& am = maps.arm(a);
     const FakeArmIk ik(am.p_W_shoulder, am.reach);
-    for (int p : {0, 4, 8, 18}) {
+    for (int p : {0, 4, 8, 13, 17, 18}) {  // tested and derived pairs
       const MapPair& pair = maps.pairs()[p];
       const KinematicMap& m = maps.map(a, p);
       for (int c = 0; c < am.grid.CellCount(); ++c) {
