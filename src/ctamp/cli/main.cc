@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
       "if it can, returns grasps, placements, configurations and paths."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ctamp 0.1.0");
+  AddRobotCommand(app);
   AddKinmapCommand(app);
 
   try {

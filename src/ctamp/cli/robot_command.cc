@@ -1,0 +1,385 @@
+// `ctamp robot info|fk|ik|check`: inspect the robot model, its forward and inverse kinematics.
+// Also the shared --robot/--profile defaults (ResolveRobotFiles).
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ctamp/cli/command.h"
+#include "ctamp/common/data_dir.h"
+#include "ctamp/common/error.h"
+#include "ctamp/robot/ik.h"
+#include "ctamp/robot/robot_model.h"
+#include "ctamp/robot/srs_ik.h"
+
+namespace ctamp::cli {
+
+RobotFiles ResolveRobotFiles(const RobotFiles& files) {
+  const std::filesystem::path dir = DataDir() / "robots";
+  RobotFiles out = files;
+  if (out.urdf.empty()) out.urdf = (dir / "justin_torso.urdf").string();
+  if (out.profile.empty()) {
+    if (files.urdf.empty()) {
+      out.profile = (dir / "justin_torso.profile.yaml").string();
+    } else {
+      // foo.urdf -> foo.profile.yaml beside it.
+      std::filesystem::path p(files.urdf);
+      p.replace_extension(".profile.yaml");
+      if (!std::filesystem::exists(p)) {
+        throw InputError("--profile", 0, "",
+                         "not given, and no " + p.string() + " beside --robot " + files.urdf);
+      }
+      out.profile = p.string();
+    }
+  }
+  return out;
+}
+
+namespace {
+
+using nlohmann::json;
+
+RobotModel LoadRobot(const RobotFiles& files) {
+  const RobotFiles r = ResolveRobotFiles(files);
+  return RobotModel::Load(r.urdf, r.profile);
+}
+
+// Parses exactly `n` comma-separated finite numbers.
+std::vector<double> ParseNumbers(const std::string& text, int n, const std::string& option) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string token =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(token, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    // Trailing blanks are fine; anything else is not a number.
+    while (used < token.size() && token[used] == ' ') ++used;
+    if (token.empty() || used != token.size()) {
+      throw InputError(option, 0, "", "'" + token + "' is not a number");
+    }
+    if (!std::isfinite(v)) throw InputError(option, 0, "", "'" + token + "' is not finite");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (static_cast<int>(out.size()) != n) {
+    throw InputError(option, 0, "",
+                     fmt::format("expected {} comma-separated numbers, got {}", n, out.size()));
+  }
+  return out;
+}
+
+Arm ParseArmOption(const std::string& text) {
+  const std::optional<Arm> a = ParseArm(text);
+  if (!a) throw InputError("--arm", 0, "", "'" + text + "' is not an arm (left or right)");
+  return *a;
+}
+
+JointVector ParseJoints(const std::string& text, const std::string& option) {
+  const std::vector<double> v = ParseNumbers(text, kArmDofs, option);
+  JointVector q;
+  for (int i = 0; i < kArmDofs; ++i) q[i] = v[i];
+  return q;
+}
+
+Eigen::Isometry3d ParsePose(const std::string& text) {
+  const std::vector<double> v = ParseNumbers(text, 7, "--pose");
+  Eigen::Quaterniond quat(v[3], v[4], v[5], v[6]);
+  if (std::abs(quat.norm() - 1.0) > 1e-3) {
+    throw InputError("--pose", 0, "",
+                     fmt::format("the quaternion (w,x,y,z) has norm {:.6g}, expected 1", quat.norm()));
+  }
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  X.linear() = quat.normalized().toRotationMatrix();
+  return X;
+}
+
+json PoseJson(const Eigen::Isometry3d& X) {
+  Eigen::Quaterniond q(X.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();  // canonical sign: w >= 0
+  return {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+std::string PoseText(const Eigen::Isometry3d& X) {
+  Eigen::Quaterniond q(X.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return fmt::format("position {:.6f} {:.6f} {:.6f}  quaternion(w,x,y,z) {:.6f} {:.6f} {:.6f} {:.6f}",
+                     X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(),
+                     q.y(), q.z());
+}
+
+std::vector<double> ToStd(const JointVector& q) { return {q.data(), q.data() + kArmDofs}; }
+
+std::string JointsText(const JointVector& q) {
+  std::string s;
+  for (int i = 0; i < kArmDofs; ++i) s += fmt::format("{}{:.6f}", i ? "," : "", q[i]);
+  return s;
+}
+
+JointVector MidRange(const ArmChain& c) { return 0.5 * (c.LowerLimits() + c.UpperLimits()); }
+
+int RunInfo(const RobotFiles& files, bool as_json) {
+  const RobotModel robot = LoadRobot(files);
+  const RobotFiles r = ResolveRobotFiles(files);
+  json j{{"robot", robot.name()},
+         {"identity", robot.identity()},
+         {"urdf", r.urdf},
+         {"profile", r.profile},
+         {"links", robot.links().size()},
+         {"arms", json::array()}};
+  std::string text = fmt::format("robot {} (identity {})\n  urdf    {}\n  profile {}\n  {} links\n",
+                                 robot.name(), robot.identity(), r.urdf, r.profile,
+                                 robot.links().size());
+  for (Arm a : kBothArms) {
+    const ArmChain& c = robot.arm(a);
+    const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
+    json arm{{"arm", ToString(a)},
+             {"base_link", c.base_link},
+             {"tip_link", c.tip_link},
+             {"ik", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+             {"reach_m", c.reach},
+             {"base_pose", PoseJson(robot.ArmBasePose(a))},
+             {"tcp_offset", PoseJson(c.X_FT)},
+             {"hand_box_size", {c.hand.size.x(), c.hand.size.y(), c.hand.size.z()}},
+             {"joints", json::array()}};
+    text += fmt::format("arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link,
+                        c.tip_link, ik->IsAnalytic() ? "analytic (SRS)" : "numeric", c.reach);
+    if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
+      arm["srs"] = {{"shoulder_to_elbow_m", g->d_se},
+                    {"elbow_to_wrist_m", g->d_ew},
+                    {"wrist_to_tcp_m", g->X_7T.translation().norm()},
+                    {"shoulder", {g->X_WC.translation().x(), g->X_WC.translation().y(),
+                                  g->X_WC.translation().z()}}};
+      text += fmt::format("  SRS: shoulder {:.3f} {:.3f} {:.3f}, upper arm {:.3f} m, forearm {:.3f} m, wrist to TCP {:.3f} m\n",
+                          g->X_WC.translation().x(), g->X_WC.translation().y(),
+                          g->X_WC.translation().z(), g->d_se, g->d_ew,
+                          g->X_7T.translation().norm());
+    }
+    for (const ArmJoint& jt : c.joints) {
+      arm["joints"].push_back({{"name", jt.name}, {"lower", jt.lower}, {"upper", jt.upper}});
+      text += fmt::format("  {:<20} [{:8.2f}, {:8.2f}] deg\n", jt.name, jt.lower * 180 / M_PI,
+                          jt.upper * 180 / M_PI);
+    }
+    j["arms"].push_back(arm);
+  }
+  std::cout << (as_json ? j.dump(2) + "\n" : text);
+  return kExitOk;
+}
+
+int RunFk(const RobotFiles& files, const std::string& arm_text, const std::string& q_text,
+          bool as_json) {
+  const Arm a = ParseArmOption(arm_text);
+  const JointVector q = ParseJoints(q_text, "--q");
+  const RobotModel robot = LoadRobot(files);
+  const ArmChain& c = robot.arm(a);
+  std::vector<std::string> names;
+  for (const ArmJoint& jt : c.joints) names.push_back(jt.name);
+  const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
+  const Eigen::Isometry3d X_WF = robot.FlangePose(a, q);
+  if (as_json) {
+    const json j{{"arm", ToString(a)},        {"joint_names", names},
+                 {"q", ToStd(q)},             {"within_limits", c.WithinLimits(q)},
+                 {"tcp", PoseJson(X_WT)},     {"flange", PoseJson(X_WF)}};
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("arm {} q {}{}\n  joints {}\n  TCP    {}\n  flange {}\n", ToString(a),
+                             JointsText(q), c.WithinLimits(q) ? "" : " (outside the joint limits)",
+                             fmt::join(names, ","), PoseText(X_WT), PoseText(X_WF));
+  }
+  return kExitOk;
+}
+
+int RunIk(const RobotFiles& files, const std::string& arm_text, const std::string& pose_text,
+          const std::string& near_text, bool all, int samples, bool as_json) {
+  const Arm a = ParseArmOption(arm_text);
+  const Eigen::Isometry3d X_WT = ParsePose(pose_text);
+  if (samples <= 0) throw InputError("--samples", 0, "", "must be positive");
+  const RobotModel robot = LoadRobot(files);
+  const ArmChain& c = robot.arm(a);
+  const JointVector q_near = near_text.empty() ? MidRange(c) : ParseJoints(near_text, "--near");
+  const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
+  const bool exists = ik->HasSolution(X_WT);
+  const std::optional<JointVector> q = ik->SolveClosest(X_WT, q_near);
+  const auto* srs = dynamic_cast<const AnalyticSrsIk*>(ik.get());
+  json j{{"arm", ToString(a)},
+         {"solver", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+         {"exists", exists || q.has_value()},
+         {"near", ToStd(q_near)},
+         {"solution", q ? json(ToStd(*q)) : json(nullptr)}};
+  std::string text = fmt::format("arm {} ({} IK): {}\n", ToString(a),
+                                 ik->IsAnalytic() ? "analytic" : "numeric",
+                                 exists || q ? "solution exists" : "no solution");
+  if (q) {
+    text += fmt::format("  closest to {}\n  q {}\n  TCP {}\n", JointsText(q_near), JointsText(*q),
+                        PoseText(robot.TcpPose(a, *q)));
+  }
+  if (srs) {
+    json arcs = json::array();
+    for (const ArmAngleInterval& r : srs->FeasibleIntervals(X_WT)) {
+      arcs.push_back({{"elbow", r.elbow}, {"shoulder", r.shoulder}, {"wrist", r.wrist},
+                      {"psi_lo", r.lo}, {"psi_hi", r.hi}});
+      text += fmt::format("  arm angle arc [{:+.4f}, {:+.4f}] elbow {:+d} shoulder {:+d} wrist {:+d}\n",
+                          r.lo, r.hi, r.elbow, r.shoulder, r.wrist);
+    }
+    j["feasible_arm_angles"] = arcs;
+  }
+  if (all) {
+    if (!srs) {
+      throw InputError("--all", 0, "", "needs the analytic IK; this arm uses the numeric solver");
+    }
+    json sols = json::array();
+    const std::vector<ArmAngleSolution> found = srs->SampledSolutions(X_WT, samples);
+    for (const ArmAngleSolution& s : found) {
+      sols.push_back({{"psi", s.psi}, {"elbow", s.elbow}, {"shoulder", s.shoulder},
+                      {"wrist", s.wrist}, {"q", ToStd(s.q)}});
+      text += fmt::format("  psi {:+.4f} e{:+d} s{:+d} w{:+d}  q {}\n", s.psi, s.elbow, s.shoulder,
+                          s.wrist, JointsText(s.q));
+    }
+    j["samples"] = samples;
+    j["solutions"] = sols;
+    text += fmt::format("  {} solutions on {} arm angles\n", found.size(), samples);
+  }
+  std::cout << (as_json ? j.dump(2) + "\n" : text);
+  return exists || q ? kExitOk : kExitNegative;
+}
+
+int RunCheck(const RobotFiles& files, int samples, unsigned seed, bool as_json) {
+  if (samples <= 0) throw InputError("--samples", 0, "", "must be positive");
+  const RobotModel robot = LoadRobot(files);
+  json j{{"robot", robot.name()}, {"seed", seed}, {"arms", json::array()}};
+  std::string text;
+  bool all_ok = true;
+  for (Arm a : kBothArms) {
+    const ArmChain& c = robot.arm(a);
+    const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
+    const JointVector near = MidRange(c);
+    std::mt19937 rng(seed + 1000003u * Index(a));
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int solved = 0, exists = 0;
+    double max_p = 0, max_r = 0, ik_s = 0, exists_s = 0;
+    for (int k = 0; k < samples; ++k) {
+      JointVector q;
+      for (int i = 0; i < kArmDofs; ++i) {
+        q[i] = c.joints[i].lower + u(rng) * (c.joints[i].upper - c.joints[i].lower);
+      }
+      const Eigen::Isometry3d X = robot.TcpPose(a, q);
+      const auto t0 = std::chrono::steady_clock::now();
+      const bool has = ik->HasSolution(X);
+      const auto t1 = std::chrono::steady_clock::now();
+      const std::optional<JointVector> sol = ik->SolveClosest(X, near);
+      const auto t2 = std::chrono::steady_clock::now();
+      exists_s += std::chrono::duration<double>(t1 - t0).count();
+      ik_s += std::chrono::duration<double>(t2 - t1).count();
+      exists += has;
+      if (!sol || !c.WithinLimits(*sol)) continue;
+      ++solved;
+      const Eigen::Isometry3d Y = robot.TcpPose(a, *sol);
+      max_p = std::max(max_p, (Y.translation() - X.translation()).norm());
+      max_r = std::max(max_r, Eigen::AngleAxisd(Y.linear().transpose() * X.linear()).angle());
+    }
+    const double rate = static_cast<double>(solved) / samples;
+    const bool ok = solved == samples && exists == samples && max_p < 1e-6 && max_r < 1e-6;
+    all_ok = all_ok && ok;
+    j["arms"].push_back({{"arm", ToString(a)},
+                         {"solver", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+                         {"samples", samples},
+                         {"success_rate", rate},
+                         {"exists_rate", static_cast<double>(exists) / samples},
+                         {"max_position_error_m", max_p},
+                         {"max_orientation_error_rad", max_r},
+                         {"mean_ik_us", 1e6 * ik_s / samples},
+                         {"mean_exists_us", 1e6 * exists_s / samples}});
+    text += fmt::format(
+        "arm {:<5} ({} IK): {} samples, success rate {:.4f}, exists rate {:.4f}, max position "
+        "error {:.3g} m, max orientation error {:.3g} rad, mean IK {:.2f} us (closest to "
+        "mid-range), mean existence test {:.2f} us\n",
+        ToString(a), ik->IsAnalytic() ? "analytic" : "numeric", samples, rate,
+        static_cast<double>(exists) / samples, max_p, max_r, 1e6 * ik_s / samples,
+        1e6 * exists_s / samples);
+  }
+  j["ok"] = all_ok;
+  std::cout << (as_json ? j.dump(2) + "\n" : text);
+  return all_ok ? kExitOk : kExitNegative;
+}
+
+}  // namespace
+
+void AddRobotCommand(CLI::App& app) {
+  CLI::App* robot = app.add_subcommand("robot", "Inspect the robot: arms, FK, IK, IK self-check");
+  robot->require_subcommand(1);
+
+  {
+    CLI::App* sub = robot->add_subcommand("info", "Arms, joints, limits, IK solver and reach");
+    auto files = std::make_shared<RobotFiles>();
+    auto as_json = std::make_shared<bool>(false);
+    AddRobotOptions(sub, files.get());
+    sub->add_flag("--json", *as_json, "machine-readable output");
+    SetAction(sub, [=] { return RunInfo(*files, *as_json); });
+  }
+  {
+    CLI::App* sub = robot->add_subcommand("fk", "TCP and flange poses of one arm configuration");
+    auto files = std::make_shared<RobotFiles>();
+    auto arm = std::make_shared<std::string>();
+    auto q = std::make_shared<std::string>();
+    auto as_json = std::make_shared<bool>(false);
+    AddRobotOptions(sub, files.get());
+    sub->add_option("--arm", *arm, "left or right")->required();
+    sub->add_option("--q", *q, "q1,...,q7 in radians, URDF joint order")->required();
+    sub->add_flag("--json", *as_json, "machine-readable output");
+    SetAction(sub, [=] { return RunFk(*files, *arm, *q, *as_json); });
+  }
+  {
+    CLI::App* sub = robot->add_subcommand(
+        "ik", "Does a TCP pose have an IK solution? The closest one, or all on an arm-angle grid.\n"
+              "Exit 0 when a solution exists, 1 when none does");
+    auto files = std::make_shared<RobotFiles>();
+    auto arm = std::make_shared<std::string>();
+    auto pose = std::make_shared<std::string>();
+    auto near = std::make_shared<std::string>();
+    auto all = std::make_shared<bool>(false);
+    auto samples = std::make_shared<int>(36);
+    auto as_json = std::make_shared<bool>(false);
+    AddRobotOptions(sub, files.get());
+    sub->add_option("--arm", *arm, "left or right")->required();
+    sub->add_option("--pose", *pose, "x,y,z,qw,qx,qy,qz: TCP pose in the world (metres, unit quaternion)")
+        ->required();
+    sub->add_option("--near", *near, "q1,...,q7: return the solution closest to this (default: mid-range)");
+    sub->add_flag("--all", *all, "all analytic solutions on an arm-angle grid");
+    sub->add_option("--samples", *samples, "arm angles in the --all grid (default 36)");
+    sub->add_flag("--json", *as_json, "machine-readable output");
+    SetAction(sub, [=] { return RunIk(*files, *arm, *pose, *near, *all, *samples, *as_json); });
+  }
+  {
+    CLI::App* sub = robot->add_subcommand(
+        "check", "Random configurations -> FK -> IK -> FK on both arms. Exit 1 on any failure");
+    auto files = std::make_shared<RobotFiles>();
+    auto samples = std::make_shared<int>(1000);
+    auto seed = std::make_shared<unsigned>(1);
+    auto as_json = std::make_shared<bool>(false);
+    AddRobotOptions(sub, files.get());
+    sub->add_option("--samples", *samples, "configurations per arm (default 1000)");
+    sub->add_option("--seed", *seed, "random seed (default 1)");
+    sub->add_flag("--json", *as_json, "machine-readable output");
+    SetAction(sub, [=] { return RunCheck(*files, *samples, *seed, *as_json); });
+  }
+}
+
+}  // namespace ctamp::cli
