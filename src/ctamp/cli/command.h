@@ -29,6 +29,7 @@ RobotFiles ResolveRobotFiles(const RobotFiles& files);
 
 // One registration function per command family, each in its own *_command.cc.
 void AddKinmapCommand(CLI::App& app);
+void AddFilterCommand(CLI::App& app);
 void AddRobotCommand(CLI::App& app);
 
 

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "ctamp 0.1.0");
   AddRobotCommand(app);
   AddKinmapCommand(app);
+  AddFilterCommand(app);
 
   try {
     app.parse(argc, argv);

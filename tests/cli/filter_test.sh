@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# End-to-end test of `ctamp filter`: exit codes, JSON keys, messages, --graph, --export-lp.
+# Usage: bash filter_test.sh <ctamp binary> <source dir>
+set -u
+ctamp=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_exit CODE ARGS...: runs ctamp ARGS, stdout to $tmp/out, stderr to $tmp/err.
+expect_exit() {
+  local want=$1
+  shift
+  "$ctamp" "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [ "$got" != "$want" ]; then
+    fail "ctamp $* exited $got, expected $want"
+    sed 's/^/  | /' "$tmp/err" | head -5
+  fi
+}
+
+# json_check PYTHON-EXPRESSION: evaluates it with j = the JSON on $tmp/out.
+json_check() {
+  python3 -c "import json,sys; j=json.load(open('$tmp/out')); sys.exit(0 if ($1) else 1)" 2>/dev/null ||
+    fail "JSON check failed: $1"
+}
+
+# Coarse maps, built in seconds.
+"$ctamp" kinmap build --resolution 0.1 --angle-step 0.2 --quiet --out "$tmp/maps.ctkm" \
+  >/dev/null 2>"$tmp/err" || { cat "$tmp/err"; echo "FAIL: kinmap build"; exit 1; }
+maps=(--maps "$tmp/maps.ctkm")
+
+# A consistent sequence: exit 0, the documented keys.
+expect_exit 0 filter --scene "$src/data/scenes/pick_place.yaml" \
+  --sequence "$src/data/sequences/pick_place.txt" "${maps[@]}" --json
+json_check "all(k in j for k in ['consistent', 'num_variables', 'num_constraints', \
+'domains_created', 'domains_kept', 'intervals', 'culprit_action', 'time_ms', 'lp_solves'])"
+json_check "j['consistent'] is True and j['culprit_action'] is None"
+json_check "j['num_variables'] == 12 + 6 * 4 + 3 * 4 and j['domains_created'] == 1"
+json_check "len(j['intervals']) == j['num_variables']"
+json_check "j['intervals']['cup1.x@0'] == [0.58, 0.58]"
+json_check "all(lo <= hi for lo, hi in j['intervals'].values())"
+
+# Shipped names work in place of paths; text output.
+expect_exit 0 filter --scene stacking --sequence stacking "${maps[@]}"
+grep -q "CONSISTENT" "$tmp/out" || fail "text output lacks CONSISTENT"
+grep -q "k@stack4" "$tmp/out" || fail "text output lacks the stack variable"
+
+# The stacking sequence creates 9 domains (two stacks with equal orientation).
+expect_exit 0 filter --scene stacking --sequence stacking "${maps[@]}" --json
+json_check "j['domains_created'] == 9 and 1 <= j['domains_kept'] <= 9"
+
+# Out of reach: cup2 moved far from the robot. Inconsistent, culprit = action 3 (line 5).
+expect_exit 1 filter --scene pick_place --sequence pick_place "${maps[@]}" \
+  --object cup2=3.0,0.0,0.80,0 --json
+json_check "j['consistent'] is False and j['culprit_action'] == 3"
+json_check "j['culprit_line'] == 5 and j['culprit_text'].startswith('pick')"
+json_check "j['intervals'] == {} and j['domains_kept'] == 0"
+expect_exit 1 filter --scene pick_place --sequence pick_place "${maps[@]}" \
+  --object cup2=3.0,0.0,0.80,0
+grep -q "culprit   action 3 (line 5)" "$tmp/out" || fail "text output lacks the culprit"
+
+# --graph and --export-lp.
+expect_exit 0 filter --scene fill_glass --sequence fill_glass "${maps[@]}" \
+  --graph "$tmp/g.dot" --export-lp "$tmp/p.lp"
+head -1 "$tmp/g.dot" | grep -q "^graph " || fail "--graph did not write DOT"
+grep -q '"C_Pour1(5)"' "$tmp/g.dot" || fail "the DOT lacks the pour constraint"
+if command -v dot >/dev/null; then
+  grep -q "<svg" "$tmp/g.svg" || fail "no SVG beside the DOT although dot is installed"
+fi
+grep -qi "subject to" "$tmp/p.lp" || fail "--export-lp did not write an LP"
+
+# Bad input: exit 2 with a message naming the file, line and field.
+expect_exit 2 filter --scene pick_place --sequence "$src/tests/data/bad/sequence/unknown_object.txt" \
+  "${maps[@]}"
+grep -q "unknown_object.txt:3: object: unknown object 'cup9'" "$tmp/err" ||
+  fail "bad sequence message: $(cat "$tmp/err")"
+expect_exit 2 filter --scene "$tmp/no_such_scene.yaml" --sequence pick_place "${maps[@]}"
+expect_exit 2 filter --scene pick_place --sequence pick_place "${maps[@]}" --object cup1=1,2,3
+expect_exit 2 filter --scene pick_place --sequence pick_place "${maps[@]}" --object cup1=1,2,3,x
+expect_exit 2 filter --scene pick_place --sequence pick_place "${maps[@]}" --object cup7=1,2,3,0
+expect_exit 2 filter --scene pick_place --sequence pick_place --maps "$tmp/no_such_maps.ctkm"
+expect_exit 2 filter --scene pick_place
+printf 'not a map file' >"$tmp/bad.ctkm"
+expect_exit 2 filter --scene pick_place --sequence pick_place --maps "$tmp/bad.ctkm"
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "filter_test: all passed"
