@@ -41,35 +41,35 @@
       <geometry><box size="0.26 0.3 0.22"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0.1 0 0.35" rpy="0 0.312042121562533 0"/>
-      <geometry><box size="0.22 0.3 0.651459898996093"/></geometry>
+      <origin xyz="0.15 0 0.35" rpy="0 0.450661326080634 0"/>
+      <geometry><box size="0.22 0.3 0.688767014308902"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0.1 0 0.35" rpy="0 0.312042121562533 0"/>
-      <geometry><box size="0.22 0.3 0.651459898996093"/></geometry>
+      <origin xyz="0.15 0 0.35" rpy="0 0.450661326080634 0"/>
+      <geometry><box size="0.22 0.3 0.688767014308902"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0.17 0 0.99" rpy="0 0 0"/>
+      <origin xyz="0.27 0 0.99" rpy="0 0 0"/>
       <geometry><sphere radius="0.11"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0.17 0 0.99" rpy="0 0 0"/>
+      <origin xyz="0.27 0 0.99" rpy="0 0 0"/>
       <geometry><sphere radius="0.11"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_mount" type="fixed">
     <parent link="torso"/>
     <child link="left_arm_base"/>
-    <origin xyz="0.25 0.256 0.68" rpy="-2.0943951023932 0 0"/>
+    <origin xyz="0.35 0.256 0.68" rpy="-2.0943951023932 0 0"/>
   </joint>
   <link name="left_arm_base">
     <collision>
-      <origin xyz="0 0 -0.06" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.06"/></geometry>
+      <origin xyz="0 0 -0.09" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.04"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 -0.06" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.06"/></geometry>
+      <origin xyz="0 0 -0.09" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.04"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_joint1" type="revolute">
@@ -108,11 +108,11 @@
   <link name="left_arm_link3">
     <collision>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.28"/></geometry>
+      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
     </collision>
     <visual>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.28"/></geometry>
+      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_joint4" type="revolute">
@@ -141,12 +141,12 @@
   </joint>
   <link name="left_arm_link5">
     <collision>
-      <origin xyz="0 0 0.195" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.055" length="0.28"/></geometry>
+      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.23"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.195" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.055" length="0.28"/></geometry>
+      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.23"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_joint6" type="revolute">
@@ -193,16 +193,16 @@
   <joint name="right_arm_mount" type="fixed">
     <parent link="torso"/>
     <child link="right_arm_base"/>
-    <origin xyz="0.25 -0.256 0.68" rpy="2.0943951023932 0 0"/>
+    <origin xyz="0.35 -0.256 0.68" rpy="2.0943951023932 0 0"/>
   </joint>
   <link name="right_arm_base">
     <collision>
-      <origin xyz="0 0 -0.06" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.06"/></geometry>
+      <origin xyz="0 0 -0.09" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.04"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 -0.06" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.07" length="0.06"/></geometry>
+      <origin xyz="0 0 -0.09" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.04"/></geometry>
     </visual>
   </link>
   <joint name="right_arm_joint1" type="revolute">
@@ -241,11 +241,11 @@
   <link name="right_arm_link3">
     <collision>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.28"/></geometry>
+      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
     </collision>
     <visual>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.28"/></geometry>
+      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
     </visual>
   </link>
   <joint name="right_arm_joint4" type="revolute">
@@ -274,12 +274,12 @@
   </joint>
   <link name="right_arm_link5">
     <collision>
-      <origin xyz="0 0 0.195" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.055" length="0.28"/></geometry>
+      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.23"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.195" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.055" length="0.28"/></geometry>
+      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.23"/></geometry>
     </visual>
   </link>
   <joint name="right_arm_joint6" type="revolute">

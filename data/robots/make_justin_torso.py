@@ -13,7 +13,7 @@ out of the torso tilted TILT_DEG downwards (about the world x axis).
 """
 import math
 
-SHOULDER_X = 0.25
+SHOULDER_X = 0.35
 SHOULDER_Z = 1.48
 HALF_WIDTH = 0.256
 TILT_DEG = 30.0

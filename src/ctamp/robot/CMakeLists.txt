@@ -3,4 +3,5 @@ ctamp_module(NAME robot
   DEPS ctamp_common ctamp_geometry Eigen3::Eigen ctamp_ext_urdfdom yaml-cpp)
 ctamp_test(robot_model_test DEPS ctamp_robot)
 ctamp_test(srs_ik_test DEPS ctamp_robot)
+ctamp_test(numeric_ik_test DEPS ctamp_robot)
 ctamp_benchmark(ik_benchmark DEPS ctamp_robot)

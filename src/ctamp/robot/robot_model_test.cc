@@ -22,7 +22,7 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kTcpFromShoulder = 0.40 + 0.39 + 0.118 + 0.10;
 
 // The left shoulder and the left arm's base z axis (out of the torso, tilted 30° down).
-const Eigen::Vector3d kLeftShoulder(0.25, 0.256, 1.48);
+const Eigen::Vector3d kLeftShoulder(0.35, 0.256, 1.48);
 const Eigen::Vector3d kLeftZ(0, std::cos(30 * kDeg), -std::sin(30 * kDeg));
 
 TEST(RobotModelTest, LoadsDefaultRobotWithTwoSevenJointArms) {
@@ -82,7 +82,7 @@ TEST(RobotModelTest, ShoulderPitchOfNinetyDegreesPointsArmForward) {
   JointVector q = JointVector::Zero();
   q[1] = 90 * kDeg;  // about y_B: z_B turns into x_B = world x
   for (Arm a : kBothArms) {
-    const Eigen::Vector3d shoulder(0.25, a == Arm::kLeft ? 0.256 : -0.256, 1.48);
+    const Eigen::Vector3d shoulder(0.35, a == Arm::kLeft ? 0.256 : -0.256, 1.48);
     const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
     EXPECT_TRUE(X_WT.translation().isApprox(shoulder + Eigen::Vector3d(kTcpFromShoulder, 0, 0),
                                             1e-12))

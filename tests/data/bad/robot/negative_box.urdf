@@ -41,26 +41,26 @@
       <geometry><box size="0.26 0.3 0.22"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0.1 0 0.35" rpy="0 0.312042121562533 0"/>
-      <geometry><box size="0.22 0.3 0.651459898996093"/></geometry>
+      <origin xyz="0.15 0 0.35" rpy="0 0.450661326080634 0"/>
+      <geometry><box size="0.22 0.3 0.688767014308902"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0.1 0 0.35" rpy="0 0.312042121562533 0"/>
-      <geometry><box size="0.22 0.3 0.651459898996093"/></geometry>
+      <origin xyz="0.15 0 0.35" rpy="0 0.450661326080634 0"/>
+      <geometry><box size="0.22 0.3 0.688767014308902"/></geometry>
     </visual>
     <collision>
-      <origin xyz="0.17 0 0.99" rpy="0 0 0"/>
+      <origin xyz="0.27 0 0.99" rpy="0 0 0"/>
       <geometry><sphere radius="0.11"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0.17 0 0.99" rpy="0 0 0"/>
+      <origin xyz="0.27 0 0.99" rpy="0 0 0"/>
       <geometry><sphere radius="0.11"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_mount" type="fixed">
     <parent link="torso"/>
     <child link="left_arm_base"/>
-    <origin xyz="0.25 0.256 0.68" rpy="-2.0943951023932 0 0"/>
+    <origin xyz="0.35 0.256 0.68" rpy="-2.0943951023932 0 0"/>
   </joint>
   <link name="left_arm_base">
     <collision>
@@ -193,7 +193,7 @@
   <joint name="right_arm_mount" type="fixed">
     <parent link="torso"/>
     <child link="right_arm_base"/>
-    <origin xyz="0.25 -0.256 0.68" rpy="2.0943951023932 0 0"/>
+    <origin xyz="0.35 -0.256 0.68" rpy="2.0943951023932 0 0"/>
   </joint>
   <link name="right_arm_base">
     <collision>
