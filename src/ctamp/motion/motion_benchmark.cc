@@ -13,9 +13,12 @@
 #include <numbers>
 #include <random>
 
+#include "ctamp/collision/fcl_world.h"
 #include "ctamp/motion/joint_box_checker.h"
 #include "ctamp/motion/ompl_path_planner.h"
 #include "ctamp/motion/smoothing.h"
+#include "ctamp/robot/robot_model.h"
+#include "ctamp/scene/scene.h"
 
 namespace ctamp {
 namespace {
@@ -139,6 +142,60 @@ void BM_SmoothPath(benchmark::State& state) {
   }
   state.counters["length_ratio"] = ratio / static_cast<double>(i);
 }
+
+// The shipped robot in a shipped scene with FCL (FclCollisionWorld): the left arm between 64
+// random collision-free configurations within its joint limits (seeded), everything else as
+// in the scene's initial state. Random configurations are farther apart than the search's
+// motions, so this is a harder problem than the experiments' paths.
+void BM_RrtConnectScene(benchmark::State& state, const char* scene_file) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  const Scene scene = LoadScene(std::string(CTAMP_DATA_DIR) + "/scenes/" + scene_file);
+  const FclCollisionWorld world(robot, scene);
+  const WorldState initial = InitialWorldState(scene);
+  const ArmChain& arm = robot.arm(Arm::kLeft);
+  const JointVector lower = arm.LowerLimits(), upper = arm.UpperLimits();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto random_free = [&] {
+    for (;;) {
+      JointVector q;
+      for (int i = 0; i < kArmDofs; ++i) q[i] = lower[i] + (upper[i] - lower[i]) * u(rng);
+      WorldState s = initial;
+      s.q[Index(Arm::kLeft)] = q;
+      if (!world.InCollision(s)) return q;
+    }
+  };
+  std::vector<Problem> problems;
+  while (problems.size() < 64) problems.push_back({random_free(), random_free()});
+  const OmplPathPlanner planner(world);
+  std::vector<double> times_ms;
+  std::int64_t solved = 0, checks = 0, straight_lines = 0, i = 0;
+  for (auto _ : state) {
+    const Problem& p = problems[i++ % problems.size()];
+    const PathResult r = planner.PlanPath({.arm = Arm::kLeft,
+                                           .q_start = p.from,
+                                           .q_goal = p.to,
+                                           .world = initial,
+                                           .lower = lower,
+                                           .upper = upper,
+                                           .time_limit_s = 1.0,
+                                           .seed = 1});
+    times_ms.push_back(r.planning_time_s * 1e3);
+    solved += r.solved();
+    straight_lines += r.straight_line;
+    checks += r.validity_checks;
+  }
+  const double n = static_cast<double>(times_ms.size());
+  state.counters["median_ms"] = Percentile(times_ms, 0.5);
+  state.counters["p90_ms"] = Percentile(times_ms, 0.9);
+  state.counters["solved_pct"] = 100.0 * solved / n;
+  state.counters["straight_pct"] = 100.0 * straight_lines / n;
+  state.counters["checks"] = checks / n;
+}
+BENCHMARK_CAPTURE(BM_RrtConnectScene, pick_place, "pick_place.yaml")
+    ->Iterations(64)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RrtConnectScene, stacking, "stacking.yaml")
+    ->Iterations(64)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_RrtConnect)->Arg(0)->Arg(24)->Arg(48)->Arg(96)->Iterations(64)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RrtConnectNoStraightLine)->Arg(24)->Arg(48)->Iterations(64)

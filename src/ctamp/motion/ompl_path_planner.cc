@@ -56,9 +56,10 @@ ob::PlannerPtr MakePlanner(const OmplPlannerOptions& options, const ob::SpaceInf
   CTAMP_DEMAND_MSG(false, "unknown PlannerAlgorithm");
 }
 
-PathResult Finish(PathResult result, Clock::time_point t0, const ArmValidityChecker& validity) {
+PathResult Finish(PathResult result, Clock::time_point t0, const ArmValidityChecker& validity,
+                  std::int64_t full_checks) {
   result.planning_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  result.validity_checks = validity.checks();
+  result.validity_checks = full_checks + validity.checks();
   return result;
 }
 
@@ -133,33 +134,37 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
   if (!within(request.q_start)) {
     result.status = PathStatus::kStartInvalid;
     result.message = "start outside the joint limits";
-    return Finish(std::move(result), t0, *validity);
+    return Finish(std::move(result), t0, *validity, 0);
   }
-  if (!arm_space.si->isValid(start.get())) {
+  // The whole start state is checked once; from then on only the moving arm's bodies.
+  std::int64_t full_checks = 1;
+  WorldState start_state = request.world;
+  start_state.q[Index(request.arm)] = request.q_start;
+  if (checker_.InCollision(start_state)) {
     result.status = PathStatus::kStartInvalid;
     result.message = "start in collision";
-    return Finish(std::move(result), t0, *validity);
+    return Finish(std::move(result), t0, *validity, full_checks);
   }
   if (!within(request.q_goal)) {
     result.status = PathStatus::kGoalInvalid;
     result.message = "goal outside the joint limits";
-    return Finish(std::move(result), t0, *validity);
+    return Finish(std::move(result), t0, *validity, full_checks);
   }
   if (!arm_space.si->isValid(goal.get())) {
     result.status = PathStatus::kGoalInvalid;
     result.message = "goal in collision";
-    return Finish(std::move(result), t0, *validity);
+    return Finish(std::move(result), t0, *validity, full_checks);
   }
   if (Clock::now() >= deadline) {
     result.status = PathStatus::kTimeout;
     result.message = "deadline passed before planning";
-    return Finish(std::move(result), t0, *validity);
+    return Finish(std::move(result), t0, *validity, full_checks);
   }
   if (options_.try_straight_line && arm_space.si->checkMotion(start.get(), goal.get())) {
     result.status = PathStatus::kSolved;
     result.straight_line = true;
     result.waypoints = {request.q_start, request.q_goal};
-    return Finish(std::move(result), t0, *validity);
+    return Finish(std::move(result), t0, *validity, full_checks);
   }
 
   auto problem = std::make_shared<ob::ProblemDefinition>(arm_space.si);
@@ -193,7 +198,7 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
                          ? fmt::format("no path within {} validity checks", max_checks)
                          : fmt::format("no path before the deadline ({})", status.asString());
   }
-  return Finish(std::move(result), t0, *validity);
+  return Finish(std::move(result), t0, *validity, full_checks);
 }
 
 }  // namespace ctamp

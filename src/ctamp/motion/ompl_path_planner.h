@@ -43,7 +43,11 @@ struct OmplPlannerOptions {
   void Validate() const;
 };
 
-/// RRTConnect / RRT from OMPL with history-independent randomness: each call seeds its own
+/// RRTConnect / RRT from OMPL. Validity: the start state is checked whole with
+/// CollisionChecker::InCollision; the goal and every configuration along the path with
+/// ArmInCollision (only the bodies moving with the arm), at options.validity_resolution.
+///
+/// History-independent randomness: each call seeds its own
 /// state sampler and planner from PathSeed(request.seed, arm, q_start, q_goal), so the same
 /// request always gives the same path, whatever was planned before or concurrently, as long
 /// as it finishes within its time budget (a time-out depends on the machine's speed; use

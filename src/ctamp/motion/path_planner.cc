@@ -82,9 +82,9 @@ std::uint64_t PathSeed(std::uint64_t run_seed, Arm arm, const JointVector& q_fro
 
 JointValidityFn MakeArmValidity(const CollisionChecker& checker, const WorldState& world,
                                 Arm arm) {
-  return [&checker, world = WorldState(world), i = Index(arm)](const JointVector& q) mutable {
-    world.q[i] = q;
-    return !checker.InCollision(world);
+  return [&checker, world = WorldState(world), arm](const JointVector& q) mutable {
+    world.q[Index(arm)] = q;
+    return !checker.ArmInCollision(world, arm);
   };
 }
 

@@ -69,8 +69,9 @@ struct [[nodiscard]] PathResult {
   bool straight_line = false;
   /// Wall-clock time of the call, seconds.
   double planning_time_s = 0;
-  /// Number of configurations checked for collision (calls of CollisionChecker::InCollision),
-  /// including start, goal and the straight line.
+  /// Number of configurations checked for collision (calls of CollisionChecker::InCollision
+  /// for the start, ArmInCollision for the goal and every other configuration), including
+  /// the straight line.
   std::int64_t validity_checks = 0;
   /// Why the call failed, in words; empty when solved.
   std::string message;
@@ -102,10 +103,13 @@ std::uint64_t PathSeed(std::uint64_t run_seed, Arm arm, const JointVector& q_fro
 /// Decides whether one configuration of a moving arm is valid (collision-free).
 using JointValidityFn = std::function<bool(const JointVector&)>;
 
-/// The validity function of `arm` moving in `world`: true when `checker` finds no collision
-/// in `world` with the arm's configuration replaced by the argument. The function owns a copy
-/// of `world` and refers to `checker`, which must outlive it. One function object must not be
-/// called from two threads at once; copies of it are independent.
+/// The validity function of `arm` moving in `world`: true when
+/// `checker.ArmInCollision(state, arm)` is false for `world` with the arm's configuration
+/// replaced by the argument. Like ArmInCollision it assumes that the rest of `world` is
+/// collision free (check one configuration with InCollision first; OmplPathPlanner does so
+/// with the start). The function owns a copy of `world` and refers to `checker`, which must
+/// outlive it. One function object must not be called from two threads at once; copies of it
+/// are independent.
 JointValidityFn MakeArmValidity(const CollisionChecker& checker, const WorldState& world, Arm arm);
 
 /// Sum of the Euclidean joint-space lengths of the segments of `path` (0 for < 2 waypoints).
