@@ -1,6 +1,7 @@
 # Pick-and-place (§VIII, Experiment 1, Fig. 12): move the three cups from the table to the
-# dish rack with the left arm. The rack stands at the far left of the table, near the limit
-# of the left arm's reach. Format: docs/formats/scene.md. Units: metres, radians.
+# dish rack with the left arm. The rack stands at the far left of the table, at the limit of
+# the left arm's reach: with a top grasp its near half is reachable in every orientation, its
+# far-left corner not at all (the first cups must leave room where the arm still reaches). Format: docs/formats/scene.md. Units: metres, radians.
 name: pick_place
 bodies:
   table:
@@ -8,7 +9,7 @@ bodies:
     position: [0.80, 0.00, 0.775]
   rack:
     size: [0.30, 0.36, 0.04]
-    position: [0.82, 0.42, 0.82]
+    position: [0.90, 0.48, 0.82]
   tray:
     size: [0.30, 0.40, 0.02]
     position: [0.70, -0.45, 0.81]
@@ -19,7 +20,7 @@ locations:
     size: [0.62, 1.52]
   rack:
     body: rack
-    position: [0.82, 0.42]
+    position: [0.90, 0.48]
     size: [0.24, 0.30]
   tray:
     body: tray

@@ -412,6 +412,7 @@ void PlaceAll(const RobotModel& robot, const Scene& scene, const FclCollisionWor
   for (int k = 0; k < 2; ++k) {
     CTAMP_DEMAND(state.held[k] >= -1 && state.held[k] < n_objects);
     CTAMP_DEMAND(state.touching[k] >= -1 && state.touching[k] < n_objects);
+    CTAMP_DEMAND(state.released[k] >= -1 && state.released[k] < n_objects);
   }
   const auto& elements = m.elements;
   std::array<Eigen::Isometry3d, 2> X_WT;
@@ -454,13 +455,22 @@ bool AllowedByState(const std::vector<Element>& elements, const std::array<int, 
   const Element& b = elements[j];
   if (a.kind == Kind::kObject && b.kind == Kind::kObject) {
     if (state.stands_on.empty()) return false;
-    return state.stands_on[a.object] == b.object || state.stands_on[b.object] == a.object;
+    // Stacked cups nest, so an object may overlap every object below it in its stack.
+    const auto below = [&state](int upper, int lower) {
+      for (int o = state.stands_on[upper], steps = 0;
+           o >= 0 && steps < static_cast<int>(state.stands_on.size()); o = state.stands_on[o], ++steps) {
+        if (o == lower) return true;
+      }
+      return false;
+    };
+    return below(a.object, b.object) || below(b.object, a.object);
   }
   const Element& object = a.kind == Kind::kObject ? a : b;
   const Element& robot = a.kind == Kind::kObject ? b : a;
   if (object.kind != Kind::kObject) return false;
   for (int k = 0; k < 2; ++k) {
-    if ((state.held[k] == object.object || state.touching[k] == object.object) &&
+    if ((state.held[k] == object.object || state.touching[k] == object.object ||
+         state.released[k] == object.object) &&
         robot.group == gripper_group[k]) {
       return true;
     }

@@ -173,9 +173,9 @@ TEST(FclWorldTest, ArmReachingIntoTheTableCollides) {
   const FclCollisionWorld world(Robot(), scene);
   WorldState state = InitialWorldState(scene);
   // Above the table top (0.80) the hand can be free; 3 cm below it the hand is in the slab.
-  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.65, 0.25, 0.95}));
+  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.75, 0.25, 0.95}));
   EXPECT_FALSE(world.InCollision(state)) << Describe(world.CollidingPairs(state));
-  state.q[0] = AnyIk(Arm::kLeft, DownAt({0.65, 0.25, 0.77}));
+  state.q[0] = AnyIk(Arm::kLeft, DownAt({0.75, 0.25, 0.77}));
   EXPECT_TRUE(world.InCollision(state));
   EXPECT_TRUE(HasPair(world.CollidingPairs(state), "left_hand", "table"))
       << Describe(world.CollidingPairs(state));
@@ -186,12 +186,12 @@ TEST(FclWorldTest, CrossingHandsCollide) {
   Scene scene;  // no scene bodies: only the robot
   const FclCollisionWorld world(Robot(), scene);
   WorldState state = InitialWorldState(scene);
-  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.6, 0.2, 1.0}));
-  state.q[1] = FreeIk(world, state, Arm::kRight, DownAt({0.6, -0.2, 1.0}));
+  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.75, 0.25, 1.0}));
+  state.q[1] = FreeIk(world, state, Arm::kRight, DownAt({0.75, -0.25, 1.0}));
   EXPECT_FALSE(world.InCollision(state)) << Describe(world.CollidingPairs(state));
   // Both TCPs at the same point, the hands turned against each other.
-  state.q[0] = AnyIk(Arm::kLeft, DownAt({0.6, 0.0, 1.0}, 0.0));
-  state.q[1] = AnyIk(Arm::kRight, DownAt({0.6, 0.0, 1.0}, kPi / 2));
+  state.q[0] = AnyIk(Arm::kLeft, DownAt({0.75, 0.0, 1.0}, 0.0));
+  state.q[1] = AnyIk(Arm::kRight, DownAt({0.75, 0.0, 1.0}, kPi / 2));
   EXPECT_TRUE(world.InCollision(state));
   EXPECT_TRUE(HasPair(world.CollidingPairs(state), "left_hand", "right_hand"))
       << Describe(world.CollidingPairs(state));
@@ -201,13 +201,13 @@ TEST(FclWorldTest, CrossingHandsCollide) {
 
 TEST(FclWorldTest, HeldObjectMovesWithItsHand) {
   Scene scene;
-  // A post whose top is 4 cm below the TCP at (0.6, 0.4, 1.0): the hand (reaching 2 cm past
+  // A post whose top is 4 cm below the TCP at (0.8, 0.4, 0.95): the hand (reaching 2 cm past
   // the TCP) clears it, a cup held 8 cm below the TCP does not.
-  scene.bodies.push_back(Box("post", {0.6, 0.4, 0.91}, {0.06, 0.06, 0.1}));
+  scene.bodies.push_back(Box("post", {0.8, 0.4, 0.86}, {0.06, 0.06, 0.1}));
   scene.objects.push_back(Cup("cup", {0.0, 1.5, 0.0}));  // parked far away
   const FclCollisionWorld world(Robot(), scene);
   WorldState state = InitialWorldState(scene);
-  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.6, 0.4, 1.0}));
+  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.8, 0.4, 0.95}));
   EXPECT_FALSE(world.InCollision(state)) << Describe(world.CollidingPairs(state));
 
   // Held by a top grasp: the cup's base is 8 cm below the TCP, inside the post.
@@ -221,14 +221,14 @@ TEST(FclWorldTest, HeldObjectMovesWithItsHand) {
   EXPECT_TRUE(HasPair(world.CollidingPairs(state), "cup", "post"));
 
   // Lifted 10 cm with the hand, it clears the post.
-  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.6, 0.4, 1.1}));
+  state.q[0] = FreeIk(world, state, Arm::kLeft, DownAt({0.8, 0.4, 1.05}));
   EXPECT_FALSE(world.InCollision(state)) << Describe(world.CollidingPairs(state));
   const auto shapes = world.ShapePoses(state);
   const auto cup = std::find_if(shapes.begin(), shapes.end(),
                                 [](const ShapePose& s) { return s.name == "cup"; });
   ASSERT_NE(cup, shapes.end());
   // The cylinder's centre: TCP - delta + height / 2.
-  EXPECT_TRUE(cup->X_WS.translation().isApprox(Eigen::Vector3d(0.6, 0.4, 1.1 - 0.08 + 0.045),
+  EXPECT_TRUE(cup->X_WS.translation().isApprox(Eigen::Vector3d(0.8, 0.4, 1.05 - 0.08 + 0.045),
                                                1e-6))
       << cup->X_WS.translation().transpose();
 }
@@ -256,6 +256,11 @@ TEST(FclWorldTest, HandMayTouchOnlyTheObjectItGraspsOrApproaches) {
   // The right hand touching it does not excuse the left hand.
   state.touching = {-1, 0};
   EXPECT_TRUE(world.InCollision(state));
+  // Just released by the left hand: still allowed.
+  state.touching = {-1, -1};
+  state.released = {0, -1};
+  EXPECT_FALSE(world.InCollision(state));
+  state.released = {-1, -1};
 
   state.touching = {-1, -1};
   state.held[0] = 0;

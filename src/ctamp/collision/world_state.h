@@ -18,8 +18,11 @@ struct WorldState {
   std::array<Eigen::Isometry3d, 2> X_TO{Eigen::Isometry3d::Identity(),
                                         Eigen::Isometry3d::Identity()};  ///< grasp, TCP frame
   /// Per arm, an object the hand may touch although it does not hold it: the object it is
-  /// about to grasp or has just released (-1 for none).
+  /// about to grasp (-1 for none).
   std::array<int, 2> touching{-1, -1};
+  /// Per arm, the object the hand has just released, which it may still touch while it moves
+  /// away (-1 for none).
+  std::array<int, 2> released{-1, -1};
   /// Per movable object, the object it stands on (stacked cups nest and may overlap it), or
   /// -1 when it stands on a fixed body or is held. Empty means -1 for all.
   std::vector<int> stands_on;
