@@ -31,6 +31,7 @@ RobotFiles ResolveRobotFiles(const RobotFiles& files);
 void AddKinmapCommand(CLI::App& app);
 void AddFilterCommand(CLI::App& app);
 void AddRobotCommand(CLI::App& app);
+void AddSceneCommand(CLI::App& app);
 
 
 }  // namespace ctamp::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   AddRobotCommand(app);
   AddKinmapCommand(app);
   AddFilterCommand(app);
+  AddSceneCommand(app);
 
   try {
     app.parse(argc, argv);
