@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# End-to-end test of `ctamp scene check`: exit codes, JSON keys, messages.
+# Usage: bash scene_test.sh <ctamp binary> <source dir>
+set -u
+ctamp=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_exit CODE ARGS...: runs ctamp ARGS, stdout to $tmp/out, stderr to $tmp/err.
+expect_exit() {
+  local want=$1
+  shift
+  "$ctamp" "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [ "$got" != "$want" ]; then
+    fail "ctamp $* exited $got, expected $want"
+    sed 's/^/  | /' "$tmp/err" | head -5
+  fi
+}
+
+# json_check PYTHON-EXPRESSION: evaluates it with j = the JSON on $tmp/out.
+json_check() {
+  python3 -c "import json,sys; j=json.load(open('$tmp/out')); sys.exit(0 if ($1) else 1)" ||
+    fail "JSON check failed: $1"
+}
+
+# Every shipped scene starts collision free, and each task object is reachable by its arm.
+for s in pick_place stacking fill_glass; do
+  expect_exit 0 scene check "$src/data/scenes/$s.yaml" --json
+  json_check "j['collision_free'] is True and j['colliding_pairs'] == []"
+  json_check "all(k in j for k in ['scene', 'file', 'robot', 'bodies', 'locations', 'objects', 'angles'])"
+  json_check "all(k in o for o in j['objects'] for k in ['name', 'kind', 'radius', 'height', \
+'location', 'orientation', 'position', 'angle', 'stackable', 'grasps', 'reach'])"
+done
+expect_exit 0 scene check "$src/data/scenes/pick_place.yaml" --json
+json_check "all(o['reach']['left']['top']['reachable'] > 0 for o in j['objects'])"
+json_check "[l['name'] for l in j['locations']] == ['table', 'rack', 'tray']"
+expect_exit 0 scene check "$src/data/scenes/fill_glass.yaml" --json
+json_check "{o['name']: o['reach']['left']['top']['reachable'] for o in j['objects'] if o['name'] == 'glass'}['glass'] > 0"
+json_check "[o for o in j['objects'] if o['name'] == 'bottle'][0]['reach']['right']['side']['reachable'] > 0"
+json_check "'pour' in [o for o in j['objects'] if o['name'] == 'bottle'][0]"
+expect_exit 0 scene check "$src/data/scenes/stacking.yaml" --angles 12 --json
+json_check "j['angles'] == 12 and all(o['reach']['left']['top']['reachable'] <= 12 for o in j['objects'])"
+
+# Text output lists the objects and the verdict.
+expect_exit 0 scene check "$src/data/scenes/pick_place.yaml"
+grep -q "initial state: collision free" "$tmp/out" || fail "no collision verdict in the text output"
+grep -q "cup3" "$tmp/out" || fail "cup3 not listed"
+
+# An object moved into another: exit 1, the pair named.
+expect_exit 1 scene check "$src/data/scenes/pick_place.yaml" --object cup1=0.66,0.02,0.8,0 --json
+json_check "j['collision_free'] is False and ['cup1', 'cup2'] in j['colliding_pairs']"
+expect_exit 1 scene check "$src/data/scenes/pick_place.yaml" --object cup1=0.66,0.02,0.8,0
+grep -q "IN COLLISION: cup1/cup2" "$tmp/out" || fail "colliding pair not printed"
+
+# Bad input: exit 2 with file, line and key.
+expect_exit 2 scene check "$src/tests/data/bad/scene/nan_height.yaml"
+grep -q "nan_height.yaml:16: objects.cup1.height: must be finite" "$tmp/err" ||
+  fail "unexpected message: $(cat "$tmp/err")"
+expect_exit 2 scene check "$src/tests/data/bad/scene/unknown_location.yaml"
+grep -q "objects.cup1.location: unknown location 'shelf'" "$tmp/err" || fail "unknown location message"
+expect_exit 2 scene check "$src/data/scenes/no_such_scene.yaml"
+expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --object cup9=0,0,0,0
+grep -q "cup9" "$tmp/err" || fail "unknown --object not named"
+expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --object cup1=0,0,0
+expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --angles 0
+expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --robot "$src/data/robots/justin_torso.urdf"
+expect_exit 2 scene check
+expect_exit 0 scene check --help
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "scene_test: all passed"
