@@ -139,6 +139,13 @@ class Reader {
   std::string file_;
 };
 
+/// A number as a person writes it: 0.9, not 0.900000.
+std::string Num(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 Eigen::Isometry3d YawPose(const Eigen::Vector3d& p, double yaw) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = Rotation(Eigen::Vector3d::UnitZ(), yaw);
@@ -187,8 +194,8 @@ Location ParseLocation(const Reader& r, const YAML::Node& key, const YAML::Node&
     const double top = body->X_WB.translation().z() + body->size.z() / 2;
     if (p.size() == 3 && std::abs(p[2] - top) > kSurfaceTolerance) {
       r.Fail(pos, path + ".position",
-             "z = " + std::to_string(p[2]) + " is not on the top of body '" + body->name +
-                 "' (z = " + std::to_string(top) + ")");
+             "z = " + Num(p[2]) + " is not on the top of body '" + body->name + "' (z = " +
+                 Num(top) + ")");
     }
     p_WL.z() = top;
   } else {
@@ -304,8 +311,8 @@ MovableObject ParseObject(const Reader& r, const YAML::Node& key, const YAML::No
   if (std::abs(p_LO.x()) > loc->half_size.x() + 1e-9 ||
       std::abs(p_LO.y()) > loc->half_size.y() + 1e-9) {
     r.Fail(pose, ppath,
-           "(" + std::to_string(x) + ", " + std::to_string(y) +
-               ") does not lie inside the rectangle of location '" + loc->name + "'");
+           "(" + Num(x) + ", " + Num(y) + ") does not lie inside the rectangle of location '" +
+               loc->name + "'");
   }
   const double z = loc->X_WL.translation().z() + RestingHeight(obj, obj.initial_orientation);
   obj.X_WO = ObjectPose(Eigen::Vector3d(x, y, z), obj.initial_orientation, obj.initial_angle);
