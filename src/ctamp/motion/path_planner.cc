@@ -65,9 +65,9 @@ void ValidatePathRequest(const PathRequest& request) {
                                    request.upper[i]));
     }
   }
-  if (!(request.time_limit_s > 0) || std::isinf(request.time_limit_s)) {
+  if (!(request.time_limit_s > 0)) {
     throw InputError("PathRequest", 0, "time_limit_s",
-                     fmt::format("must be positive and finite, got {}", request.time_limit_s));
+                     fmt::format("must be positive, got {}", request.time_limit_s));
   }
 }
 

@@ -50,7 +50,7 @@ struct PathRequest {
   /// Joint limits of the moving arm (ArmChain::LowerLimits()/UpperLimits()); lower <= upper.
   JointVector lower = JointVector::Constant(-3.14159265358979);
   JointVector upper = JointVector::Constant(3.14159265358979);
-  /// Time budget of this call in seconds, > 0.
+  /// Time budget of this call in seconds, > 0; +infinity leaves only the deadline.
   double time_limit_s = 1.0;
   /// An absolute deadline handed down by the caller (the search's remaining budget, as OMPL's
   /// PlannerTerminationCondition); the call stops at the earlier of the two.
@@ -87,8 +87,8 @@ class PathPlanner {
  public:
   virtual ~PathPlanner() = default;
   /// Plans a collision-free path for request.arm from q_start to q_goal.
-  /// @throws InputError when the request holds NaN or infinite values, lower > upper, or a
-  ///         non-positive time limit.
+  /// @throws InputError when the request holds NaN or infinite joint values or limits,
+  ///         lower > upper, or a time limit that is not positive (NaN included).
   virtual PathResult PlanPath(const PathRequest& request) const = 0;
 };
 
