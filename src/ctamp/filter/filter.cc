@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <deque>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -82,18 +84,59 @@ struct ComponentLp {
   std::vector<LpRow> rows;       // as loaded
 };
 
+// A component a call left at its fixpoint: its reduced rows and resulting column bounds.
+struct CacheEntry {
+  std::uint64_t key = 0;
+  std::vector<int> cols;
+  std::vector<ReducedRow> rows;
+  std::vector<double> lo, hi;
+};
+
+std::uint64_t ComponentKey(const std::vector<int>& cols, const std::vector<ReducedRow>& rows,
+                           const std::vector<int>& which) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over column ids and row sources
+  auto mix = [&h](std::uint64_t v) {
+    h ^= v;
+    h *= 1099511628211ull;
+  };
+  for (int c : cols) mix(static_cast<std::uint64_t>(c));
+  mix(0xffffffffull);
+  for (int r : which) mix(static_cast<std::uint64_t>(rows[r].source));
+  return h;
+}
+
+}  // namespace
+
+struct FilterCache::Impl {
+  std::size_t capacity = 512;
+  std::size_t num_vars = static_cast<std::size_t>(-1);
+  std::deque<CacheEntry> entries;
+};
+
+FilterCache::FilterCache(std::size_t capacity) : impl_(std::make_unique<Impl>()) {
+  if (capacity < 1) throw InputError("FilterCache", 0, "capacity", "must be >= 1");
+  impl_->capacity = capacity;
+}
+FilterCache::~FilterCache() = default;
+void FilterCache::Clear() { impl_->entries.clear(); }
+std::size_t FilterCache::size() const { return impl_->entries.size(); }
+
+namespace {
+
 // One FilterDomain call. Holds the rows (linear rows plus two C_K rows per kinematic
 // constraint), the presolve state of the current pass and the component solvers.
 class Filter {
  public:
   Filter(const ConstraintNetwork& network, const KinematicBounds& bounds,
-         const FilterOptions& options, FilterSummary* summary, Domain* domain)
+         const FilterOptions& options, FilterSummary* summary, Domain* domain,
+         FilterCache::Impl* cache)
       : network_(network),
         bounds_(bounds),
         options_(options),
         summary_(*summary),
         d_(*domain),
-        n_(static_cast<int>(network.variables.size())) {
+        n_(static_cast<int>(network.variables.size())),
+        cache_(cache) {
     const LpSolverFactory default_factory = [max_it = options.lp_max_iterations] {
       return MakeClpLpSolver({.max_iterations = max_it});
     };
@@ -466,6 +509,7 @@ class Filter {
     // then certifies bounds (trick 6) in every block at once, which saves more LPs than
     // separate, smaller models would (measured, docs/filtering.md).
     std::vector<int> lp_cols, lp_rows;
+    std::vector<std::pair<std::vector<int>, std::vector<int>>> solved;  // (cols, rows) each
     for (int c = 0; c < n_; ++c) {
       if (comp_rows[c].empty()) {
         // No row: the columns' bounds are already exact.
@@ -495,14 +539,60 @@ class Filter {
         ++summary_.components_skipped;
         continue;
       }
+      if (cache_ != nullptr && InCache(cols, comp_rows[c], dirty_tol)) {
+        ++summary_.components_cached;
+        continue;
+      }
       ++summary_.components_solved;
-      for (int v : cols) {
+      solved.push_back({std::move(cols), comp_rows[c]});
+      for (int v : solved.back().first) {
         if (std::find(lp_cols.begin(), lp_cols.end(), v) == lp_cols.end()) lp_cols.push_back(v);
       }
       lp_rows.insert(lp_rows.end(), comp_rows[c].begin(), comp_rows[c].end());
     }
     if (lp_rows.empty()) return true;
-    return SolveComponent(lp_cols, lp_rows);
+    const int failures_before = summary_.lp_failures;
+    if (!SolveComponent(lp_cols, lp_rows)) return false;
+    if (cache_ != nullptr && summary_.lp_failures == failures_before) {
+      for (auto& [cols, rows] : solved) Remember(std::move(cols), rows);
+    }
+    return true;
+  }
+
+  bool InCache(const std::vector<int>& cols, const std::vector<int>& rows, double tol) const {
+    const std::uint64_t key = ComponentKey(cols, reduced_, rows);
+    for (const CacheEntry& e : cache_->entries) {
+      if (e.key != key || e.cols != cols || e.rows.size() != rows.size()) continue;
+      bool same = true;
+      for (std::size_t j = 0; j < cols.size() && same; ++j) {
+        same = SameInterval(root_lo_[cols[j]], root_hi_[cols[j]], e.lo[j], e.hi[j], tol);
+      }
+      for (std::size_t r = 0; r < rows.size() && same; ++r) {
+        const ReducedRow& a = reduced_[rows[r]];
+        const ReducedRow& b = e.rows[r];
+        same = a.source == b.source && a.terms.size() == b.terms.size() &&
+               SameInterval(a.lo, a.hi, b.lo, b.hi, tol);
+        for (std::size_t t = 0; t < a.terms.size() && same; ++t) {
+          same = a.terms[t].var == b.terms[t].var && a.terms[t].coef == b.terms[t].coef;
+        }
+      }
+      if (same) return true;
+    }
+    return false;
+  }
+
+  void Remember(std::vector<int> cols, const std::vector<int>& rows) {
+    if (InCache(cols, rows, 0.0)) return;  // the same fixpoint again
+    CacheEntry e;
+    e.key = ComponentKey(cols, reduced_, rows);
+    for (int r : rows) e.rows.push_back(reduced_[r]);
+    for (int c : cols) {
+      e.lo.push_back(root_lo_[c]);
+      e.hi.push_back(root_hi_[c]);
+    }
+    e.cols = std::move(cols);
+    cache_->entries.push_front(std::move(e));
+    while (cache_->entries.size() > cache_->capacity) cache_->entries.pop_back();
   }
 
   bool SolveComponent(const std::vector<int>& cols, const std::vector<int>& rows) {
@@ -675,6 +765,7 @@ class Filter {
   FilterSummary& summary_;
   Domain& d_;
   const int n_;
+  FilterCache::Impl* cache_;
   LpSolverFactory factory_;
   std::string message_;
 
@@ -707,6 +798,7 @@ void Accumulate(const FilterSummary& one, FilterSummary* total) {
   total->eliminated_equalities += one.eliminated_equalities;
   total->components_solved += one.components_solved;
   total->components_skipped += one.components_skipped;
+  total->components_cached += one.components_cached;
   total->linearize_calls += one.linearize_calls;
   total->domains_created += one.domains_created;
   total->domains_kept += one.domains_kept;
@@ -743,18 +835,19 @@ void FilterOptions::Validate() const {
 std::string FilterSummary::BriefReport() const {
   return fmt::format(
       "{}: {}/{} domains kept, {} passes, {} LPs ({} skipped certified, {} not needed, {} "
-      "failed), {} linearize calls, {} components solved ({} skipped), {} fixed + {} "
+      "failed), {} linearize calls, {} components solved ({} skipped, {} cached), {} fixed + {} "
       "substituted variables eliminated; {:.3f} ms (LP {:.3f} ms, linearize {:.3f} ms, "
       "propagation {:.3f} ms){}",
       consistent() ? "consistent" : "inconsistent", domains_kept, domains_created, passes,
       lp_solves, lp_skipped_certified, lp_skipped_fixed, lp_failures, linearize_calls,
-      components_solved, components_skipped, eliminated_fixed, eliminated_equalities,
+      components_solved, components_skipped, components_cached, eliminated_fixed,
+      eliminated_equalities,
       time_s * 1e3, lp_time_s * 1e3, linearize_time_s * 1e3, propagation_time_s * 1e3,
       message.empty() || consistent() ? "" : " — " + message);
 }
 
 FilterSummary FilterDomain(const ConstraintNetwork& network, const KinematicBounds& bounds,
-                           const FilterOptions& options, Domain* domain) {
+                           const FilterOptions& options, Domain* domain, FilterCache* cache) {
   options.Validate();
   CTAMP_DEMAND(domain != nullptr);
   const auto start = Clock::now();
@@ -785,7 +878,15 @@ FilterSummary FilterDomain(const ConstraintNetwork& network, const KinematicBoun
       std::swap(lo, hi);
     }
   }
-  Filter filter(network, bounds, options, &summary, domain);
+  FilterCache::Impl* memory = nullptr;
+  if (cache != nullptr) {
+    memory = &cache->impl();
+    if (memory->num_vars != n) {
+      memory->entries.clear();
+      memory->num_vars = n;
+    }
+  }
+  Filter filter(network, bounds, options, &summary, domain, memory);
   if (!filter.Run()) return inconsistent(filter.message());
   summary.domains_kept = 1;
   summary.message = "consistent";
@@ -794,7 +895,8 @@ FilterSummary FilterDomain(const ConstraintNetwork& network, const KinematicBoun
 }
 
 FilterSummary FilterDomainList(const ConstraintNetwork& network, const KinematicBounds& bounds,
-                               const FilterOptions& options, DomainList* domains) {
+                               const FilterOptions& options, DomainList* domains,
+                               FilterCache* cache) {
   options.Validate();
   CTAMP_DEMAND(domains != nullptr);
   const auto start = Clock::now();
@@ -802,7 +904,7 @@ FilterSummary FilterDomainList(const ConstraintNetwork& network, const Kinematic
   DomainList kept;
   std::string last_message = "the domain list was empty";
   for (Domain& d : *domains) {
-    const FilterSummary one = FilterDomain(network, bounds, options, &d);
+    const FilterSummary one = FilterDomain(network, bounds, options, &d, cache);
     Accumulate(one, &total);
     if (one.consistent()) {
       kept.push_back(std::move(d));

@@ -7,7 +7,9 @@
 // The filter is conservative: it removes only what is provably infeasible. See
 // docs/filtering.md for the algorithm, each speed-up and measured figures.
 
+#include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "ctamp/constraints/network.h"
@@ -49,7 +51,8 @@ struct FilterOptions {
   /// substituted as an equality (its range carried as an interval offset). >= 0.
   double equality_width = 1e-6;
   /// (4) Split the LP into independent components (connected by shared non-fixed
-  /// variables) and re-solve only components whose rows or bounds changed.
+  /// variables) and re-solve only components whose rows or bounds changed (the changed
+  /// components are solved together, as one block-diagonal LP).
   bool split_components = true;
   /// (5) Warm start each LP from the basis of the previous one (one solver per component,
   /// kept across the passes of one call).
@@ -72,6 +75,30 @@ struct FilterOptions {
   void Validate() const;
 };
 
+/// Optional memory of FilterDomain between calls on one network (during search): the LP
+/// components each call left at their bound-tightening fixpoint (their rows and resulting
+/// bounds). A later call skips a component whose rows and bounds match an entry (within the
+/// tolerances): solving it again could not tighten anything. Skipping keeps bounds, so a
+/// cache never makes the filter less conservative. Not thread-safe; one per search thread.
+class FilterCache {
+ public:
+  /// @param capacity  components remembered (the oldest are forgotten first); >= 1.
+  explicit FilterCache(std::size_t capacity = 512);
+  ~FilterCache();
+  FilterCache(const FilterCache&) = delete;
+  FilterCache& operator=(const FilterCache&) = delete;
+  /// Forgets every entry.
+  void Clear();
+  /// Number of remembered components.
+  std::size_t size() const;
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 /// What one call of FilterDomain or FilterDomainList did (counts summed over domains).
 struct FilterSummary {
   enum class Status {
@@ -91,6 +118,7 @@ struct FilterSummary {
   int eliminated_equalities = 0; ///< variables substituted away by equalities (all passes)
   int components_solved = 0;     ///< LP components solved (all passes)
   int components_skipped = 0;    ///< components skipped because nothing changed in them
+  int components_cached = 0;     ///< components skipped because a FilterCache had them
   int linearize_calls = 0;       ///< calls of KinematicBounds::Linearize
   int domains_created = 0;       ///< domains given to the filter
   int domains_kept = 0;          ///< domains non-empty after filtering
@@ -108,18 +136,22 @@ struct FilterSummary {
 /// constraints, re-linearised by `bounds` on the current box of each TCP. On inconsistency
 /// `*domain` is made empty (Domain::MakeEmpty) and the summary says why.
 /// @param domain  one bound pair per network variable; an empty domain stays empty.
+/// @param cache   optional, see FilterCache; it must only ever see this network (it is
+///                cleared when the network's size changes).
 /// @throws InputError for invalid options or a NaN bound in `*domain`; whatever
 ///         `bounds.Linearize` throws (unknown map pair).
 [[nodiscard]] FilterSummary FilterDomain(const ConstraintNetwork& network,
                                          const KinematicBounds& bounds,
-                                         const FilterOptions& options, Domain* domain);
+                                         const FilterOptions& options, Domain* domain,
+                                         FilterCache* cache = nullptr);
 
 /// Alg. 3 (§VI-D): filters each domain of `*domains` and removes the empty ones.
 /// Status kInconsistent when none is left.
 [[nodiscard]] FilterSummary FilterDomainList(const ConstraintNetwork& network,
                                              const KinematicBounds& bounds,
                                              const FilterOptions& options,
-                                             DomainList* domains);
+                                             DomainList* domains,
+                                             FilterCache* cache = nullptr);
 
 /// The "culprit action" of an inconsistent sequence: the smallest k in [1, num_actions]
 /// such that the network of the first k actions, `build_prefix(k)`, filters to an empty

@@ -3,7 +3,8 @@
 // transfer rows (2), placement boxes, stack equalities (3) with their k, one C_K per TCP from a
 // fake map of planes (constant bounds over boxes wider than 0.1 m, planes through the box
 // centre otherwise; reachable within [-2.5, 2.5]^3). Each speed-up off against all on, initial filtering against one search
-// step (action 1's variables fixed, the rest as the initial filtering left them).
+// step (action 1's variables fixed, the rest as the initial filtering left them), with and
+// without the FilterCache of the initial filtering.
 //
 //   build-filter/bench/filter_benchmark --benchmark_filter=Scaling
 //   build-filter/bench/filter_benchmark --benchmark_filter=Tricks
@@ -172,18 +173,24 @@ void Report(benchmark::State& state, const ConstraintNetwork& net, const FilterS
   state.counters["consistent"] = s.consistent();
 }
 
-// Args: actions, stacking (0/1), variant, phase (0 initial, 1 search step).
+const char* PhaseName(int phase) {
+  return phase == 0 ? " initial" : phase == 1 ? " search" : " search+cache";
+}
+
+// Args: actions, stacking (0/1), variant, phase (0 initial, 1 search step, 2 search step with
+// the FilterCache that the initial filtering filled).
 void Run(benchmark::State& state) {
   const int actions = static_cast<int>(state.range(0));
   const bool stacking = state.range(1) != 0;
   const FilterOptions options = Variant(static_cast<int>(state.range(2)));
-  const bool search = state.range(3) != 0;
+  const int phase = static_cast<int>(state.range(3));
   const ConstraintNetwork net = MakeNetwork(actions, stacking);
   PlaneMap map;
+  FilterCache cache;
   Domain start = InitialDomain(net);
-  if (search) {
+  if (phase > 0) {
     Domain filtered = start;
-    if (!FilterDomain(net, map, {}, &filtered).consistent()) {
+    if (!FilterDomain(net, map, options, &filtered, phase == 2 ? &cache : nullptr).consistent()) {
       state.SkipWithError("initial filtering inconsistent");
       return;
     }
@@ -191,13 +198,22 @@ void Run(benchmark::State& state) {
   }
   FilterSummary last;
   for (auto _ : state) {
+    if (phase == 2) {
+      // A first search step: the cache holds exactly what the initial filtering left
+      // (repeating the same step would find its own result in the cache).
+      state.PauseTiming();
+      cache.Clear();
+      Domain filtered = InitialDomain(net);
+      (void)FilterDomain(net, map, options, &filtered, &cache);
+      state.ResumeTiming();
+    }
     Domain d = start;
-    last = FilterDomain(net, map, options, &d);
+    last = FilterDomain(net, map, options, &d, phase == 2 ? &cache : nullptr);
     benchmark::DoNotOptimize(d.lo.data());
   }
   Report(state, net, last);
   state.SetLabel(std::string(stacking ? "stacking " : "pick_place ") +
-                 VariantName(static_cast<int>(state.range(2))) + (search ? " search" : " initial"));
+                 VariantName(static_cast<int>(state.range(2))) + PhaseName(phase));
 }
 
 void ScalingArgs(benchmark::internal::Benchmark* b) {
@@ -206,6 +222,7 @@ void ScalingArgs(benchmark::internal::Benchmark* b) {
       for (int variant : {0, 8}) {
         for (int phase : {0, 1}) b->Args({actions, stacking, variant, phase});
       }
+      b->Args({actions, stacking, 0, 2});
     }
   }
 }
@@ -224,17 +241,19 @@ BENCHMARK(Tricks)->Apply(TricksArgs)->Unit(benchmark::kMillisecond);
 
 // The shipped stacking sequence (data/sequences/stacking.txt, 6 actions, 2 stacks: 9
 // domains) built by BuildNetwork, with the plane map: FilterDomainList over all domains,
-// then one search step on the first surviving domain. Arg: variant.
+// then one search step on the first surviving domain. Args: variant, phase.
 void StackingSequence(benchmark::State& state) {
   const Scene scene = LoadScene(std::string(CTAMP_DATA_DIR) + "/scenes/stacking.yaml");
   const Sequence seq = LoadSequence(std::string(CTAMP_DATA_DIR) + "/sequences/stacking.txt", scene);
   const ConstraintNetwork net = BuildNetwork(scene, seq);
   const FilterOptions options = Variant(static_cast<int>(state.range(0)));
-  const bool search = state.range(1) != 0;
+  const int phase = static_cast<int>(state.range(1));
   PlaneMap map;
+  FilterCache cache;
+  FilterCache* memory = phase == 2 ? &cache : nullptr;
   DomainList start = InitialDomains(net);
-  if (search) {
-    if (!FilterDomainList(net, map, {}, &start).consistent()) {
+  if (phase > 0) {
+    if (!FilterDomainList(net, map, options, &start, memory).consistent()) {
       state.SkipWithError("initial filtering inconsistent");
       return;
     }
@@ -242,18 +261,25 @@ void StackingSequence(benchmark::State& state) {
   }
   FilterSummary last;
   for (auto _ : state) {
+    if (phase == 2) {  // as in Run: the cache of the initial filtering only
+      state.PauseTiming();
+      cache.Clear();
+      DomainList initial = InitialDomains(net);
+      (void)FilterDomainList(net, map, options, &initial, &cache);
+      state.ResumeTiming();
+    }
     DomainList list = start;
-    last = FilterDomainList(net, map, options, &list);
+    last = FilterDomainList(net, map, options, &list, memory);
     benchmark::DoNotOptimize(list.data());
   }
   Report(state, net, last);
   state.counters["domains"] = static_cast<double>(start.size());
   state.counters["kept"] = last.domains_kept;
-  state.SetLabel(std::string(VariantName(static_cast<int>(state.range(0)))) +
-                 (search ? " search" : " initial"));
+  state.SetLabel(std::string(VariantName(static_cast<int>(state.range(0)))) + PhaseName(phase));
 }
 BENCHMARK(StackingSequence)
     ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7, 8}, {0, 1}})
+    ->Args({0, 2})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -517,6 +517,86 @@ TEST(FilterTest, OnlyComponentsWhoseKinematicRowsChangedAreSolvedAgain) {
   }
 }
 
+// `count` independent picks of objects on a table, each with its own TCP and kinematic
+// constraint, and a coupling inequality per pick (so each needs LPs).
+ConstraintNetwork IndependentPicks(int count) {
+  ConstraintNetwork net;
+  for (int p = 0; p < count; ++p) {
+    const std::string o = "o" + std::to_string(p);
+    int x[4], r[4];
+    for (int a = 0; a < 4; ++a) {
+      x[a] = AddVar(&net, o + ".v" + std::to_string(a) + "@0", -1, 1);
+      r[a] = AddVar(&net, o + ".r" + std::to_string(a) + "@1", -10, 10, p + 1);
+    }
+    for (int a = 0; a < 3; ++a) AddRow(&net, {{r[a], 1}, {x[a], -1}}, -0.02, 0.02, o + " C_G");
+    AddRow(&net, {{x[0], 1}, {x[1], 1}}, -0.3, 0.3, o + " C_P+");
+    AddRow(&net, {{x[0], 1}, {x[1], -1}}, -0.3, 0.3, o + " C_P-");
+    AddRow(&net, {{x[2], 1}, {x[0], 0.5}}, -0.1, 0.1, o + " C_P z");
+    AddRow(&net, {{x[3], 1}, {r[3], -1}, {x[0], 0.3}}, -0.1, 0.1, o + " C_T");
+    net.kinematic.push_back({.arm = Arm::kLeft, .pair = "top/Oz1", .vars = {r[0], r[1], r[2], r[3]},
+                             .action = p + 1});
+  }
+  return net;
+}
+
+TEST(FilterTest, CacheSkipsComponentsAtTheirFixpointWithTheSameBounds) {
+  const ConstraintNetwork net = IndependentPicks(4);
+  FakeMap map;
+  FilterCache cache;
+  Domain initial = InitialDomain(net);
+  const FilterSummary first = FilterDomain(net, map, {}, &initial, &cache);
+  ASSERT_TRUE(first.consistent()) << first.message;
+  EXPECT_EQ(first.components_cached, 0);
+  EXPECT_GT(cache.size(), 0u);
+  // A search step: fix pick 0's object x; the other picks are unchanged.
+  for (double x : {0.1, -0.05, 0.2}) {
+    Domain with = initial, without = initial;
+    with.lo[0] = with.hi[0] = without.lo[0] = without.hi[0] = x;
+    const FilterSummary a = FilterDomain(net, map, {}, &with, &cache);
+    const FilterSummary b = FilterDomain(net, map, {}, &without);
+    ASSERT_TRUE(a.consistent());
+    ASSERT_TRUE(b.consistent());
+    EXPECT_GE(a.components_cached, 3);
+    EXPECT_LT(a.lp_solves, b.lp_solves);
+    for (std::size_t i = 0; i < with.lo.size(); ++i) {
+      EXPECT_NEAR(with.lo[i], without.lo[i], 1e-6) << net.variables[i].name;
+      EXPECT_NEAR(with.hi[i], without.hi[i], 1e-6) << net.variables[i].name;
+    }
+  }
+  // Another network of a different size clears it.
+  const ConstraintNetwork other = IndependentPicks(2);
+  Domain d = InitialDomain(other);
+  EXPECT_EQ(FilterDomain(other, map, {}, &d, &cache).components_cached, 0);
+  cache.Clear();
+  EXPECT_EQ(cache.size(), 0u);
+  EXPECT_THROW(FilterCache(0), InputError);
+}
+
+TEST(FilterTest, CachedSearchStepsKeepTheFeasiblePointsOfRandomPolytopes) {
+  std::mt19937 rng(17);
+  FixedPlaneMap map;
+  for (int trial = 0; trial < 20; ++trial) {
+    const RandomPolytope p = MakeRandomPolytope(&rng, 6 + trial % 8, 6 + trial % 6, 5);
+    FilterCache cache;
+    Domain d = InitialDomain(p.net);
+    ASSERT_TRUE(FilterDomain(p.net, map, {}, &d, &cache).consistent());
+    // Fix the variables of one feasible point one at a time, as a search would.
+    const auto& x = p.points[trial % p.points.size()];
+    for (std::size_t i = 0; i < x.size(); i += 2) {
+      Domain plain = d;
+      d.lo[i] = d.hi[i] = plain.lo[i] = plain.hi[i] = x[i];
+      ASSERT_TRUE(FilterDomain(p.net, map, {}, &d, &cache).consistent());
+      ASSERT_TRUE(FilterDomain(p.net, map, {}, &plain).consistent());
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        EXPECT_LE(d.lo[j], x[j]);
+        EXPECT_GE(d.hi[j], x[j]);
+        EXPECT_NEAR(d.lo[j], plain.lo[j], 1e-5);
+        EXPECT_NEAR(d.hi[j], plain.hi[j], 1e-5);
+      }
+    }
+  }
+}
+
 TEST(FilterTest, CrossingBoundsWithinTheToleranceAreNotEmpty) {
   const PickExample e = MakePickExample();
   FakeMap map;
