@@ -26,8 +26,8 @@ class FakePathPlanner final : public PathPlanner {
   }
   /// A rule that answers `status` for every request whose goal lies within `tolerance`
   /// (max-norm, radians) of one of `goals`, and solves all others.
-  static Rule FailTowards(std::vector<JointVector> goals,
-                          PathStatus status = PathStatus::kTimeout, double tolerance = 1e-9) {
+  static Rule FailTowards(std::vector<JointVector> goals, PathStatus status = PathStatus::kTimeout,
+                          double tolerance = 1e-9) {
     return [goals = std::move(goals), status, tolerance](const PathRequest& request) {
       for (const JointVector& g : goals) {
         if ((request.q_goal - g).lpNorm<Eigen::Infinity>() <= tolerance) return status;

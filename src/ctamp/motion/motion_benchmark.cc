@@ -78,9 +78,9 @@ void RunPlanner(benchmark::State& state, PlannerAlgorithm algorithm, double reso
                 bool straight, double time_limit_s) {
   const World world = MakeWorld(static_cast<int>(state.range(0)), 7);
   const JointBoxChecker checker(Arm::kLeft, world.boxes);
-  const OmplPathPlanner planner(checker, {.algorithm = algorithm,
-                                                .validity_resolution = resolution,
-                                                .try_straight_line = straight});
+  const OmplPathPlanner planner(
+      checker,
+      {.algorithm = algorithm, .validity_resolution = resolution, .try_straight_line = straight});
   std::vector<double> times_ms;
   std::int64_t solved = 0, checks = 0, straight_lines = 0, i = 0;
   for (auto _ : state) {
@@ -193,14 +193,28 @@ void BM_RrtConnectScene(benchmark::State& state, const char* scene_file) {
   state.counters["checks"] = checks / n;
 }
 BENCHMARK_CAPTURE(BM_RrtConnectScene, pick_place, "pick_place.yaml")
-    ->Iterations(64)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_RrtConnectScene, stacking, "stacking.yaml")
-    ->Iterations(64)->Unit(benchmark::kMillisecond);
-
-BENCHMARK(BM_RrtConnect)->Arg(0)->Arg(24)->Arg(48)->Arg(96)->Iterations(64)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RrtConnectNoStraightLine)->Arg(24)->Arg(48)->Iterations(64)
+    ->Iterations(64)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RrtConnectResolution1pct)->Arg(24)->Arg(48)->Iterations(64)
+BENCHMARK_CAPTURE(BM_RrtConnectScene, stacking, "stacking.yaml")
+    ->Iterations(64)
+    ->Unit(benchmark::kMillisecond);
+
+BENCHMARK(BM_RrtConnect)
+    ->Arg(0)
+    ->Arg(24)
+    ->Arg(48)
+    ->Arg(96)
+    ->Iterations(64)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RrtConnectNoStraightLine)
+    ->Arg(24)
+    ->Arg(48)
+    ->Iterations(64)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RrtConnectResolution1pct)
+    ->Arg(24)
+    ->Arg(48)
+    ->Iterations(64)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Rrt)->Arg(24)->Arg(48)->Iterations(64)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SmoothPath)->Arg(24)->Arg(48)->Iterations(64)->Unit(benchmark::kMillisecond);

@@ -1,11 +1,6 @@
 #include "ctamp/motion/ompl_path_planner.h"
 
 #include <fmt/format.h>
-
-#include <algorithm>
-#include <cmath>
-#include <memory>
-#include <mutex>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
@@ -16,6 +11,11 @@
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
 
 #include "ctamp/common/error.h"
 #include "ctamp/motion/ompl_space.h"
@@ -117,9 +117,9 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
   const std::uint64_t seed = PathSeed(request.seed, request.arm, request.q_start, request.q_goal);
   OmplArmSpace arm_space(request.lower, request.upper, SubSeed(seed, 1),
                          options_.validity_resolution);
-  auto validity = std::make_shared<ArmValidityChecker>(arm_space.si.get(), request.lower,
-                                                       request.upper, MakeArmValidity(
-                                                           checker_, request.world, request.arm));
+  auto validity =
+      std::make_shared<ArmValidityChecker>(arm_space.si.get(), request.lower, request.upper,
+                                           MakeArmValidity(checker_, request.world, request.arm));
   arm_space.si->setStateValidityChecker(validity);
   arm_space.si->setup();
 

@@ -36,10 +36,7 @@ OmplArmSpace::OmplArmSpace(const JointVector& lower, const JointVector& upper,
 
 ArmValidityChecker::ArmValidityChecker(ob::SpaceInformation* si, const JointVector& lower,
                                        const JointVector& upper, JointValidityFn is_valid)
-    : ob::StateValidityChecker(si),
-      lower_(lower),
-      upper_(upper),
-      is_valid_(std::move(is_valid)) {}
+    : ob::StateValidityChecker(si), lower_(lower), upper_(upper), is_valid_(std::move(is_valid)) {}
 
 bool ArmValidityChecker::isValid(const ob::State* state) const {
   const JointVector q = FromOmpl(state);

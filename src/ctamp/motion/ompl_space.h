@@ -3,11 +3,12 @@
 // Internal to the motion module (not part of ctamp's API): the OMPL joint space of one arm,
 // shared by OmplPathPlanner and SmoothPath.
 
-#include <cstdint>
-#include <memory>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+
+#include <cstdint>
+#include <memory>
 
 #include "ctamp/motion/path_planner.h"
 

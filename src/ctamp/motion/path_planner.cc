@@ -1,8 +1,9 @@
 #include "ctamp/motion/path_planner.h"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "ctamp/common/error.h"
 
@@ -45,10 +46,9 @@ std::string_view ToString(PathStatus status) {
 }
 
 std::string PathResult::BriefReport() const {
-  std::string line = fmt::format("path {}: {} waypoints{}, {:.3f} ms, {} validity checks",
-                                 ToString(status), waypoints.size(),
-                                 straight_line ? " (straight line)" : "",
-                                 planning_time_s * 1e3, validity_checks);
+  std::string line = fmt::format(
+      "path {}: {} waypoints{}, {:.3f} ms, {} validity checks", ToString(status), waypoints.size(),
+      straight_line ? " (straight line)" : "", planning_time_s * 1e3, validity_checks);
   if (!message.empty()) line += " — " + message;
   return line;
 }
@@ -60,9 +60,9 @@ void ValidatePathRequest(const PathRequest& request) {
   DemandFinite(request.upper, "upper");
   for (int i = 0; i < kArmDofs; ++i) {
     if (request.lower[i] > request.upper[i]) {
-      throw InputError("PathRequest", 0, fmt::format("lower[{}]", i),
-                       fmt::format("lower limit {} exceeds upper limit {}", request.lower[i],
-                                   request.upper[i]));
+      throw InputError(
+          "PathRequest", 0, fmt::format("lower[{}]", i),
+          fmt::format("lower limit {} exceeds upper limit {}", request.lower[i], request.upper[i]));
     }
   }
   if (!(request.time_limit_s > 0)) {
@@ -80,8 +80,7 @@ std::uint64_t PathSeed(std::uint64_t run_seed, Arm arm, const JointVector& q_fro
   return h;
 }
 
-JointValidityFn MakeArmValidity(const CollisionChecker& checker, const WorldState& world,
-                                Arm arm) {
+JointValidityFn MakeArmValidity(const CollisionChecker& checker, const WorldState& world, Arm arm) {
   return [&checker, world = WorldState(world), arm](const JointVector& q) mutable {
     world.q[Index(arm)] = q;
     return !checker.ArmInCollision(world, arm);

@@ -1,7 +1,6 @@
 #include "ctamp/motion/path_planner.h"
 
 #include <gtest/gtest.h>
-
 #include <ompl/util/RandomNumbers.h>
 
 #include <cmath>

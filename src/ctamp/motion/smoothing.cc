@@ -1,11 +1,11 @@
 #include "ctamp/motion/smoothing.h"
 
 #include <fmt/format.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
 
 #include <chrono>
 #include <cmath>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/PathSimplifier.h>
 
 #include "ctamp/common/error.h"
 #include "ctamp/motion/ompl_path_planner.h"
@@ -21,8 +21,7 @@ namespace og = ompl::geometric;
 // from a process-wide stream; reseeding it makes the shortcuts reproducible.
 class SeededSimplifier final : public og::PathSimplifier {
  public:
-  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint32_t seed)
-      : og::PathSimplifier(si) {
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::PathSimplifier(si) {
     rng_.setLocalSeed(seed);
   }
 };
@@ -50,10 +49,10 @@ void SmoothingOptions::Validate() const {
 }
 
 std::string SmoothingSummary::BriefReport() const {
-  return fmt::format("smoothing: length {:.4f} -> {:.4f} rad, {} waypoints, {} rounds, {} "
-                     "validity checks, {:.3f} ms",
-                     length_before, length_after, waypoints.size(), rounds, validity_checks,
-                     time_s * 1e3);
+  return fmt::format(
+      "smoothing: length {:.4f} -> {:.4f} rad, {} waypoints, {} rounds, {} "
+      "validity checks, {:.3f} ms",
+      length_before, length_after, waypoints.size(), rounds, validity_checks, time_s * 1e3);
 }
 
 SmoothingSummary SmoothPath(const JointPath& path, const JointValidityFn& is_valid,
@@ -71,9 +70,9 @@ SmoothingSummary SmoothPath(const JointPath& path, const JointValidityFn& is_val
   for (std::size_t i = 0; i < path.size(); ++i) {
     for (int j = 0; j < kArmDofs; ++j) {
       if (!(path[i][j] >= lower[j] && path[i][j] <= upper[j])) {
-        throw InputError("SmoothPath", 0, fmt::format("path[{}][{}]", i, j),
-                         fmt::format("{} is not within the limits [{}, {}]", path[i][j],
-                                     lower[j], upper[j]));
+        throw InputError(
+            "SmoothPath", 0, fmt::format("path[{}][{}]", i, j),
+            fmt::format("{} is not within the limits [{}, {}]", path[i][j], lower[j], upper[j]));
       }
     }
   }
@@ -115,8 +114,7 @@ SmoothingSummary SmoothPath(const JointPath& path, const JointValidityFn& is_val
   summary.waypoints.back() = path.back();
   summary.length_after = PathLength(summary.waypoints);
   summary.validity_checks = validity->checks();
-  summary.time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }
 

@@ -70,9 +70,8 @@ TEST(SmoothPathTest, SmoothedPathIsValidNotLongerWithTheSameEndpoints) {
   for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
     const JointPath raw = PlannedPath(padded, seed);
     ASSERT_TRUE(SegmentsValid(raw, checker));
-    const SmoothingSummary s =
-        SmoothPath(raw, MakeArmValidity(padded, WorldState{}, Arm::kLeft), kLower, kUpper,
-                   {.seed = seed});
+    const SmoothingSummary s = SmoothPath(raw, MakeArmValidity(padded, WorldState{}, Arm::kLeft),
+                                          kLower, kUpper, {.seed = seed});
     ASSERT_GE(s.waypoints.size(), 2u);
     EXPECT_EQ(s.waypoints.front(), raw.front());
     EXPECT_EQ(s.waypoints.back(), raw.back());
@@ -124,9 +123,9 @@ TEST(SmoothPathTest, RejectsBadInput) {
   const JointValidityFn valid = MakeArmValidity(free, WorldState{}, Arm::kLeft);
   EXPECT_THROW((void)SmoothPath({}, valid, kLower, kUpper), InputError);
   EXPECT_THROW((void)SmoothPath({Q(4), Q(1)}, valid, kLower, kUpper), InputError);
-  EXPECT_THROW((void)SmoothPath({Q(std::numeric_limits<double>::quiet_NaN())}, valid, kLower,
-                                kUpper),
-               InputError);
+  EXPECT_THROW(
+      (void)SmoothPath({Q(std::numeric_limits<double>::quiet_NaN())}, valid, kLower, kUpper),
+      InputError);
   EXPECT_THROW((void)SmoothPath({Q(0)}, valid, kUpper, kLower), InputError);
   EXPECT_THROW((void)SmoothPath({Q(0)}, valid, kLower, kUpper, {.max_rounds = 0}), InputError);
   EXPECT_THROW((void)SmoothPath({Q(0)}, valid, kLower, kUpper, {.range_ratio = 0}), InputError);

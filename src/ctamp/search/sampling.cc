@@ -47,7 +47,8 @@ double Scale(double u, double lo, double hi) {
 }  // namespace
 
 double RadicalInverse(std::uint64_t index, int base) {
-  if (base < 2) throw InputError("RadicalInverse", 0, "base", fmt::format("must be >= 2, got {}", base));
+  if (base < 2)
+    throw InputError("RadicalInverse", 0, "base", fmt::format("must be >= 2, got {}", base));
   const auto b = static_cast<std::uint64_t>(base);
   const double inv_base = 1.0 / base;
   double factor = inv_base;
@@ -62,7 +63,8 @@ double RadicalInverse(std::uint64_t index, int base) {
 
 std::vector<double> VanDerCorput(int n, int base, const SequenceOptions& options) {
   CheckCount("VanDerCorput", n, options);
-  if (base < 2) throw InputError("VanDerCorput", 0, "base", fmt::format("must be >= 2, got {}", base));
+  if (base < 2)
+    throw InputError("VanDerCorput", 0, "base", fmt::format("must be >= 2, got {}", base));
   std::vector<double> values(n);
   for (int i = 0; i < n; ++i) values[i] = RadicalInverse(options.offset + i + 1, base);
   return values;

@@ -24,9 +24,8 @@ double StarDiscrepancy2d(const std::vector<Eigen::Vector2d>& points) {
   for (int i = 1; i <= kGrid; ++i) {
     for (int j = 1; j <= kGrid; ++j) {
       const double a = double(i) / kGrid, b = double(j) / kGrid;
-      const auto inside = std::count_if(points.begin(), points.end(), [&](const auto& p) {
-        return p.x() < a && p.y() < b;
-      });
+      const auto inside = std::count_if(points.begin(), points.end(),
+                                        [&](const auto& p) { return p.x() < a && p.y() < b; });
       worst = std::max(worst, std::abs(double(inside) / points.size() - a * b));
     }
   }
@@ -141,13 +140,15 @@ TEST(SamplePlacementsTest, CoversTheRectangleAndAllAngles) {
   EXPECT_LT(lo.z(), -0.99 * kPi);
   EXPECT_GT(hi.z(), 0.99 * kPi);
   // Each quarter of the rectangle holds about a quarter of the points.
-  const auto q = std::count_if(p.begin(), p.end(), [](const auto& s) { return s.x() < 0 && s.y() < 0; });
+  const auto q =
+      std::count_if(p.begin(), p.end(), [](const auto& s) { return s.x() < 0 && s.y() < 0; });
   EXPECT_NEAR(q, 125, 5);
   // The first point is the rectangle's centre line, then the mirrored Halton digits.
   EXPECT_DOUBLE_EQ(p[0].x(), 0.0);
   EXPECT_DOUBLE_EQ(p[0].y(), -0.1 + 0.2 / 3);
   // A zero-size rectangle is a point.
-  for (const auto& s : SamplePlacements(5, Eigen::Vector2d::Zero())) EXPECT_EQ(s.head<2>(), Eigen::Vector2d::Zero());
+  for (const auto& s : SamplePlacements(5, Eigen::Vector2d::Zero()))
+    EXPECT_EQ(s.head<2>(), Eigen::Vector2d::Zero());
   EXPECT_THROW((void)SamplePlacements(5, Eigen::Vector2d(-0.1, 0.1)), InputError);
   EXPECT_THROW((void)SamplePlacements(5, Eigen::Vector2d(std::nan(""), 0.1)), InputError);
 }
