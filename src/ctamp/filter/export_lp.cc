@@ -23,10 +23,10 @@ std::string Lower(std::string s) {
 
 bool IsKeyword(const std::string& name) {
   static const std::set<std::string> kKeywords = {
-      "free", "inf", "infinity", "st", "s.t.", "subject", "such", "to", "end", "bounds",
-      "bound", "minimize", "maximize", "minimise", "maximise", "min", "max", "general",
-      "generals", "gen", "binary", "binaries", "bin", "integer", "integers", "semi",
-      "semis", "sec", "sos", "obj", "nan"};
+      "free",     "inf",     "infinity", "st",       "s.t.",     "subject",  "such",     "to",
+      "end",      "bounds",  "bound",    "minimize", "maximize", "minimise", "maximise", "min",
+      "max",      "general", "generals", "gen",      "binary",   "binaries", "bin",      "integer",
+      "integers", "semi",    "semis",    "sec",      "sos",      "obj",      "nan"};
   return kKeywords.contains(Lower(name));
 }
 
@@ -35,7 +35,8 @@ std::string Sanitize(const std::string& raw) {
   for (char c : raw) {
     s += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '_';
   }
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])) || IsKeyword(s)) s.insert(0, "v_");
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])) || IsKeyword(s))
+    s.insert(0, "v_");
   // A name like "e12" could be read as part of a number by some readers.
   if ((s[0] == 'e' || s[0] == 'E') && s.size() > 1 &&
       std::all_of(s.begin() + 1, s.end(), [](char c) { return std::isdigit(c) != 0; })) {
@@ -83,8 +84,8 @@ void WriteRow(const std::string& name, const std::string& expr, double lo, doubl
 
 }  // namespace
 
-void ExportLp(const ConstraintNetwork& network, const Domain& domain,
-              const KinematicBounds& bounds, std::ostream& out) {
+void ExportLp(const ConstraintNetwork& network, const Domain& domain, const KinematicBounds& bounds,
+              std::ostream& out) {
   const std::size_t n = network.variables.size();
   if (domain.IsEmpty()) throw InputError("domain", 0, "domain", "the domain is empty: no LP");
   if (domain.lo.size() != n || domain.hi.size() != n) {
@@ -101,8 +102,8 @@ void ExportLp(const ConstraintNetwork& network, const Domain& domain,
     names[i] = s;
   }
   out << "\\ ctamp: the LP of one domain of a constraint network\n";
-  out << fmt::format("\\ {} variables, {} linear rows, {} kinematic constraints (2 rows each)\n",
-                     n, network.rows.size(), network.kinematic.size());
+  out << fmt::format("\\ {} variables, {} linear rows, {} kinematic constraints (2 rows each)\n", n,
+                     network.rows.size(), network.kinematic.size());
   for (std::size_t i = 0; i < n; ++i) {
     if (names[i] != network.variables[i].name) {
       out << "\\ " << names[i] << " = " << network.variables[i].name << "\n";

@@ -11,7 +11,8 @@
 namespace ctamp {
 
 /// Writes the constraints of `network` restricted to `domain` as an LP in CPLEX LP format:
-/// a dummy objective (minimise 0, naming every variable in network order), one row per linear row (ranged rows as two rows
+/// a dummy objective (minimise 0, naming every variable in network order), one row per linear row
+/// (ranged rows as two rows
 /// `<name>_lo`, `<name>_hi`), the two C_K rows of each kinematic constraint as linearised by
 /// `bounds` on the domain's TCP box (an unreachable box gives two contradictory rows, so the
 /// LP is infeasible just as the filter finds it), and a Bounds section with the domain.
@@ -19,7 +20,7 @@ namespace ctamp {
 /// and '_' become '_', a leading digit or a keyword gets the prefix "v_", duplicates a
 /// suffix "_<index>". Comments (`\`) map every LP name back to the original name.
 /// @throws InputError when `domain` is empty or does not match the network.
-void ExportLp(const ConstraintNetwork& network, const Domain& domain,
-              const KinematicBounds& bounds, std::ostream& out);
+void ExportLp(const ConstraintNetwork& network, const Domain& domain, const KinematicBounds& bounds,
+              std::ostream& out);
 
 }  // namespace ctamp

@@ -39,22 +39,30 @@ ConstraintNetwork Pick(double cup_x) {
   const char* axes[] = {"x", "y", "z", "gamma"};
   const double cup[] = {cup_x, 0.25, 0.1, 0.0};
   for (int a = 0; a < 4; ++a) {
-    net.variables.push_back({.name = std::string("cup1.") + axes[a] + "@0", .lo = cup[a],
-                             .hi = cup[a], .action = 0});
+    net.variables.push_back(
+        {.name = std::string("cup1.") + axes[a] + "@0", .lo = cup[a], .hi = cup[a], .action = 0});
   }
   for (int a = 0; a < 4; ++a) {
-    net.variables.push_back({.name = std::string("right.") + axes[a] + "@1", .lo = -10,
-                             .hi = 10, .action = 1});
+    net.variables.push_back(
+        {.name = std::string("right.") + axes[a] + "@1", .lo = -10, .hi = 10, .action = 1});
   }
   for (int a = 0; a < 3; ++a) {
     const double off = a == 2 ? 0.34 : 0.0;
-    net.rows.push_back({.terms = {{4 + a, 1}, {a, -1}}, .lo = off, .hi = off,
-                        .kind = ConstraintKind::kGrasp, .action = 1,
+    net.rows.push_back({.terms = {{4 + a, 1}, {a, -1}},
+                        .lo = off,
+                        .hi = off,
+                        .kind = ConstraintKind::kGrasp,
+                        .action = 1,
                         .label = std::string("C_G(1) ") + axes[a]});
   }
-  net.rows.push_back({.terms = {{4, 1}, {5, 1}}, .lo = -5, .hi = 5,
-                      .kind = ConstraintKind::kGrasp, .action = 1, .label = "ranged"});
-  net.kinematic.push_back({.arm = Arm::kRight, .pair = "top/Oz1", .vars = {4, 5, 6, 7}, .action = 1});
+  net.rows.push_back({.terms = {{4, 1}, {5, 1}},
+                      .lo = -5,
+                      .hi = 5,
+                      .kind = ConstraintKind::kGrasp,
+                      .action = 1,
+                      .label = "ranged"});
+  net.kinematic.push_back(
+      {.arm = Arm::kRight, .pair = "top/Oz1", .vars = {4, 5, 6, 7}, .action = 1});
   return net;
 }
 
@@ -124,13 +132,18 @@ TEST(ExportLpTest, NamesAreMadeSafeAndUnique) {
   for (const char* name : {"free", "2nd.x", "a.b", "a_b", "e12", "k@stack3"}) {
     net.variables.push_back({.name = name, .lo = -1, .hi = 1, .action = 0});
   }
-  net.variables.push_back({.name = "unbounded", .lo = -std::numeric_limits<double>::infinity(),
-                           .hi = std::numeric_limits<double>::infinity(), .action = 0});
-  net.variables.push_back({.name = "halfline", .lo = 0, .hi = std::numeric_limits<double>::infinity(),
+  net.variables.push_back({.name = "unbounded",
+                           .lo = -std::numeric_limits<double>::infinity(),
+                           .hi = std::numeric_limits<double>::infinity(),
                            .action = 0});
+  net.variables.push_back(
+      {.name = "halfline", .lo = 0, .hi = std::numeric_limits<double>::infinity(), .action = 0});
   net.rows.push_back({.terms = {{0, 1}, {1, 1}, {2, 1}, {3, -1}, {4, 2}, {5, 1}, {6, 1}, {7, 1}},
-                      .lo = -kPi, .hi = std::numeric_limits<double>::infinity(),
-                      .kind = ConstraintKind::kStack, .action = 1, .label = "sum"});
+                      .lo = -kPi,
+                      .hi = std::numeric_limits<double>::infinity(),
+                      .kind = ConstraintKind::kStack,
+                      .action = 1,
+                      .label = "sum"});
   PlaneMap map;
   std::ostringstream out;
   ExportLp(net, InitialDomain(net), map, out);

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <deque>
-#include <cmath>
 #include <limits>
 #include <numeric>
 #include <utility>
@@ -152,8 +152,14 @@ class Filter {
     num_linear_rows_ = static_cast<int>(rows_.size());
     for (const KinematicConstraint& k : network.kinematic) {
       for (int v : k.vars) CTAMP_DEMAND(v >= 0 && v < n_);
-      rows_.push_back(Row{.terms = {}, .lo = -kInf, .hi = kInf, .label = fmt::format("C_K({}) {} lower", k.action, k.pair)});
-      rows_.push_back(Row{.terms = {}, .lo = -kInf, .hi = kInf, .label = fmt::format("C_K({}) {} upper", k.action, k.pair)});
+      rows_.push_back(Row{.terms = {},
+                          .lo = -kInf,
+                          .hi = kInf,
+                          .label = fmt::format("C_K({}) {} lower", k.action, k.pair)});
+      rows_.push_back(Row{.terms = {},
+                          .lo = -kInf,
+                          .hi = kInf,
+                          .label = fmt::format("C_K({}) {} upper", k.action, k.pair)});
     }
     kin_boxes_.resize(network.kinematic.size());
     kin_valid_.assign(network.kinematic.size(), false);
@@ -230,10 +236,8 @@ class Filter {
       for (int side = 0; side < 2; ++side) {
         const Eigen::Vector3d& n = side == 0 ? lb.n_lo : lb.n_hi;
         Row row = rows_[base + side];
-        row.terms = {{kc.vars[3], 1.0},
-                     {kc.vars[0], -n.x()},
-                     {kc.vars[1], -n.y()},
-                     {kc.vars[2], -n.z()}};
+        row.terms = {
+            {kc.vars[3], 1.0}, {kc.vars[0], -n.x()}, {kc.vars[1], -n.y()}, {kc.vars[2], -n.z()}};
         row.lo = side == 0 ? lb.m_lo : -kInf;
         row.hi = side == 0 ? kInf : lb.m_hi;
         if (!SameRow(row, rows_[base + side])) {
@@ -276,8 +280,14 @@ class Filter {
         for (const LinearRow::Term& t : row.terms) {
           if (t.coef == 0) continue;
           const Interval c = Scale({d_.lo[t.var], d_.hi[t.var]}, t.coef);
-          if (std::isinf(c.lo)) ++min_inf; else min_act += c.lo;
-          if (std::isinf(c.hi)) ++max_inf; else max_act += c.hi;
+          if (std::isinf(c.lo))
+            ++min_inf;
+          else
+            min_act += c.lo;
+          if (std::isinf(c.hi))
+            ++max_inf;
+          else
+            max_act += c.hi;
         }
         for (const LinearRow::Term& t : row.terms) {
           if (t.coef == 0) continue;
@@ -403,8 +413,9 @@ class Filter {
           const ReducedRow s = Substitute(r);
           if (s.terms.empty()) {
             if (s.lo > tol || s.hi < -tol) {
-              message_ = fmt::format("{} is violated by the fixed variables (range [{:.9g}, {:.9g}])",
-                                     rows_[r].label, s.lo, s.hi);
+              message_ =
+                  fmt::format("{} is violated by the fixed variables (range [{:.9g}, {:.9g}])",
+                              rows_[r].label, s.lo, s.hi);
               return false;
             }
             changed = true;
@@ -477,7 +488,10 @@ class Filter {
       int anchor = -1;
       for (const LinearRow::Term& t : row.terms) {
         if (IsFixedRoot(t.var)) continue;
-        if (anchor < 0) anchor = t.var; else unite(t.var, anchor);
+        if (anchor < 0)
+          anchor = t.var;
+        else
+          unite(t.var, anchor);
       }
       if (anchor < 0) {  // a row over fixed columns only (eliminate_fixed off)
         for (const LinearRow::Term& t : row.terms) unite(t.var, row.terms[0].var);
@@ -647,7 +661,8 @@ class Filter {
         const LpRow& a = model.rows[r];
         const LpRow& b = lp->rows[r];
         bool same = a.lo == b.lo && a.hi == b.hi;
-        for (std::size_t i = 0; i < a.terms.size() && same; ++i) same = a.terms[i].coef == b.terms[i].coef;
+        for (std::size_t i = 0; i < a.terms.size() && same; ++i)
+          same = a.terms[i].coef == b.terms[i].coef;
         if (!same) lp->solver->SetRow(static_cast<int>(r), a);
       }
     }
@@ -814,7 +829,8 @@ void FilterOptions::Validate() const {
     throw InputError("FilterOptions", 0, field, what);
   };
   auto check_nonneg = [&](const char* field, double v) {
-    if (!(v >= 0) || !std::isfinite(v)) fail(field, fmt::format("must be finite and >= 0, got {}", v));
+    if (!(v >= 0) || !std::isfinite(v))
+      fail(field, fmt::format("must be finite and >= 0, got {}", v));
   };
   check_nonneg("epsilon", epsilon);
   check_nonneg("bound_tolerance", bound_tolerance);
@@ -841,9 +857,8 @@ std::string FilterSummary::BriefReport() const {
       consistent() ? "consistent" : "inconsistent", domains_kept, domains_created, passes,
       lp_solves, lp_skipped_certified, lp_skipped_fixed, lp_failures, linearize_calls,
       components_solved, components_skipped, components_cached, eliminated_fixed,
-      eliminated_equalities,
-      time_s * 1e3, lp_time_s * 1e3, linearize_time_s * 1e3, propagation_time_s * 1e3,
-      message.empty() || consistent() ? "" : " — " + message);
+      eliminated_equalities, time_s * 1e3, lp_time_s * 1e3, linearize_time_s * 1e3,
+      propagation_time_s * 1e3, message.empty() || consistent() ? "" : " — " + message);
 }
 
 FilterSummary FilterDomain(const ConstraintNetwork& network, const KinematicBounds& bounds,
@@ -913,10 +928,10 @@ FilterSummary FilterDomainList(const ConstraintNetwork& network, const Kinematic
     }
   }
   *domains = std::move(kept);
-  total.status = domains->empty() ? FilterSummary::Status::kInconsistent
-                                  : FilterSummary::Status::kConsistent;
-  total.message = domains->empty() ? "every domain is inconsistent; last: " + last_message
-                                   : "consistent";
+  total.status =
+      domains->empty() ? FilterSummary::Status::kInconsistent : FilterSummary::Status::kConsistent;
+  total.message =
+      domains->empty() ? "every domain is inconsistent; last: " + last_message : "consistent";
   total.time_s = SecondsSince(start);
   return total;
 }

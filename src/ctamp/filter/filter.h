@@ -106,26 +106,26 @@ struct FilterSummary {
     kInconsistent,  ///< every domain was proved empty
   };
   Status status = Status::kConsistent;
-  std::string message;           ///< why a domain is empty, or "consistent"
-  int passes = 0;                ///< passes of Alg. 1's loop
-  int lp_solves = 0;             ///< LPs solved
-  int lp_skipped_certified = 0;  ///< min/max LPs skipped by trick (6)
-  int lp_skipped_fixed = 0;      ///< min/max LPs not needed: variable fixed or unconstrained
-  int lp_failures = 0;           ///< LPs that stopped without proof (bounds kept)
-  long lp_iterations = 0;        ///< simplex iterations of all LPs
-  int propagation_fixed = 0;     ///< variables that propagation alone fixed
-  int eliminated_fixed = 0;      ///< fixed variables eliminated before the LPs (all passes)
-  int eliminated_equalities = 0; ///< variables substituted away by equalities (all passes)
-  int components_solved = 0;     ///< LP components solved (all passes)
-  int components_skipped = 0;    ///< components skipped because nothing changed in them
-  int components_cached = 0;     ///< components skipped because a FilterCache had them
-  int linearize_calls = 0;       ///< calls of KinematicBounds::Linearize
-  int domains_created = 0;       ///< domains given to the filter
-  int domains_kept = 0;          ///< domains non-empty after filtering
-  double time_s = 0;             ///< wall time of the call
-  double lp_time_s = 0;          ///< of which in the LP backend
-  double linearize_time_s = 0;   ///< of which in Linearize
-  double propagation_time_s = 0; ///< of which in propagation and presolve
+  std::string message;            ///< why a domain is empty, or "consistent"
+  int passes = 0;                 ///< passes of Alg. 1's loop
+  int lp_solves = 0;              ///< LPs solved
+  int lp_skipped_certified = 0;   ///< min/max LPs skipped by trick (6)
+  int lp_skipped_fixed = 0;       ///< min/max LPs not needed: variable fixed or unconstrained
+  int lp_failures = 0;            ///< LPs that stopped without proof (bounds kept)
+  long lp_iterations = 0;         ///< simplex iterations of all LPs
+  int propagation_fixed = 0;      ///< variables that propagation alone fixed
+  int eliminated_fixed = 0;       ///< fixed variables eliminated before the LPs (all passes)
+  int eliminated_equalities = 0;  ///< variables substituted away by equalities (all passes)
+  int components_solved = 0;      ///< LP components solved (all passes)
+  int components_skipped = 0;     ///< components skipped because nothing changed in them
+  int components_cached = 0;      ///< components skipped because a FilterCache had them
+  int linearize_calls = 0;        ///< calls of KinematicBounds::Linearize
+  int domains_created = 0;        ///< domains given to the filter
+  int domains_kept = 0;           ///< domains non-empty after filtering
+  double time_s = 0;              ///< wall time of the call
+  double lp_time_s = 0;           ///< of which in the LP backend
+  double linearize_time_s = 0;    ///< of which in Linearize
+  double propagation_time_s = 0;  ///< of which in propagation and presolve
 
   bool consistent() const { return status == Status::kConsistent; }
   /// One line for the CLI, e.g. "consistent: 3/9 domains, 2 passes, 40 LPs (51 skipped)...".
@@ -149,8 +149,7 @@ struct FilterSummary {
 /// Status kInconsistent when none is left.
 [[nodiscard]] FilterSummary FilterDomainList(const ConstraintNetwork& network,
                                              const KinematicBounds& bounds,
-                                             const FilterOptions& options,
-                                             DomainList* domains,
+                                             const FilterOptions& options, DomainList* domains,
                                              FilterCache* cache = nullptr);
 
 /// The "culprit action" of an inconsistent sequence: the smallest k in [1, num_actions]
@@ -158,8 +157,9 @@ struct FilterSummary {
 /// domain list (InitialDomains then FilterDomainList), or 0 when the full network is
 /// consistent. Uses binary search (about log2(num_actions) + 1 filterings).
 /// @throws InputError when num_actions < 0; whatever build_prefix or the filter throws.
-[[nodiscard]] int FirstInconsistentPrefix(
-    int num_actions, const std::function<ConstraintNetwork(int)>& build_prefix,
-    const KinematicBounds& bounds, const FilterOptions& options);
+[[nodiscard]] int FirstInconsistentPrefix(int num_actions,
+                                          const std::function<ConstraintNetwork(int)>& build_prefix,
+                                          const KinematicBounds& bounds,
+                                          const FilterOptions& options);
 
 }  // namespace ctamp

@@ -2,9 +2,9 @@
 // +4 variables per pick, +8 per place, +9 per stack; grasp boxes with a height equality,
 // transfer rows (2), placement boxes, stack equalities (3) with their k, one C_K per TCP from a
 // fake map of planes (constant bounds over boxes wider than 0.1 m, planes through the box
-// centre otherwise; reachable within [-2.5, 2.5]^3). Each speed-up off against all on, initial filtering against one search
-// step (action 1's variables fixed, the rest as the initial filtering left them), with and
-// without the FilterCache of the initial filtering.
+// centre otherwise; reachable within [-2.5, 2.5]^3). Each speed-up off against all on, initial
+// filtering against one search step (action 1's variables fixed, the rest as the initial filtering
+// left them), with and without the FilterCache of the initial filtering.
 //
 //   build-filter/bench/filter_benchmark --benchmark_filter=Scaling
 //   build-filter/bench/filter_benchmark --benchmark_filter=Tricks
@@ -60,8 +60,12 @@ class Builder {
   }
   void Row(std::vector<LinearRow::Term> t, double lo, double hi, ConstraintKind kind, int action,
            std::string label) {
-    net.rows.push_back({.terms = std::move(t), .lo = lo, .hi = hi, .kind = kind,
-                        .action = action, .label = std::move(label)});
+    net.rows.push_back({.terms = std::move(t),
+                        .lo = lo,
+                        .hi = hi,
+                        .kind = kind,
+                        .action = action,
+                        .label = std::move(label)});
   }
   std::array<int, 4> Pose(const std::string& who, int action) {
     std::array<int, 4> v;
@@ -76,8 +80,10 @@ class Builder {
       const double lo = c < 2 ? -0.02 : 0.1, hi = c < 2 ? 0.02 : 0.1;
       Row({{tcp[c], 1}, {obj[c], -1}}, lo, hi, ConstraintKind::kGrasp, action, "C_G");
     }
-    net.kinematic.push_back({.arm = Arm::kLeft, .pair = "top/Oz1",
-                             .vars = {tcp[0], tcp[1], tcp[2], tcp[3]}, .action = action});
+    net.kinematic.push_back({.arm = Arm::kLeft,
+                             .pair = "top/Oz1",
+                             .vars = {tcp[0], tcp[1], tcp[2], tcp[3]},
+                             .action = action});
     net.actions.push_back({.arm = Arm::kLeft, .tcp = tcp, .object = {-1, -1, -1, -1}});
   }
 
@@ -134,24 +140,36 @@ ConstraintNetwork MakeNetwork(int num_actions, bool stacking) {
 
 FilterOptions Variant(int v) {
   switch (v) {
-    case 0: return {};
-    case 1: return {.propagate = false};
-    case 2: return {.eliminate_fixed = false};
-    case 3: return {.substitute_equalities = false};
-    case 4: return {.split_components = false};
-    case 5: return {.warm_start = false};
-    case 6: return {.skip_certified = false};
-    case 7: return {.stop_when_kinematics_unchanged = false};
+    case 0:
+      return {};
+    case 1:
+      return {.propagate = false};
+    case 2:
+      return {.eliminate_fixed = false};
+    case 3:
+      return {.substitute_equalities = false};
+    case 4:
+      return {.split_components = false};
+    case 5:
+      return {.warm_start = false};
+    case 6:
+      return {.skip_certified = false};
+    case 7:
+      return {.stop_when_kinematics_unchanged = false};
     default:
-      return {.propagate = false, .eliminate_fixed = false, .substitute_equalities = false,
-              .split_components = false, .warm_start = false, .skip_certified = false,
+      return {.propagate = false,
+              .eliminate_fixed = false,
+              .substitute_equalities = false,
+              .split_components = false,
+              .warm_start = false,
+              .skip_certified = false,
               .stop_when_kinematics_unchanged = false};
   }
 }
 const char* VariantName(int v) {
-  static const char* const kNames[] = {"all_on",         "no_propagation", "no_fixed_elim",
-                                       "no_equalities",  "no_components",  "no_warm_start",
-                                       "no_certificates", "no_early_stop", "plain_obbt"};
+  static const char* const kNames[] = {"all_on",          "no_propagation", "no_fixed_elim",
+                                       "no_equalities",   "no_components",  "no_warm_start",
+                                       "no_certificates", "no_early_stop",  "plain_obbt"};
   return kNames[v];
 }
 

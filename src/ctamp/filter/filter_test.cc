@@ -17,16 +17,15 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = std::numbers::pi;
 
-int AddVar(ConstraintNetwork* net, const std::string& name, double lo, double hi,
-           int action = 0) {
+int AddVar(ConstraintNetwork* net, const std::string& name, double lo, double hi, int action = 0) {
   net->variables.push_back({.name = name, .lo = lo, .hi = hi, .action = action});
   return static_cast<int>(net->variables.size()) - 1;
 }
 
 void AddRow(ConstraintNetwork* net, std::vector<LinearRow::Term> terms, double lo, double hi,
             const std::string& label, ConstraintKind kind = ConstraintKind::kGrasp) {
-  net->rows.push_back({.terms = std::move(terms), .lo = lo, .hi = hi, .kind = kind,
-                       .action = 1, .label = label});
+  net->rows.push_back(
+      {.terms = std::move(terms), .lo = lo, .hi = hi, .kind = kind, .action = 1, .label = label});
 }
 
 // A fake kinematic map: reachable only for TCP boxes meeting [-1.2, 1.2]^3; over a box wider
@@ -187,9 +186,9 @@ Stack MakeStack() {
   const char* axes[] = {"x", "y", "z", "gamma"};
   for (int c = 0; c < 3; ++c) {
     for (int a = 0; a < 4; ++a) {
-      s.cup[c][a] = AddVar(&s.net, "cup" + std::to_string(c + 1) + "." + axes[a] + "@" +
-                                       std::to_string(2 * c + 2),
-                           -10, 10, 2 * c + 2);
+      s.cup[c][a] = AddVar(
+          &s.net, "cup" + std::to_string(c + 1) + "." + axes[a] + "@" + std::to_string(2 * c + 2),
+          -10, 10, 2 * c + 2);
     }
   }
   AddRow(&s.net, {{s.cup[0][0], 1}}, 0.3, 0.8, "C_P(2) x", ConstraintKind::kPlacement);
@@ -345,7 +344,8 @@ RandomPolytope MakeRandomPolytope(std::mt19937* rng, int n, int num_rows, int nu
       gmax = std::max(gmax, x[3] - b.n_hi.dot(r) - b.m_hi);
     }
     if (gmin >= 0 && gmax <= 0) {
-      p.net.kinematic.push_back({.arm = Arm::kLeft, .pair = "p", .vars = {0, 1, 2, 3}, .action = 1});
+      p.net.kinematic.push_back(
+          {.arm = Arm::kLeft, .pair = "p", .vars = {0, 1, 2, 3}, .action = 1});
     }
   }
   return p;
@@ -356,8 +356,8 @@ TEST(FilterTest, EveryOptionGivesTheBoundsOfPlainObbtOnRandomPolytopes) {
   FixedPlaneMap map;
   int compared = 0;
   for (int trial = 0; trial < 30; ++trial) {
-    const RandomPolytope p = MakeRandomPolytope(&rng, 6 + trial % 10, 8 + trial % 7,
-                                                trial % 3 == 0 ? 1 : 4);
+    const RandomPolytope p =
+        MakeRandomPolytope(&rng, 6 + trial % 10, 8 + trial % 7, trial % 3 == 0 ? 1 : 4);
     Domain reference = InitialDomain(p.net);
     const FilterSummary ref = FilterDomain(p.net, map, AllTricksOff(), &reference);
     ASSERT_TRUE(ref.consistent()) << ref.message;
@@ -380,8 +380,8 @@ TEST(FilterTest, RandomFeasiblePointsStayInsideTheFilteredBox) {
   std::mt19937 rng(3);
   FixedPlaneMap map;
   for (int trial = 0; trial < 40; ++trial) {
-    const RandomPolytope p = MakeRandomPolytope(&rng, 5 + trial % 12, 6 + trial % 9,
-                                                trial % 4 == 0 ? 1 : 6);
+    const RandomPolytope p =
+        MakeRandomPolytope(&rng, 5 + trial % 12, 6 + trial % 9, trial % 4 == 0 ? 1 : 6);
     for (const auto& [name, options] : Variants()) {
       SCOPED_TRACE(name + " trial " + std::to_string(trial));
       Domain d = InitialDomain(p.net);
@@ -426,9 +426,8 @@ TEST(FilterTest, SpuriousInfeasibilityIsConfirmedColdBeforeTheDomainIsEmptied) {
   const Stack s = MakeStack();
   FixedPlaneMap map;
   int solves = 0, spurious = 0;
-  FilterOptions options{.make_lp_solver = [&] {
-    return std::make_unique<ScriptedLpSolver>(&solves, &spurious);
-  }};
+  FilterOptions options{
+      .make_lp_solver = [&] { return std::make_unique<ScriptedLpSolver>(&solves, &spurious); }};
   Domain d = InitialDomain(s.net);
   FilterSummary sum = FilterDomain(s.net, map, options, &d);
   ASSERT_TRUE(sum.consistent());
@@ -456,7 +455,8 @@ TEST(FilterTest, CertifiedBoundsSaveLpsWithoutChangingTheResult) {
   const RandomPolytope p = MakeRandomPolytope(&rng, 16, 20, 5);
   Domain a = InitialDomain(p.net), b = InitialDomain(p.net);
   const FilterSummary on = FilterDomain(p.net, map, {.propagate = false}, &a);
-  const FilterSummary off = FilterDomain(p.net, map, {.propagate = false, .skip_certified = false}, &b);
+  const FilterSummary off =
+      FilterDomain(p.net, map, {.propagate = false, .skip_certified = false}, &b);
   EXPECT_GT(on.lp_skipped_certified, 0);
   EXPECT_LT(on.lp_solves, off.lp_solves);
   for (std::size_t i = 0; i < a.lo.size(); ++i) {
@@ -471,7 +471,9 @@ TEST(FilterTest, FixedPolytopeNeedsOnePassUnlessEarlyStopIsOff) {
   const RandomPolytope p = MakeRandomPolytope(&rng, 10, 12, 4);
   Domain a = InitialDomain(p.net), b = InitialDomain(p.net);
   EXPECT_EQ(FilterDomain(p.net, map, {}, &a).passes, 1);
-  EXPECT_GE(FilterDomain(p.net, map, {.epsilon = 0, .stop_when_kinematics_unchanged = false}, &b).passes, 2);
+  EXPECT_GE(
+      FilterDomain(p.net, map, {.epsilon = 0, .stop_when_kinematics_unchanged = false}, &b).passes,
+      2);
 }
 
 TEST(FilterTest, OnlyComponentsWhoseKinematicRowsChangedAreSolvedAgain) {
@@ -493,8 +495,8 @@ TEST(FilterTest, OnlyComponentsWhoseKinematicRowsChangedAreSolvedAgain) {
       AddRow(&net, {{x[1], 1}, {x[2], -1}}, -0.02, 0.02, o + " C_P-");
     }
     AddRow(&net, {{x[3], 1}, {r[3], -1}, {x[0], 0.3}}, -0.1, 0.1, o + " C_T");
-    net.kinematic.push_back({.arm = Arm::kLeft, .pair = "top/Oz1", .vars = {r[0], r[1], r[2], r[3]},
-                             .action = p + 1});
+    net.kinematic.push_back(
+        {.arm = Arm::kLeft, .pair = "top/Oz1", .vars = {r[0], r[1], r[2], r[3]}, .action = p + 1});
   }
   Domain d = InitialDomain(net);
   d.lo[0] = d.hi[0] = 0.1;  // o0.v0, as a search step fixes it
@@ -533,8 +535,8 @@ ConstraintNetwork IndependentPicks(int count) {
     AddRow(&net, {{x[0], 1}, {x[1], -1}}, -0.3, 0.3, o + " C_P-");
     AddRow(&net, {{x[2], 1}, {x[0], 0.5}}, -0.1, 0.1, o + " C_P z");
     AddRow(&net, {{x[3], 1}, {r[3], -1}, {x[0], 0.3}}, -0.1, 0.1, o + " C_T");
-    net.kinematic.push_back({.arm = Arm::kLeft, .pair = "top/Oz1", .vars = {r[0], r[1], r[2], r[3]},
-                             .action = p + 1});
+    net.kinematic.push_back(
+        {.arm = Arm::kLeft, .pair = "top/Oz1", .vars = {r[0], r[1], r[2], r[3]}, .action = p + 1});
   }
   return net;
 }
@@ -650,8 +652,8 @@ ConstraintNetwork ChainPrefix(int k, int culprit) {
     r[2] = AddVar(&net, "tcp.z" + s, 0.3, 0.4, a);
     r[3] = AddVar(&net, "tcp.gamma" + s, -10, 10, a);
     AddRow(&net, {{r[0], 1}, {x, -1}}, shift, shift, "C_G" + s);
-    net.kinematic.push_back({.arm = Arm::kLeft, .pair = "top/Oz1", .vars = {r[0], r[1], r[2], r[3]},
-                             .action = a});
+    net.kinematic.push_back(
+        {.arm = Arm::kLeft, .pair = "top/Oz1", .vars = {r[0], r[1], r[2], r[3]}, .action = a});
   }
   return net;
 }
@@ -660,19 +662,22 @@ TEST(FilterTest, FirstInconsistentPrefixFindsTheCulpritActionByBinarySearch) {
   FakeMap map;
   for (int culprit : {1, 4, 7, 10}) {
     int builds = 0;
-    const int found = FirstInconsistentPrefix(
-        10,
-        [&](int k) {
-          ++builds;
-          return ChainPrefix(k, culprit);
-        },
-        map, {});
+    const int found = FirstInconsistentPrefix(10,
+                                              [&](int k) {
+                                                ++builds;
+                                                return ChainPrefix(k, culprit);
+                                              },
+                                              map, {});
     EXPECT_EQ(found, culprit);
     EXPECT_LE(builds, 1 + 4);  // the full network, then ceil(log2(10)) probes
   }
   int builds = 0;
-  EXPECT_EQ(FirstInconsistentPrefix(
-                10, [&](int k) { ++builds; return ChainPrefix(k, /*culprit=*/99); }, map, {}),
+  EXPECT_EQ(FirstInconsistentPrefix(10,
+                                    [&](int k) {
+                                      ++builds;
+                                      return ChainPrefix(k, /*culprit=*/99);
+                                    },
+                                    map, {}),
             0);
   EXPECT_EQ(builds, 1);
   // Monotonicity the binary search relies on: every prefix from the culprit on is

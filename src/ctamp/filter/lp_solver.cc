@@ -1,9 +1,9 @@
 #include "ctamp/filter/lp_solver.h"
 
+#include <cmath>
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinPackedMatrix.hpp>
 #include <coin/CoinPackedVector.hpp>
-#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -147,7 +147,7 @@ class ClpLpSolver final : public LpSolver {
     if (simplex_ == nullptr) simplex_ = TakeSimplex();
     simplex_->setMaximumIterations(options_.max_iterations);
     simplex_->loadProblem(matrix, col_lo.data(), col_hi.data(), objective.data(), row_lo.data(),
-                         row_hi.data());
+                          row_hi.data());
     if (!status.empty()) {
       simplex_->copyinStatus(status.data());
     } else {
