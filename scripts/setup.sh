@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib graphviz
 )
+packages+=(chromium); command -v npm >/dev/null || packages+=(nodejs npm)  # viewer: npm may come with a non-Debian nodejs
 
 missing=()
 for p in "${packages[@]}"; do
