@@ -21,7 +21,7 @@ double ToClp(double v) {
 }
 
 // Constructing a ClpSimplex builds CLP's message tables (CoinMessages: hundreds of strings),
-// which costs more than solving the small LPs of a whole filter call; the search creates
+// about 27 us of CPU here, as much as a few of the filter's small LPs; the search creates
 // solvers at every step. So finished ClpSimplex objects go to a per-thread free list and are
 // reloaded in place (loadProblem replaces the whole model; Rebuild resets the basis).
 // (ClpSimplex(emptyMessages = true) would skip the tables but asserts inside CLP.)
