@@ -651,6 +651,7 @@ class Filter {
     }
     if (lp == nullptr) {
       solvers_.push_back({.solver = factory_(), .cols = cols, .row_sources = sources, .rows = {}});
+      CTAMP_DEMAND_MSG(solvers_.back().solver != nullptr, "make_lp_solver returned null");
       lp = &solvers_.back();
     }
     if (reload) {
@@ -740,6 +741,7 @@ class Filter {
     }
     const auto start = Clock::now();
     std::unique_ptr<LpSolver> solver = factory_();
+    CTAMP_DEMAND_MSG(solver != nullptr, "make_lp_solver returned null");
     solver->Load(relaxed);
     const LpResult res = solver->Optimize(0, false, false);
     summary_.lp_time_s += SecondsSince(start);
@@ -875,8 +877,17 @@ FilterSummary FilterDomain(const ConstraintNetwork& network, const KinematicBoun
     summary.time_s = SecondsSince(start);
     return summary;
   };
-  if (domain->IsEmpty()) return inconsistent("the domain was empty on entry");
   const std::size_t n = network.variables.size();
+  if (n == 0) {
+    // Nothing to filter; a network without variables has no rows either. (Its only domain
+    // is the empty vector, which Domain::IsEmpty cannot tell from the empty domain.)
+    CTAMP_DEMAND(network.rows.empty() && network.kinematic.empty());
+    summary.domains_kept = 1;
+    summary.message = "consistent";
+    summary.time_s = SecondsSince(start);
+    return summary;
+  }
+  if (domain->IsEmpty()) return inconsistent("the domain was empty on entry");
   CTAMP_DEMAND_MSG(domain->lo.size() == n && domain->hi.size() == n,
                    "domain size does not match the network");
   for (std::size_t i = 0; i < n; ++i) {

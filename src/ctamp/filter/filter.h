@@ -135,7 +135,9 @@ struct FilterSummary {
 /// Alg. 1 (§VI-A): narrows `*domain` with the network's linear rows and its kinematic
 /// constraints, re-linearised by `bounds` on the current box of each TCP. On inconsistency
 /// `*domain` is made empty (Domain::MakeEmpty) and the summary says why.
-/// @param domain  one bound pair per network variable; an empty domain stays empty.
+/// @param domain  one bound pair per network variable; an empty domain stays empty (a
+///                network without variables is consistent). If Linearize throws, `*domain`
+///                is left partly narrowed (still conservative).
 /// @param cache   optional, see FilterCache; it must only ever see this network (it is
 ///                cleared when the network's size changes).
 /// @throws InputError for invalid options or a NaN bound in `*domain`; whatever

@@ -621,6 +621,16 @@ TEST(FilterTest, AnEmptyDomainStaysEmpty) {
   EXPECT_EQ(map.calls, 0);
 }
 
+TEST(FilterTest, ANetworkWithoutVariablesIsConsistent) {
+  const ConstraintNetwork net;
+  FakeMap map;
+  Domain d = InitialDomain(net);
+  EXPECT_TRUE(FilterDomain(net, map, {}, &d).consistent());
+  DomainList list = InitialDomains(net);
+  EXPECT_TRUE(FilterDomainList(net, map, {}, &list).consistent());
+  EXPECT_EQ(list.size(), 1u);
+}
+
 TEST(FilterTest, BadInputThrows) {
   const PickExample e = MakePickExample();
   FakeMap map;
