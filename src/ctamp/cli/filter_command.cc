@@ -54,13 +54,6 @@ struct FilterArgs {
   bool json = false;
 };
 
-RobotModel LoadRobotFiles(const RobotFiles& files) {
-  if (files.urdf.empty() && files.profile.empty()) return RobotModel::LoadDefault();
-  if (files.urdf.empty()) throw InputError("--profile", 0, "profile", "--profile needs --robot");
-  if (files.profile.empty()) throw InputError("--robot", 0, "robot", "--robot needs --profile");
-  return RobotModel::Load(files.urdf, files.profile);
-}
-
 /// The union over domains of each variable's interval.
 Domain UnionOf(const DomainList& domains, size_t n) {
   Domain u;
@@ -115,7 +108,8 @@ int RunFilter(const FilterArgs& args) {
   const fs::path sequence_file = ResolveDataFile(args.sequence, "sequences", ".txt");
   const Scene scene = LoadSceneArg(scene_file.string(), args.objects);
   const Sequence sequence = LoadSequence(sequence_file, scene);
-  const RobotModel robot = LoadRobotFiles(args.robot);
+  const RobotFiles robot_files = ResolveRobotFiles(args.robot);
+  const RobotModel robot = RobotModel::Load(robot_files.urdf, robot_files.profile);
 
   auto t0 = Clock::now();
   const KinematicMaps maps = LoadOrBuildMaps(robot, KinmapOptions{}, args.maps);
