@@ -52,11 +52,21 @@ TEST(SceneTest, EveryShippedSceneLoads) {
     SCOPED_TRACE(entry.path().string());
     const Scene scene = LoadScene(entry.path());
     EXPECT_FALSE(scene.objects.empty());
-    EXPECT_NE(scene.FindLocation("table"), nullptr);
-    EXPECT_NE(scene.FindBody("table"), nullptr);
+    EXPECT_FALSE(scene.locations.empty());
+    for (const MovableObject& o : scene.objects) {
+      EXPECT_NE(scene.FindLocation(o.initial_location), nullptr) << o.name;
+    }
     ++count;
   }
   EXPECT_GE(count, 3);
+}
+
+TEST(SceneTest, TheTaskScenesHaveATable) {
+  for (const char* name : {"pick_place.yaml", "stacking.yaml", "fill_glass.yaml"}) {
+    const Scene scene = LoadScene(kScenes / name);
+    EXPECT_NE(scene.FindLocation("table"), nullptr) << name;
+    EXPECT_NE(scene.FindBody("table"), nullptr) << name;
+  }
 }
 
 TEST(SceneTest, PickPlaceHasThreeCupsOnTheTableAndARack) {
