@@ -25,7 +25,7 @@ objects:
     radius: 0.04
     height: 0.09
     grasps:
-      top: {delta: 0.08, epsilon: 0.01}
+      top: {delta: 0.10, epsilon: 0.01}
       side: {delta: 0.05, epsilon: 0.05}
     stackable: true
     stack_height: 0.025
@@ -38,7 +38,7 @@ objects:
     radius: 0.04
     height: 0.09
     grasps:
-      top: {delta: 0.08, epsilon: 0.01}
+      top: {delta: 0.10, epsilon: 0.01}
       side: {delta: 0.05, epsilon: 0.05}
     stackable: true
     stack_height: 0.025
@@ -51,7 +51,7 @@ objects:
     radius: 0.04
     height: 0.09
     grasps:
-      top: {delta: 0.08, epsilon: 0.01}
+      top: {delta: 0.10, epsilon: 0.01}
       side: {delta: 0.05, epsilon: 0.05}
     stackable: true
     stack_height: 0.025
