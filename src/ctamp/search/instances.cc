@@ -239,6 +239,7 @@ Transition Apply(const Scene& scene, const SymbolicGeometricState& state, const 
     t.at_goal.q[a] = q;
     t.after.world.q[a] = q;
     t.after.world.touching[a] = -1;
+    t.after.world.released[a] = -1;
     return t;
   }
   const int i = ObjectIndex(scene, action.object);
@@ -253,11 +254,12 @@ Transition Apply(const Scene& scene, const SymbolicGeometricState& state, const 
       after.q[a] = q;
       after.held[a] = i;
       after.touching[a] = -1;
+      after.released[a] = -1;
       after.X_TO[a] = instance.X_WT.inverse() * state.world.X_WO[i];
       t.after.grasp_angle[a] = instance.grasp_angle;
       if (action.kind == ActionKind::kPickRegrasp) {
         after.held[1 - a] = -1;
-        after.touching[1 - a] = i;
+        after.released[1 - a] = i;
       }
       return t;
     }
@@ -269,7 +271,7 @@ Transition Apply(const Scene& scene, const SymbolicGeometricState& state, const 
       t.at_goal = t.during;
       t.at_goal.q[a] = q;
       t.at_goal.held[a] = -1;
-      t.at_goal.touching[a] = i;
+      t.at_goal.released[a] = i;
       t.at_goal.X_WO[i] = instance.X_WO;
       after = t.at_goal;
       t.after.orientation[i] = action.orientation;

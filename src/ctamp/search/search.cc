@@ -79,7 +79,7 @@ class SearchRun {
       solved = Expand(0, root);
       if (solved) {
         summary_.outcome = SearchOutcome::kSolved;
-        summary_.message = fmt::format("solved: {} actions", steps_.size());
+        summary_.message = fmt::format("{} actions instantiated", steps_.size());
       } else if (stop_ == Stop::kCutoff) {
         summary_.outcome = SearchOutcome::kCutoff;
         summary_.message = fmt::format("cut off after {} configurations", summary_.configs);

@@ -162,7 +162,7 @@ TEST(SearchTest, CountsIkRejectionsAndTriesTheNextGraspAngle) {
 
 TEST(SearchTest, ExhaustsTheSearchSpaceChronologically) {
   // Every place configuration collides: DFS tries each place instance under each grasp.
-  Fixture f(kPickPlace, {}, [](const WorldState& w) { return w.held[0] == -1 && w.touching[0] == 0 && w.X_WO[0].translation().x() != 0.6; });
+  Fixture f(kPickPlace, {}, [](const WorldState& w) { return w.held[0] == -1 && w.released[0] == 0 && w.X_WO[0].translation().x() != 0.6; });
   const SearchResult result = Search(f.problem, DfsOptions(3, 4));
   EXPECT_EQ(result.summary.outcome, SearchOutcome::kRejected);
   EXPECT_EQ(result.summary.samples, 3 + 3 * 4);
