@@ -143,6 +143,15 @@ std::filesystem::path FindPlotScript() {
                    "the plot script is not installed (looked beside " + data.string() + ")");
 }
 
+// Debian's interpreter, which has python3-matplotlib, unless $CTAMP_PYTHON names another; a
+// python3 first in PATH (pyenv, venv) often lacks matplotlib.
+std::string PythonInterpreter() {
+  if (const char* env = std::getenv("CTAMP_PYTHON"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  if (std::filesystem::exists("/usr/bin/python3", ec)) return "/usr/bin/python3";
+  return "python3";
+}
+
 std::string ShellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
@@ -325,14 +334,18 @@ void AddKinmapCommand(CLI::App& app) {
       const double z_cell = grid.resolution * (grid.origin.z() + layer);
       const std::string title = fmt::format("{} {} arm, {}, z = {:.3f} m", maps.robot_name(),
                                             ArmName(a), *pair, z_cell);
-      const std::string command = fmt::format("python3 {} {} {} --title {}", ShellQuote(script),
+      const std::string command = fmt::format("{} {} {} {} --title {}",
+                                              ShellQuote(PythonInterpreter()), ShellQuote(script),
                                               ShellQuote(data.string()), ShellQuote(*out),
                                               ShellQuote(title));
       const int status = std::system(command.c_str());
       std::error_code ec;
       std::filesystem::remove(data, ec);
       if (status != 0) {
-        std::fprintf(stderr, "ctamp: error: the plot script failed (%s)\n", command.c_str());
+        std::fprintf(stderr,
+                     "ctamp: error: the plot script failed (%s); it needs matplotlib "
+                     "(python3-matplotlib), set CTAMP_PYTHON to choose the interpreter\n",
+                     command.c_str());
         return kExitInternal;
       }
       std::printf("wrote %s (layer z = %.3f m)\n", out->c_str(), z_cell);

@@ -1,0 +1,82 @@
+// Kinematic-map benchmarks: build throughput (cells per second) on the fake arm and on the
+// default robot with the exact analytic IK, and Linearize calls per second.
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "ctamp/kinmap/build_maps.h"
+#include "ctamp/kinmap/fake_arm_ik.h"
+#include "ctamp/kinmap/kinematic_maps.h"
+#include "ctamp/kinmap/robot_maps.h"
+#include "ctamp/robot/ik.h"
+#include "ctamp/robot/robot_model.h"
+
+namespace ctamp {
+namespace {
+
+const RobotModel& Robot() {
+  static const RobotModel robot = RobotModel::LoadDefault();
+  return robot;
+}
+
+// One pair of the default robot at 5 cm / 0.1 rad, with 1 or 2 threads: cells/s is the figure
+// that scales to the full build (12 tested pairs x 2 arms).
+void BM_BuildOnePairDefaultRobot(benchmark::State& state) {
+  const KinmapOptions options{.resolution = 0.05, .angle_step = 0.1, .pairs = {"top/Oz1"},
+                              .threads = static_cast<int>(state.range(0)), .progress = false};
+  KinmapSummary summary;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(BuildKinematicMaps(Robot(), options, &summary));
+  }
+  state.counters["cells_per_s"] =
+      benchmark::Counter(static_cast<double>(summary.cell_tests) * state.iterations(),
+                         benchmark::Counter::kIsRate);
+  state.counters["ik_calls_per_s"] = benchmark::Counter(
+      static_cast<double>(summary.ik_calls) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BuildOnePairDefaultRobot)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One exact existence test of the default robot's analytic IK on poses of the top/Oz1 map.
+void BM_AnalyticIkHasSolution(benchmark::State& state) {
+  const auto ik = MakeIkSolver(Robot(), Arm::kLeft);
+  const MapPair pair = *FindMapPair("top/Oz1");
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<Eigen::Isometry3d> poses(1024, Eigen::Isometry3d::Identity());
+  for (auto& X : poses) {
+    X.linear() = pair.RotationAt(-3.14 + 6.28 * unit(rng));
+    X.translation() = Eigen::Vector3d(0.2 + 0.7 * unit(rng), -0.3 + 0.9 * unit(rng), 0.8 + 0.8 * unit(rng));
+  }
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ik->HasSolution(poses[i++ & 1023]));
+}
+BENCHMARK(BM_AnalyticIkHasSolution);
+
+const KinematicMaps& FakeMaps() {
+  static const KinematicMaps maps = BuildKinematicMaps(
+      FakeArmSetups(true), "fake", "id",
+      {.resolution = 0.05, .angle_step = 0.2, .pairs = {"top/Oz1"}, .threads = 2, .progress = false});
+  return maps;
+}
+
+// Linearize on random boxes of edge range(0) mm inside the fake arm's workspace.
+void BM_Linearize(benchmark::State& state) {
+  const KinematicMaps& maps = FakeMaps();
+  const double edge = state.range(0) / 1000.0;
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<Box3> boxes(1024);
+  for (Box3& b : boxes) {
+    const Eigen::Vector3d c(0.2 + 0.3 * unit(rng), 0.1 + 0.3 * unit(rng), 1.1 + 0.3 * unit(rng));
+    b.lo = c.array() - edge / 2;
+    b.hi = c.array() + edge / 2;
+  }
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(maps.Linearize(Arm::kLeft, "top/Oz1", boxes[i++ & 1023]));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Linearize)->Arg(20)->Arg(100)->Arg(300)->Arg(1000);
+
+}  // namespace
+}  // namespace ctamp

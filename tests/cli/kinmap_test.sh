@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# End-to-end test of `ctamp kinmap`: bash kinmap_test.sh <ctamp binary> <source dir>.
+# Builds coarse maps (10 cm, 0.2 rad, three pairs) in a few seconds.
+set -uo pipefail
+ctamp=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export CTAMP_CACHE_DIR=$tmp/cache
+failures=0
+
+fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
+# expect CODE PATTERN -- command...: exit code CODE and PATTERN in stdout+stderr.
+expect() {
+  local code=$1 pattern=$2
+  shift 3
+  "$@" >"$tmp/out" 2>&1
+  local rc=$?
+  [[ $rc -eq $code ]] || fail "'$*' exited $rc, expected $code: $(head -c 400 "$tmp/out")"
+  [[ -z $pattern ]] || grep -q -- "$pattern" "$tmp/out" || fail "'$*' output lacks '$pattern': $(head -c 400 "$tmp/out")"
+}
+json_get() { /usr/bin/env python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {}, {'d': d}))" "$@"; }
+
+maps=$tmp/coarse.ctkm
+expect 0 "wrote $maps" -- "$ctamp" kinmap build --resolution 0.1 --angle-step 0.2 \
+  --pair top/Oz1 --pair side/Oz1 --pair pour --quiet --out "$maps"
+[[ -f $maps ]] || fail "no map file written"
+ls "$tmp" | grep -q '\.tmp' && fail "temporary file left behind"
+
+expect 0 "justin_torso" -- "$ctamp" kinmap info "$maps"
+expect 0 "side/Oz1" -- "$ctamp" kinmap info "$maps"
+"$ctamp" kinmap info "$maps" --json >"$tmp/info.json" || fail "info --json"
+[[ $(json_get "$tmp/info.json" "len(d['pairs'])") == 3 ]] || fail "info --json: pairs"
+[[ $(json_get "$tmp/info.json" "d['resolution']") == 0.1 ]] || fail "info --json: resolution"
+[[ $(json_get "$tmp/info.json" "d['pairs'][0]['reachable_cells']['left'] > 0") == True ]] ||
+  fail "info --json: reachable cells"
+
+"$ctamp" kinmap check "$maps" --samples 3000 --seed 5 --json >"$tmp/check.json"
+rc=$?
+[[ $rc -eq 0 || $rc -eq 1 ]] || fail "check exited $rc"
+for key in samples feasible violations_cells violations_linear off_grid; do
+  [[ $(json_get "$tmp/check.json" "'$key' in d") == True ]] || fail "check --json lacks $key"
+done
+[[ $(json_get "$tmp/check.json" "d['samples']") == 3000 ]] || fail "check: samples"
+[[ $(json_get "$tmp/check.json" "d['feasible'] > 50") == True ]] || fail "check: too few feasible"
+# At cell centres only angles inside arcs narrower than the step can be missed: well under 1%.
+[[ $(json_get "$tmp/check.json" "d['violations_cells'] <= d['feasible'] // 100") == True ]] ||
+  fail "check: too many violations at cell centres: $(cat "$tmp/check.json")"
+expected_rc=$(json_get "$tmp/check.json" "0 if d['violations_cells'] + d['violations_linear'] == 0 else 1")
+[[ $rc -eq $expected_rc ]] || fail "check exited $rc, expected $expected_rc"
+"$ctamp" kinmap check "$maps" --samples 3000 --seed 5 --json >"$tmp/check2.json"
+cmp -s <(grep -v time_s "$tmp/check.json") <(grep -v time_s "$tmp/check2.json") ||
+  fail "check is not reproducible for a fixed seed"
+
+expect 0 "" -- "$ctamp" kinmap export "$maps" --arm left --pair top/Oz1 --csv "$tmp/top.csv"
+[[ $(head -1 "$tmp/top.csv") == "x,y,z,reachable,gamma_min,gamma_max" ]] || fail "export header"
+cells=$(json_get "$tmp/info.json" "d['arms']['left']['cells']")
+[[ $(($(wc -l <"$tmp/top.csv") - 1)) -eq $cells ]] || fail "export: not every cell"
+grep -q ',1,' "$tmp/top.csv" || fail "export: no reachable cell"
+"$ctamp" kinmap export "$maps" --arm right --pair pour >"$tmp/pour.csv" || fail "export to stdout"
+[[ $(wc -l <"$tmp/pour.csv") -eq $((cells + 1)) ]] || fail "export to stdout: not every cell"
+
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  expect 0 "wrote $tmp/slice.png" -- "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 \
+    --z 0.9 --out "$tmp/slice.png"
+  [[ $(head -c 4 "$tmp/slice.png" | tail -c 3) == PNG ]] || fail "plot: not a PNG"
+fi
+
+# Bad files: refused with exit 2 and a message naming what is wrong.
+head -c 100 "$maps" >"$tmp/cut.ctkm"
+expect 2 "truncated at byte 100" -- "$ctamp" kinmap info "$tmp/cut.ctkm"
+cp "$maps" "$tmp/flip.ctkm"
+printf '\x55' | dd of="$tmp/flip.ctkm" bs=1 seek=5000 conv=notrunc status=none
+expect 2 "checksum mismatch" -- "$ctamp" kinmap info "$tmp/flip.ctkm"
+cp "$maps" "$tmp/v9.ctkm"
+printf '\x09' | dd of="$tmp/v9.ctkm" bs=1 seek=8 conv=notrunc status=none
+expect 2 "format version 9 not supported" -- "$ctamp" kinmap info "$tmp/v9.ctkm"
+expect 2 "bad magic" -- "$ctamp" kinmap info "$src/tests/data/bad/kinmap/not_a_map.ctkm"
+expect 2 "truncated" -- "$ctamp" kinmap info "$src/tests/data/bad/kinmap/short_header.ctkm"
+expect 2 "cannot open" -- "$ctamp" kinmap info "$tmp/missing.ctkm"
+# Maps of another robot: the identity string rewritten, the checksum made valid again.
+/usr/bin/env python3 - "$maps" "$tmp/other.ctkm" <<'PY'
+import struct, sys, zlib
+data = bytearray(open(sys.argv[1], "rb").read())
+name_len = struct.unpack_from("<I", data, 20)[0]
+ident_at = 24 + name_len + 4
+data[ident_at] = ord("0") if data[ident_at] != ord("0") else ord("1")
+struct.pack_into("<I", data, len(data) - 4, zlib.crc32(bytes(data[:-4])))
+open(sys.argv[2], "wb").write(bytes(data))
+PY
+expect 2 "built for robot hash" -- "$ctamp" kinmap check "$tmp/other.ctkm" --samples 10
+
+# Bad options.
+expect 2 "resolution" -- "$ctamp" kinmap build --resolution -1 --out "$tmp/x.ctkm" --quiet
+expect 2 "angle_step" -- "$ctamp" kinmap build --angle-step 0 --out "$tmp/x.ctkm" --quiet
+expect 2 "unknown map pair" -- "$ctamp" kinmap build --pair top/Oz7 --out "$tmp/x.ctkm" --quiet
+expect 2 "left or right" -- "$ctamp" kinmap export "$maps" --arm middle --pair top/Oz1
+expect 2 "no map pair" -- "$ctamp" kinmap export "$maps" --arm left --pair side/Ox1
+expect 2 "outside" -- "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 --z 9 --out "$tmp/p.png"
+expect 2 "samples" -- "$ctamp" kinmap check "$maps" --samples 0
+expect 2 "needs --profile" -- "$ctamp" kinmap build --robot "$src/data/robots/justin_torso.urdf" --out "$tmp/x.ctkm"
+[[ -e $tmp/x.ctkm ]] && fail "a refused build wrote a file"
+
+if [[ $failures -gt 0 ]]; then
+  echo "kinmap_test: $failures failure(s)" >&2
+  exit 1
+fi
+echo "kinmap_test: all passed"
