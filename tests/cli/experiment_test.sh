@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# End-to-end test of `ctamp experiment`: bad options exit 2; small runs of every experiment write
+# a well-formed runs.csv and summary.json without false rejections; the same seed gives the same
+# rows (times aside) with 1 or 2 jobs; filter-scaling writes its CSV; plots when matplotlib works.
+# Usage: bash experiment_test.sh <ctamp binary> <source dir>
+set -u
+ctamp=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+export CTAMP_PLOT_SCRIPT="$src/scripts/plot_experiment.py"
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+expect_exit() {
+  local want=$1
+  shift
+  "$ctamp" "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [ "$got" != "$want" ]; then
+    fail "ctamp $* exited $got, expected $want"
+    sed 's/^/  | /' "$tmp/err" | head -5
+  fi
+}
+
+# Bad input: exit 2 with a message naming the option.
+expect_exit 2 experiment juggling --out "$tmp/x"
+grep -q "NAME" "$tmp/err" || fail "unknown experiment: message does not name NAME"
+expect_exit 2 experiment stacking --out "$tmp/x" --runs 0
+grep -q -- "--runs" "$tmp/err" || fail "--runs 0: message does not name --runs"
+expect_exit 2 experiment stacking --out "$tmp/x" --algorithms dfs,bfs
+expect_exit 2 experiment stacking --out "$tmp/x" --jobs 0
+expect_exit 2 experiment stacking --out "$tmp/x" --time-limit -1
+expect_exit 2 experiment stacking
+
+small=(--runs 2 --seed 5 --place-samples 40 --pour-samples 40 --max-configs 40 --time-limit 30
+       --path-time-limit 0.5 --quiet)
+
+check_dir() {  # check_dir DIR NAME
+  python3 - "$1" "$2" <<'PY' || fail "$2: malformed output"
+import csv, json, sys
+d, name = sys.argv[1], sys.argv[2]
+rows = list(csv.DictReader(open(d + "/runs.csv")))
+assert list(rows[0].keys()) == ["run", "seed", "algorithm", "outcome", "configs", "samples",
+    "time_s", "overhead_s", "filter_time_s", "path_time_s", "ik_calls", "collision_checks"], rows[0]
+assert [(r["run"], r["algorithm"]) for r in rows] == [("0", "dfs"), ("0", "saf"), ("1", "dfs"), ("1", "saf")]
+assert all(r["outcome"] in ("solved", "rejected", "cutoff", "timeout") for r in rows)
+assert all(int(r["configs"]) <= 40 and float(r["time_s"]) >= 0 for r in rows)
+s = json.load(open(d + "/summary.json"))
+assert s["experiment"] == name and s["runs"] == 2
+for a in ("dfs", "saf"):
+    for k in ("configs", "time_s"):
+        assert all(q in s["algorithms"][a][k] for q in ("mean", "median", "p10", "p90"))
+c = s["comparison"]
+assert c["false_rejections"] == 0, c
+assert "same_solution_rate" in c
+PY
+}
+
+for name in pick-place stacking fill-glass reject-pick-place reject-stacking reject-fill-glass; do
+  expect_exit 0 experiment "$name" --out "$tmp/$name" "${small[@]}" --jobs 2 --no-plot
+  check_dir "$tmp/$name" "$name"
+done
+
+# Determinism: the same seed with one job gives the same rows but for the times.
+expect_exit 0 experiment stacking --out "$tmp/stacking-1" "${small[@]}" --jobs 1 --no-plot
+strip() { cut -d, -f1-6,11,12 "$1"; }
+diff <(strip "$tmp/stacking/runs.csv") <(strip "$tmp/stacking-1/runs.csv") >/dev/null ||
+  fail "stacking: rows differ between --jobs 2 and --jobs 1 with the same seed"
+
+# Plots, when matplotlib is present.
+if python3 -c "import matplotlib" 2>/dev/null; then
+  python3 "$src/scripts/plot_experiment.py" "$tmp/stacking" || fail "plot script failed"
+  [ -s "$tmp/stacking/experiment.png" ] || fail "no experiment.png"
+fi
+
+# The filtering-time study.
+expect_exit 0 experiment filter-scaling --out "$tmp/scaling" --max-actions 3 --repeats 1 --quiet --no-plot
+python3 - "$tmp/scaling/filter_scaling.csv" <<'PY' || fail "filter-scaling: malformed CSV"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 6, rows
+assert list(rows[0].keys())[:5] == ["task", "num_actions", "num_variables", "num_constraints", "filter_ms"]
+assert rows[0]["num_variables"] == "32"
+PY
+expect_exit 2 experiment filter-scaling --out "$tmp/scaling" --max-actions 11
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "experiment_test: all passed"
