@@ -32,6 +32,7 @@ void AddKinmapCommand(CLI::App& app);
 void AddFilterCommand(CLI::App& app);
 void AddRobotCommand(CLI::App& app);
 void AddSceneCommand(CLI::App& app);
+void AddExperimentCommand(CLI::App& app);
 
 
 }  // namespace ctamp::cli

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   AddKinmapCommand(app);
   AddFilterCommand(app);
   AddSceneCommand(app);
+  AddExperimentCommand(app);
 
   try {
     app.parse(argc, argv);
