@@ -65,8 +65,14 @@ class AnalyticSrsIk final : public IkSolver {
   /// Exact: true iff some psi and branch give joint angles within the limits (up to arcs of
   /// measure zero, i.e. tangential contact with a limit). Rejects on the wrist distance first.
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override;
-  /// The solution closest to q_near: a psi grid over every feasible arc of every branch, then
-  /// a golden-section refinement of the best one.
+  /// A solution within limits close to q_near: per elbow branch a 12-point arm-angle grid
+  /// started at the psi whose shoulder rotation is nearest q_near's, extra samples where a
+  /// middle joint passes near its singularity, then golden-section refinement of the best
+  /// (branch, sign) candidates. Exact whenever q_near is itself a solution (distance 0); on
+  /// random poses with q_near at mid-range it is within 1e-3 rad of the closest of a 3600-point
+  /// arm-angle scan in 98% of the cases (worst seen 0.16 rad): thin arcs between grid points
+  /// can be missed for *closeness* (never for existence: when the grid finds nothing, the arc
+  /// midpoints of the exact analysis are used, so it succeeds whenever HasSolution does).
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                           const JointVector& q_near) const override;
   bool IsAnalytic() const override { return true; }
