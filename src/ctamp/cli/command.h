@@ -33,6 +33,7 @@ void AddFilterCommand(CLI::App& app);
 void AddRobotCommand(CLI::App& app);
 void AddSceneCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
+void AddViewCommand(CLI::App& app);
 
 
 }  // namespace ctamp::cli

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   AddFilterCommand(app);
   AddSceneCommand(app);
   AddExperimentCommand(app);
+  AddViewCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -87,9 +87,12 @@ int RunView(ViewArgs& args) {
     }
   }
 
-  ViewerInputs inputs{.robot = &robot, .scene = &scene, .solution = &solution,
-                      .solution_file = args.solution,
-                      .sequence = sequence ? &*sequence : nullptr};
+  ViewerInputs inputs;
+  inputs.robot = &robot;
+  inputs.scene = &scene;
+  inputs.solution = &solution;
+  inputs.solution_file = args.solution;
+  inputs.sequence = sequence ? &*sequence : nullptr;
   if (args.filter) {
     if (!sequence) throw InputError("--filter", 0, "filter", "needs the sequence: pass --sequence");
     const KinematicMaps maps = LoadOrBuildMaps(robot, {}, args.maps);
