@@ -301,7 +301,10 @@ class Builder {
           AddRow({{tcp[c], 1.0}, {prepared[c], -1.0}}, 0.0, 0.0, ConstraintKind::kPour, action,
                  pos + " " + kCoord[c]);
         }
-        AddRow({{tcp[3], 1.0}}, kPi / 2, kPi / 2, ConstraintKind::kPour, action,
+        const MovableObject& bottle = scene_.objects[ObjectIndex(a.object, &a)];
+        CTAMP_DEMAND_MSG(bottle.pour.has_value(), "checked at pour_prepare: " + a.text);
+        const double end = PourEndAngle(*bottle.pour);
+        AddRow({{tcp[3], 1.0}}, end, end, ConstraintKind::kPour, action,
                "C_Pour3(" + std::to_string(action) + ") gamma");
         AddKinematic(a.arm, std::string(kPourPairName), tcp, action);
         pour_prepare_tcp_[Index(a.arm)] = {-1, -1, -1, -1};
@@ -356,6 +359,14 @@ ConstraintNetwork BuildNetwork(const Scene& scene, const Sequence& sequence,
 ConstraintNetwork BuildNetworkPrefix(const Scene& scene, const Sequence& sequence, int num_actions,
                                      const NetworkOptions& options) {
   return Builder(scene, sequence, options).Build(num_actions);
+}
+
+double PourEndAngle(const PourParams& pour) {
+  // Rot(+x, gamma) takes the upright bottle's axis z to (0, -sin gamma, cos gamma): its mouth
+  // swings towards -y for +pi/2 and +y for -pi/2, i.e. towards the target when the sign of
+  // gamma is that of the TCP's y offset from the target.
+  const double y = 0.5 * (pour.tcp_offset.lo.y() + pour.tcp_offset.hi.y());
+  return y < 0 ? -kPi / 2 : kPi / 2;
 }
 
 PlacementRegion PlacementRegionFor(const Location& location, const MovableObject& object,

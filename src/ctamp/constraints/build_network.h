@@ -17,6 +17,7 @@ struct Scene;
 struct Sequence;
 struct Location;
 struct MovableObject;
+struct PourParams;
 
 /// Options of BuildNetwork.
 struct NetworkOptions {
@@ -69,6 +70,11 @@ struct PlacementRegion {
 };
 PlacementRegion PlacementRegionFor(const Location& location, const MovableObject& object,
                                    Orientation orientation);
+
+/// The TCP angle about the pour axis (+x) at the end of a pour (C_Pour3, Fig. 13): a quarter
+/// turn that tips the bottle's mouth towards the target, +π/2 when the TCP stands on the +y
+/// side of the target before pouring (pour.tcp_offset), -π/2 when on the -y side.
+double PourEndAngle(const PourParams& pour);
 
 /// The constraint instance a row belongs to: its label up to the first space, e.g. "C_G(1)".
 std::string_view ConstraintInstanceName(const LinearRow& row);

@@ -488,7 +488,16 @@ TEST(NetworkTest, PourConstraintsOfFigure13) {
   EXPECT_EQ(FindRow(net, "C_Pour1(5) gamma")->lo, 0.0);
   const LinearRow* pour3 = FindRow(net, "C_Pour3(6) gamma");
   ASSERT_NE(pour3, nullptr);
-  EXPECT_NEAR(pour3->lo, kPi / 2, 1e-15);
+  // The bottle's TCP stands on the -y side of the glass: tipping by -pi/2 about +x brings
+  // its mouth over the glass.
+  EXPECT_NEAR(pour3->lo, -kPi / 2, 1e-15);
+  EXPECT_EQ(pour3->lo, pour3->hi);
+  const Eigen::Vector3d mouth = Rotation(Eigen::Vector3d::UnitX(), pour3->lo) * Eigen::Vector3d::UnitZ();
+  EXPECT_GT(mouth.y(), 0.99);
+  PourParams left_side = *scene.objects[1].pour;
+  left_side.tcp_offset.lo.y() = 0.1;
+  left_side.tcp_offset.hi.y() = 0.2;
+  EXPECT_NEAR(PourEndAngle(left_side), kPi / 2, 1e-15);
   ASSERT_EQ(net.kinematic.size(), 5u);
   EXPECT_EQ(net.kinematic[3].pair, MapPairName(GraspType::kSide, Orientation::kOz1));
   EXPECT_EQ(net.kinematic[4].pair, kPourPairName);
