@@ -43,23 +43,22 @@ const Poses& TestPoses() {
       p.q.push_back(q);
       p.reachable.push_back(Robot().TcpPose(Arm::kLeft, q));
     }
-    const Eigen::Vector3d S = Robot().ArmBasePose(Arm::kLeft).translation();
+    // The wrist centre of a TCP pose, from the canonical SRS form, and its reachable range
+    // |d_se - d_ew| .. d_se + d_ew (the elbow limit ±120° keeps the lower bound above that).
+    const SrsGeometry& g = Ik().geometry();
+    const Eigen::Vector3d S = g.X_WC.translation();
     while (p.limit_fail.size() < 1000 || p.out_of_reach.size() < 1000) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.linear() =
           Eigen::Quaterniond(Eigen::Vector4d(s(rng), s(rng), s(rng), s(rng)).normalized())
               .toRotationMatrix();
       X.translation() = S + 1.2 * Eigen::Vector3d(s(rng), s(rng), s(rng));
-      const double d = (X.translation() - S).norm();
-      if (d > 1.1 && p.out_of_reach.size() < 1000) {
-        p.out_of_reach.push_back(X);
-      } else if (d < 0.9 && !Ik().HasSolution(X) && !Ik().FeasibleIntervals(X).size() &&
-                 p.limit_fail.size() < 1000) {
-        // wrist within reach? keep only those rejected beyond the distance test
-        Eigen::Isometry3d W = X * Robot().arm(Arm::kLeft).X_FT.inverse();
-        const double dw = (W.translation() - S).norm();
-        (void)dw;
-        p.limit_fail.push_back(X);
+      const double wrist = (g.X_WC.inverse() * X * g.X_7T.inverse()).translation().norm();
+      if (wrist > g.d_se + g.d_ew + 0.05) {
+        if (p.out_of_reach.size() < 1000) p.out_of_reach.push_back(X);
+      } else if (wrist > 0.45 && wrist < g.d_se + g.d_ew - 0.01 && !Ik().HasSolution(X)) {
+        // The wrist is well within reach: the pose fails only on the joint limits.
+        if (p.limit_fail.size() < 1000) p.limit_fail.push_back(X);
       }
     }
     return p;

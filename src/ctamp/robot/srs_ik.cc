@@ -213,7 +213,7 @@ bool AnalyticSrsIk::MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d
   return true;
 }
 
-int AnalyticSrsIk::CriticalAngles(const Branch& b, double* out) const {
+int AnalyticSrsIk::CriticalAngles(const Branch& b, double* out, int groups) const {
   int n = 0;
   const auto add_group = [&](const Eigen::Matrix3d& A, const Eigen::Matrix3d& B,
                              const Eigen::Matrix3d& C, int j1) {
@@ -247,8 +247,8 @@ int AnalyticSrsIk::CriticalAngles(const Branch& b, double* out) const {
                     -s * C(2, 0) - c * C(2, 1), out + n);
     }
   };
-  add_group(b.As, b.Bs, b.Cs, 0);
-  add_group(b.Aw, b.Bw, b.Cw, 4);
+  if (groups & 1) add_group(b.As, b.Bs, b.Cs, 0);
+  if (groups & 2) add_group(b.Aw, b.Bw, b.Cw, 4);
   // Insertion sort: at most 28 values.
   for (int i = 1; i < n; ++i) {
     const double v = out[i];
@@ -308,40 +308,126 @@ inline bool GroupAngles(const Eigen::Matrix3d& R, double s, const double* lo, co
 
 }  // namespace
 
+int AnalyticSrsIk::GroupBits(const Eigen::Matrix3d& R, int j1) const {
+  // Bits (plus, minus) of one z-y-z group; the - branch is (a1 + pi, -a2, a3 + pi), so one
+  // acos and two atan2 serve both (the singular case needs the full treatment).
+  if (R(0, 2) * R(0, 2) + R(1, 2) * R(1, 2) < 1e-14) {
+    double a[3];
+    return (GroupAngles(R, 1.0, &lo_[j1], &hi_[j1], 0, 0, a) ? 1 : 0) |
+           (GroupAngles(R, -1.0, &lo_[j1], &hi_[j1], 0, 0, a) ? 2 : 0);
+  }
+  const double a2 = std::acos(Clamp1(R(2, 2)));
+  const bool p2 = InLimits(a2, lo_[j1 + 1], hi_[j1 + 1]);
+  const bool m2 = InLimits(-a2, lo_[j1 + 1], hi_[j1 + 1]);
+  if (!p2 && !m2) return 0;
+  const double a1 = std::atan2(R(1, 2), R(0, 2));
+  const double a3 = std::atan2(R(2, 1), -R(2, 0));
+  int bits = 0;
+  if (p2 && InLimits(a1, lo_[j1], hi_[j1]) && InLimits(a3, lo_[j1 + 2], hi_[j1 + 2])) bits |= 1;
+  if (m2 && InLimits(a1 + kPi, lo_[j1], hi_[j1]) && InLimits(a3 + kPi, lo_[j1 + 2], hi_[j1 + 2])) {
+    bits |= 2;
+  }
+  return bits;
+}
+
 int AnalyticSrsIk::Feasibility(const Branch& b, double psi) const {
   const double s = std::sin(psi), c = std::cos(psi);
-  double a[3];
-  const Eigen::Matrix3d Rs = b.As * s + b.Bs * c + b.Cs;
-  int mask = 0;
-  if (GroupAngles(Rs, 1.0, &lo_[0], &hi_[0], 0, 0, a)) mask |= 1;
-  if (GroupAngles(Rs, -1.0, &lo_[0], &hi_[0], 0, 0, a)) mask |= 2;
-  if (mask == 0) return 0;
-  const Eigen::Matrix3d Rw = b.Aw * s + b.Bw * c + b.Cw;
-  if (GroupAngles(Rw, 1.0, &lo_[4], &hi_[4], 0, 0, a)) mask |= 4;
-  if (GroupAngles(Rw, -1.0, &lo_[4], &hi_[4], 0, 0, a)) mask |= 8;
-  return mask;
+  const int shoulder = GroupBits(b.As * s + b.Bs * c + b.Cs, 0);
+  if (shoulder == 0) return 0;
+  return shoulder | (GroupBits(b.Aw * s + b.Bw * c + b.Cw, 4) << 2);
 }
+
+namespace {
+
+// Feasible arcs of one group as segments of [-pi, pi), sorted, from its sorted critical
+// angles and a feasibility test at each arc's midpoint (wrapped arcs are split in two).
+template <typename Test>
+int FeasibleSegments(const double* crit, int n, Test&& feasible, double (*seg)[2]) {
+  if (n == 0) {
+    if (!feasible(0.0)) return 0;
+    seg[0][0] = -kPi;
+    seg[0][1] = kPi;
+    return 1;
+  }
+  int m = 0;
+  for (int i = 0; i + 1 < n; ++i) {
+    if (crit[i + 1] > crit[i] && feasible(0.5 * (crit[i] + crit[i + 1]))) {
+      if (m > 0 && seg[m - 1][1] == crit[i]) {
+        seg[m - 1][1] = crit[i + 1];
+      } else {
+        seg[m][0] = crit[i];
+        seg[m][1] = crit[i + 1];
+        ++m;
+      }
+    }
+  }
+  // The wrapping arc [crit[n-1], crit[0] + 2 pi].
+  const double lo = crit[n - 1], hi = crit[0] + kTwoPi;
+  if (hi > lo && feasible(Wrap(0.5 * (lo + hi)))) {
+    // Its two pieces: [lo, pi) at the end and [-pi, crit[0]) at the start.
+    if (m > 0 && seg[m - 1][1] == lo) {
+      seg[m - 1][1] = kPi;
+    } else {
+      seg[m][0] = lo;
+      seg[m][1] = kPi;
+      ++m;
+    }
+    if (crit[0] > -kPi) {
+      for (int k = m; k > 0; --k) {
+        seg[k][0] = seg[k - 1][0];
+        seg[k][1] = seg[k - 1][1];
+      }
+      seg[0][0] = -kPi;
+      seg[0][1] = crit[0];
+      ++m;
+    }
+  }
+  return m;
+}
+
+// True when the arc [lo, hi] (lo in [-pi, pi), hi < lo + 2 pi) overlaps one of the segments
+// on an interval of positive length.
+bool Overlaps(double lo, double hi, const double (*seg)[2], int n) {
+  for (int k = 0; k < n; ++k) {
+    if (std::min(hi, seg[k][1]) > std::max(lo, seg[k][0])) return true;
+    if (hi > kPi && std::min(hi - kTwoPi, seg[k][1]) > std::max(-kPi, seg[k][0])) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   Eigen::Matrix3d R07;
   Eigen::Vector3d p_CW;
   if (!WristTarget(X_WT, &R07, &p_CW)) return false;
   Branch b;
-  double crit[32];
+  double crit[16];
+  double shoulder[18][2];
+  // Per psi the shoulder and wrist branches are independent (pitfall 4): the feasible set is
+  // (shoulder arcs) ∩ (wrist arcs), each from its own critical angles.
   for (int elbow : {1, -1}) {
     if (!MakeBranch(R07, p_CW, elbow, &b)) continue;
-    const int n = CriticalAngles(b, crit);
-    const auto ok = [&](double psi) {
-      const int m = Feasibility(b, psi);
-      return (m & 3) != 0 && (m & 12) != 0;
-    };
-    if (n == 0) {
-      if (ok(0.0)) return true;
-    } else {
-      for (int i = 0; i + 1 < n; ++i) {
-        if (crit[i + 1] > crit[i] && ok(0.5 * (crit[i] + crit[i + 1]))) return true;
+    int n = CriticalAngles(b, crit, 1);
+    const int ns = FeasibleSegments(crit, n, [&](double psi) {
+      return GroupBits(b.As * std::sin(psi) + b.Bs * std::cos(psi) + b.Cs, 0) != 0;
+    }, shoulder);
+    if (ns > 0) {
+      // Wrist arcs one by one, stopping at the first that meets a shoulder arc.
+      n = CriticalAngles(b, crit, 2);
+      const auto wrist_ok = [&](double psi) {
+        return GroupBits(b.Aw * std::sin(psi) + b.Bw * std::cos(psi) + b.Cw, 4) != 0;
+      };
+      if (n == 0) {
+        if (wrist_ok(0.0)) return true;
+      } else {
+        for (int i = 0; i < n; ++i) {
+          const double lo = crit[i], hi = i + 1 < n ? crit[i + 1] : crit[0] + kTwoPi;
+          if (hi > lo && Overlaps(lo, hi, shoulder, ns) && wrist_ok(Wrap(0.5 * (lo + hi)))) {
+            return true;
+          }
+        }
       }
-      if (ok(0.5 * (crit[n - 1] + crit[0] + kTwoPi))) return true;
     }
     if (b.q4 == 0.0) break;  // both elbow signs are the same configuration
   }

@@ -94,8 +94,12 @@ class AnalyticSrsIk final : public IkSolver {
   // Bit mask of feasible (shoulder, wrist) signs at psi: bits 0/1 shoulder +/-, bits 2/3
   // wrist +/-.
   int Feasibility(const Branch& b, double psi) const;
-  // Sorted critical arm angles of a branch (limit crossings and singular points).
-  int CriticalAngles(const Branch& b, double* out) const;
+  // Feasibility bits (plus 1, minus 2) of one z-y-z group (j1 = 0 shoulder, 4 wrist) with
+  // rotation R.
+  int GroupBits(const Eigen::Matrix3d& R, int j1) const;
+  // Sorted critical arm angles of a branch (limit crossings and singular points) of the
+  // groups in the mask (1 shoulder, 2 wrist); at most 14 per group.
+  int CriticalAngles(const Branch& b, double* out, int groups = 3) const;
   // Canonical wrist target; false when the wrist is out of reach for both elbow signs.
   bool WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* R07, Eigen::Vector3d* p_CW) const;
   // URDF joint angles of the four (shoulder, wrist) sign combinations at psi, index
