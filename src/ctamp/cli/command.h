@@ -29,9 +29,11 @@ RobotFiles ResolveRobotFiles(const RobotFiles& files);
 
 // One registration function per command family, each in its own *_command.cc.
 void AddKinmapCommand(CLI::App& app);
-void AddFilterCommand(CLI::App& app);
 void AddRobotCommand(CLI::App& app);
+void AddFilterCommand(CLI::App& app);
 void AddSceneCommand(CLI::App& app);
+void AddSolveCommand(CLI::App& app);
+void AddDemoCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
 

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   AddKinmapCommand(app);
   AddFilterCommand(app);
   AddSceneCommand(app);
+  AddSolveCommand(app);
+  AddDemoCommand(app);
   AddExperimentCommand(app);
   AddViewCommand(app);
 

@@ -212,9 +212,13 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
     case ActionKind::kPour: {
       const Eigen::Isometry3d X_WT_before = HeldTcpPose(state, arm);
       instance.X_WT = PourTemplate();
-      instance.X_WT.linear() = Rotation(Eigen::Vector3d::UnitX(), kPi / 2) * instance.X_WT.linear();
+      CTAMP_DEMAND(object.pour.has_value());
+      // The quarter turn about +x that tips the bottle towards the target (C_Pour3).
+      const double end_angle = PourEndAngle(*object.pour);
+      instance.X_WT.linear() =
+          Rotation(Eigen::Vector3d::UnitX(), end_angle) * instance.X_WT.linear();
       instance.X_WT.translation() = X_WT_before.translation();
-      instance.tcp_angle = kPi / 2;
+      instance.tcp_angle = end_angle;
       instance.moves_object = true;
       instance.X_WO = instance.X_WT * state.world.X_TO[Index(arm)];
       instance.object_angle = state.angle[i];
