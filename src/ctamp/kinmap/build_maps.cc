@@ -102,10 +102,11 @@ std::string KinmapSummary::BriefReport() const {
   return fmt::format(
       "built {} pairs x 2 arms ({} tested, the rest equivalent) in {:.2f} s on {} threads: {} "
       "cells in reach of {} per pair, {} cell tests ({:.0f} cells/s), {} angle samples, {} IK "
-      "calls ({} skipped by the wrist filter; filter left {}, right {}), {} reachable cells",
+      "calls ({} skipped by the wrist filter; filter left {}, right {}), {} reachable cells{}",
       pairs, tested_pairs, build_time_s, threads, cells_in_reach, cells, cell_tests, CellsPerSecond(),
       angle_tests, ik_calls, angle_tests - ik_calls, wrist_filter[0] ? "on" : "off",
-      wrist_filter[1] ? "on" : "off", reachable_cells);
+      wrist_filter[1] ? "on" : "off", reachable_cells,
+      mirrored ? "; right arm derived from the left by mirror symmetry" : "");
 }
 
 KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::string robot_name,
@@ -169,7 +170,33 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
       }
     }
   }
+  // Mirror symmetry: right pair P at gamma in cell (i, j, k) is the left pose M R D at the
+  // mirrored cell (i, size_y - 1 - j, k), which is mirror pair V of P at -gamma; V must be a
+  // tested pair up to RelatePairs.
+  std::vector<PairSource> mirror_source(num_pairs);
+  bool mirrored = false;
+  if (arms[1].mirror_D && grids[1].size == grids[0].size &&
+      grids[1].origin == Eigen::Vector3i(grids[0].origin.x(),
+                                         -(grids[0].origin.y() + grids[0].size.y() - 1),
+                                         grids[0].origin.z())) {
+    const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
+    mirrored = true;
+    for (int pr : tested) {
+      const MapPair image{.name = "", .R_p = M * pairs[pr].R_p * *arms[1].mirror_D,
+                          .axis = M * pairs[pr].axis};
+      for (int q : tested) {
+        if (const auto relation = RelatePairs(image, pairs[q])) {
+          mirror_source[pr] = *relation;
+          mirror_source[pr].pair = q;
+          break;
+        }
+      }
+      if (mirror_source[pr].pair < 0) mirrored = false;
+    }
+  }
   s.cells_in_reach = static_cast<std::int64_t>(work.size());
+  if (mirrored) std::erase_if(work, [](const WorkCell& w) { return w.arm == 1; });
+  s.mirrored = mirrored;
 
   // Raw (not yet unwrapped) arcs, one slot per (arm, pair, cell).
   std::array<std::vector<Arc>, 2> arcs;
@@ -241,6 +268,26 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     progress.Finish();
   }
 
+  if (mirrored) {
+    const MapGrid& g = grids[1];
+    const std::size_t n = g.CellCount();
+    for (int pr : tested) {
+      const PairSource& src = mirror_source[pr];
+      for (std::size_t c = 0; c < n; ++c) {
+        const Eigen::Vector3i ijk = g.Coords(static_cast<int>(c));
+        const std::size_t from =
+            src.pair * n + g.Index(ijk.x(), g.size.y() - 1 - ijk.y(), ijk.z());
+        const std::size_t to = pr * n + c;
+        reachable[1][to] = reachable[0][from];
+        if (!reachable[0][from]) continue;
+        const Arc& arc = arcs[0][from];
+        // Left gamma' = delta - gamma (same axis) or delta + gamma (reversed), gamma' = ...
+        arcs[1][to] = src.reversed ? Arc{arc.lo - src.delta, arc.hi - src.delta}
+                                   : Arc{src.delta - arc.hi, src.delta - arc.lo};
+      }
+    }
+  }
+
   // Arcs of the pairs not tested, from their source pair's raw arcs.
   for (int a = 0; a < 2; ++a) {
     const std::size_t n = grids[a].CellCount();
@@ -290,7 +337,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
   s.threads = threads;
   s.pairs = num_pairs;
   s.tested_pairs = num_tested;
-  s.cell_tests = s.cells_in_reach * num_tested;
+  s.cell_tests = static_cast<std::int64_t>(work.size()) * num_tested;
   s.build_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (summary != nullptr) *summary = s;
   return KinematicMaps(std::move(robot_name), std::move(robot_identity), options.resolution, step,

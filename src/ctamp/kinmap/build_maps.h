@@ -38,6 +38,12 @@ struct ArmSetup {
   std::function<std::unique_ptr<IkSolver>()> make_ik;
   /// Applied before each IK call when present. Must be a necessary condition for IK.
   std::optional<WristFilter> wrist;
+  /// Right arm only, set by a caller that has checked that the robot is mirror-symmetric about
+  /// the world xz-plane (MirrorSymmetry in robot_maps.h): this arm has an IK solution at (p, R)
+  /// exactly when the left arm has one at (M p, M R D), M = diag(1, -1, 1). The build then
+  /// derives this arm's maps from the left arm's, when the two grids mirror each other and
+  /// every pair's mirror image is a pair of the build; otherwise it tests this arm as well.
+  std::optional<Eigen::Matrix3d> mirror_D;
 };
 
 /// Options of BuildKinematicMaps.
@@ -71,6 +77,8 @@ struct KinmapSummary {
   std::int64_t ik_calls = 0;         ///< of those, the samples that passed the wrist filter
   std::int64_t reachable_cells = 0;  ///< (cell, pair) combinations with a feasible angle
   std::array<bool, 2> wrist_filter{false, false};
+  /// True when the right arm's maps were derived from the left arm's by mirror symmetry.
+  bool mirrored = false;
   /// Cells (per pair) tested per second of wall time.
   double CellsPerSecond() const;
   /// A few lines for the command line.

@@ -57,12 +57,14 @@ class FakeArmIk final : public IkSolver {
   double reach_;
 };
 
-/// Two fake arms, shoulders at (0, ±0.25, 1.4) with reach 0.6, with or without the wrist filter.
-inline std::array<ArmSetup, 2> FakeArmSetups(bool wrist_filter) {
+/// Two fake arms, shoulders at (0, ±shoulder_y, 1.4) with reach 0.6, with or without the wrist
+/// filter. The right arm is the left one's mirror image with D = diag(1, -1, 1) (the rule of
+/// FakeArmIk is invariant under it), but mirror_D is left unset.
+inline std::array<ArmSetup, 2> FakeArmSetups(bool wrist_filter, double shoulder_y = 0.25) {
   std::array<ArmSetup, 2> arms;
   const double reach = 0.6;
   for (int a = 0; a < 2; ++a) {
-    const Eigen::Vector3d p_WS(0.0, a == 0 ? 0.25 : -0.25, 1.4);
+    const Eigen::Vector3d p_WS(0.0, a == 0 ? shoulder_y : -shoulder_y, 1.4);
     arms[a].p_W_shoulder = p_WS;
     arms[a].reach = reach;
     arms[a].make_ik = [p_WS, reach] { return std::make_unique<FakeArmIk>(p_WS, reach); };

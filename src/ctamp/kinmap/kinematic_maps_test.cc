@@ -186,6 +186,38 @@ TEST(KinematicMapsTest, ResultDoesNotDependOnThreadsOrTheWristFilter) {
   EXPECT_GT(with_filter.reachable_cells, 0);
 }
 
+TEST(KinematicMapsTest, MirrorSymmetryDerivesTheRightArmConservatively) {
+  // Shoulders at ±0.27 so that the two grids mirror each other exactly.
+  std::array<ArmSetup, 2> arms = FakeArmSetups(true, 0.27);
+  arms[1].mirror_D = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  KinmapSummary mirrored, direct;
+  const KinematicMaps maps = BuildKinematicMaps(arms, "fake", "id", Coarse(), &mirrored);
+  BuildKinematicMaps(FakeArmSetups(true, 0.27), "fake", "id", Coarse(), &direct);
+  ASSERT_TRUE(mirrored.mirrored);
+  EXPECT_FALSE(direct.mirrored);
+  EXPECT_EQ(2 * mirrored.angle_tests, direct.angle_tests);
+  const ArmMaps& am = maps.arm(Arm::kRight);
+  const FakeArmIk ik(am.p_W_shoulder, am.reach);
+  int feasible = 0;
+  for (int p = 0; p < static_cast<int>(maps.pairs().size()); ++p) {
+    const MapPair& pair = maps.pairs()[p];
+    const KinematicMap& m = maps.map(Arm::kRight, p);
+    for (int c = 0; c < am.grid.CellCount(); ++c) {
+      const auto arc = m.CellArc(c);
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = am.grid.Centre(c);
+      for (int t = 0; t < 90; ++t) {
+        const double gamma = -kPi + 2 * kPi * (t + 0.41) / 90;
+        X.linear() = pair.RotationAt(gamma);
+        if (!ik.HasSolution(X)) continue;
+        ++feasible;
+        ASSERT_TRUE(arc && arc->ContainsModulo(gamma)) << pair.name << " cell " << c << " " << gamma;
+      }
+    }
+  }
+  EXPECT_GT(feasible, 5000);
+}
+
 TEST(KinematicMapsTest, MayBeFeasibleReadsTheCellOfAPosition) {
   const KinematicMaps& maps = CoarseMaps();
   const ArmMaps& am = maps.arm(Arm::kLeft);

@@ -29,6 +29,56 @@ std::pair<double, double> CosRange(double lo, double hi) {
 
 }  // namespace
 
+std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot) {
+  constexpr double kTol = 1e-9;
+  const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  std::array<Eigen::Vector3d, kArmDofs> pl, al, pr, ar;
+  robot.JointAxes(Arm::kLeft, JointVector::Zero(), &pl, &al);
+  robot.JointAxes(Arm::kRight, JointVector::Zero(), &pr, &ar);
+  const ArmChain& left = robot.arm(Arm::kLeft);
+  const ArmChain& right = robot.arm(Arm::kRight);
+  JointVector sign;
+  for (int i = 0; i < kArmDofs; ++i) {
+    if ((pr[i] - M * pl[i]).norm() > kTol) return std::nullopt;
+    // M Rot(a, q) M = Rot(M a, -q): a right axis M a turns by -q, an axis -M a by +q.
+    if ((ar[i] - M * al[i]).norm() < kTol) {
+      sign[i] = -1;
+    } else if ((ar[i] + M * al[i]).norm() < kTol) {
+      sign[i] = 1;
+    } else {
+      return std::nullopt;
+    }
+    const double lo = sign[i] > 0 ? left.joints[i].lower : -left.joints[i].upper;
+    const double hi = sign[i] > 0 ? left.joints[i].upper : -left.joints[i].lower;
+    if (std::abs(lo - right.joints[i].lower) > kTol || std::abs(hi - right.joints[i].upper) > kTol) {
+      return std::nullopt;
+    }
+  }
+  const Eigen::Isometry3d X_L0 = robot.TcpPose(Arm::kLeft, JointVector::Zero());
+  const Eigen::Isometry3d X_R0 = robot.TcpPose(Arm::kRight, JointVector::Zero());
+  const Eigen::Matrix3d D = X_L0.linear().transpose() * M * X_R0.linear();
+  // The FK agrees at random configurations (deterministic seed): a check of the whole chain,
+  // TCP offsets included.
+  std::uint64_t state = 0x9e3779b97f4a7c15ULL;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int trial = 0; trial < 50; ++trial) {
+    JointVector q;
+    for (int i = 0; i < kArmDofs; ++i) {
+      q[i] = left.joints[i].lower + (left.joints[i].upper - left.joints[i].lower) * uniform();
+    }
+    const Eigen::Isometry3d X_L = robot.TcpPose(Arm::kLeft, q);
+    const Eigen::Isometry3d X_R = robot.TcpPose(Arm::kRight, sign.cwiseProduct(q));
+    if ((X_R.translation() - M * X_L.translation()).norm() > 1e-9 ||
+        (X_R.linear() - M * X_L.linear() * D).cwiseAbs().maxCoeff() > 1e-9) {
+      return std::nullopt;
+    }
+  }
+  return D;
+}
+
 ArmSetup MakeArmSetup(const RobotModel& robot, Arm a) {
   ArmSetup setup;
   setup.make_ik = [&robot, a] { return MakeIkSolver(robot, a); };
@@ -58,6 +108,7 @@ ArmSetup MakeArmSetup(const RobotModel& robot, Arm a) {
     setup.p_W_shoulder = p[0];
     setup.reach = chain.reach;
   }
+  if (a == Arm::kRight) setup.mirror_D = MirrorSymmetry(robot);
   return setup;
 }
 

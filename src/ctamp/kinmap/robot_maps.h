@@ -3,7 +3,9 @@
 // Kinematic maps of a loaded robot: the build inputs taken from a RobotModel, and the map cache
 // (docs/formats/kinmap.md "Cache").
 
+#include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 
 #include "ctamp/kinmap/build_maps.h"
 #include "ctamp/kinmap/kinematic_maps.h"
@@ -11,11 +13,18 @@
 
 namespace ctamp {
 
+/// D when the right arm is the mirror image of the left about the world xz-plane: joint
+/// origins and axes mirrored at q = 0 (each joint angle kept or negated), joint limits mapped
+/// accordingly, and FK agreeing at random configurations: TcpPose(right, s .* q) =
+/// (M p, M R D) with (p, R) = TcpPose(left, q), M = diag(1, -1, 1). nullopt otherwise.
+std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot);
+
 /// The build inputs of arm `a`: IK from MakeIkSolver (one solver per thread). For an SRS arm
 /// (DetectSrsGeometry) the reach ball is centred on the shoulder centre S with radius
 /// max |SW| + |WT| and the wrist filter is on, with [d_min, d_max] the range of |SW| over the
 /// elbow joint's limits; otherwise the ball is the chain's first joint origin and
-/// ArmChain::reach, without a wrist filter. `robot` must outlive the setup.
+/// ArmChain::reach, without a wrist filter. For the right arm, mirror_D = MirrorSymmetry(robot).
+/// `robot` must outlive the setup.
 ArmSetup MakeArmSetup(const RobotModel& robot, Arm a);
 
 /// BuildKinematicMaps for both arms of `robot`.
