@@ -219,10 +219,11 @@ int RunFilter(const FilterArgs& args) {
     fmt::print("scene     {} ({})\n", scene.name, scene_file.string());
     fmt::print("sequence  {}: {} actions, {} final orientations\n", sequence_file.string(), n,
                sequence.finals.size());
-    fmt::print("network   {} variables, {} constraints ({} instances; {} rows, {} kinematic), "
-               "{} periodic\n",
-               network.variables.size(), num_constraints, ConstraintInstances(network).size(),
-               network.rows.size(), network.kinematic.size(), network.periodic.size());
+    fmt::print(
+        "network   {} variables, {} constraints ({} instances; {} rows, {} kinematic), "
+        "{} periodic\n",
+        network.variables.size(), num_constraints, ConstraintInstances(network).size(),
+        network.rows.size(), network.kinematic.size(), network.periodic.size());
     fmt::print("filter    {}\n", summary.BriefReport());
     fmt::print("result    {}\n", summary.consistent() ? "CONSISTENT" : "INCONSISTENT");
     if (culprit > 0) {
@@ -235,8 +236,9 @@ int RunFilter(const FilterArgs& args) {
       }
       fmt::print("culprit   the final orientations (line {})\n", lines);
     }
-    fmt::print("time      {:.2f} ms (build {:.2f}, filter {:.2f}, culprit {:.2f}; maps {:.0f} ms)\n",
-               time_ms, build_ms, filter_ms, culprit_ms, maps_ms);
+    fmt::print(
+        "time      {:.2f} ms (build {:.2f}, filter {:.2f}, culprit {:.2f}; maps {:.0f} ms)\n",
+        time_ms, build_ms, filter_ms, culprit_ms, maps_ms);
     if (!domains.empty()) {
       fmt::print("intervals (union over {} kept domains)\n", domains.size());
       size_t width = 0;
@@ -263,8 +265,7 @@ void AddFilterCommand(CLI::App& app) {
       "the domains (Alg. 3); exit 0 consistent, 1 inconsistent, 2 bad input");
   auto args = std::make_shared<FilterArgs>();
   AddRobotOptions(sub, &args->robot);
-  sub->add_option("--scene", args->scene, "scene YAML, or the name of a shipped scene")
-      ->required();
+  sub->add_option("--scene", args->scene, "scene YAML, or the name of a shipped scene")->required();
   sub->add_option("--sequence", args->sequence,
                   "action sequence file, or the name of a shipped sequence")
       ->required();

@@ -34,7 +34,7 @@ using Vars4 = std::array<int, 4>;
 /// What a hand holds while the network is built: the grasp state (§V-B, "j denotes the state
 /// index during which o_i was grasped").
 struct Hold {
-  int object = -1;              ///< index into scene.objects
+  int object = -1;  ///< index into scene.objects
   GraspType grasp = GraspType::kTop;
   int tcp_gamma_at_grasp = -1;  ///< gamma_r^(j)
   int obj_gamma_at_grasp = -1;  ///< gamma_o^(j)
@@ -62,8 +62,8 @@ class Builder {
       throw InputError(sequence_.file.string(), 0, "periodic",
                        "the sequence needs " + std::to_string(net_.periodic.size()) +
                            " periodic variables (stacks with equal orientation and finals), " +
-                           "3^" + std::to_string(net_.periodic.size()) +
-                           " domains; the limit is " + std::to_string(options_.max_periodic));
+                           "3^" + std::to_string(net_.periodic.size()) + " domains; the limit is " +
+                           std::to_string(options_.max_periodic));
     }
     return std::move(net_);
   }
@@ -100,8 +100,12 @@ class Builder {
   void AddRow(std::vector<LinearRow::Term> terms, double lo, double hi, ConstraintKind kind,
               int action, std::string label) {
     std::erase_if(terms, [](const LinearRow::Term& t) { return t.coef == 0.0; });
-    net_.rows.push_back({.terms = std::move(terms), .lo = lo, .hi = hi, .kind = kind,
-                         .action = action, .label = std::move(label)});
+    net_.rows.push_back({.terms = std::move(terms),
+                         .lo = lo,
+                         .hi = hi,
+                         .kind = kind,
+                         .action = action,
+                         .label = std::move(label)});
   }
 
   /// One axis of a box constraint A x <= b: lo <= a.v <= hi as one row, or, when the box is
@@ -164,7 +168,9 @@ class Builder {
 
   /// Equation (2): gamma_r(q) - gamma_r(j) = gamma_o(q) - gamma_o(j).
   void AddTransferAngle(const Hold& hold, const Vars4& tcp, const Vars4& obj, int action) {
-    AddRow({{tcp[3], 1.0}, {hold.tcp_gamma_at_grasp, -1.0}, {obj[3], -1.0},
+    AddRow({{tcp[3], 1.0},
+            {hold.tcp_gamma_at_grasp, -1.0},
+            {obj[3], -1.0},
             {hold.obj_gamma_at_grasp, 1.0}},
            0.0, 0.0, ConstraintKind::kTransfer, action,
            "C_T(" + std::to_string(action) + ") gamma");
@@ -233,7 +239,9 @@ class Builder {
                        ConstraintKind::kGrasp);
         AddKinematic(a.arm, MapPairName(a.grasp, a.orientation), tcp, action);
         if (a.kind == ActionKind::kPickRegrasp) holds_[Index(Other(a.arm))] = Hold{};
-        hold = Hold{.object = o, .grasp = a.grasp, .tcp_gamma_at_grasp = tcp[3],
+        hold = Hold{.object = o,
+                    .grasp = a.grasp,
+                    .tcp_gamma_at_grasp = tcp[3],
                     .obj_gamma_at_grasp = pose_[o][3]};
         av.tcp = tcp;
         break;
@@ -274,8 +282,7 @@ class Builder {
         const int target = ObjectIndex(a.target, &a);
         const MovableObject& bottle = scene_.objects[o];
         if (!bottle.pour) {
-          FailAction(a, "object",
-                     bottle.name + " has no pour parameters in scene " + scene_.name);
+          FailAction(a, "object", bottle.name + " has no pour parameters in scene " + scene_.name);
         }
         const Vars4 tcp = AddPose(who, action, action);
         const Box3& box = bottle.pour->tcp_offset;
@@ -320,8 +327,8 @@ class Builder {
     const int o = ObjectIndex(f.object, nullptr);
     const int k = AddVariable("k@final." + f.object, -1, 1, last_move_[o]);
     net_.periodic.push_back(k);
-    AddRow({{pose_[o][3], 1.0}, {k, -2 * kPi}}, f.angle, f.angle,
-           ConstraintKind::kFinalOrientation, last_move_[o], "C_F(" + f.object + ") gamma");
+    AddRow({{pose_[o][3], 1.0}, {k, -2 * kPi}}, f.angle, f.angle, ConstraintKind::kFinalOrientation,
+           last_move_[o], "C_F(" + f.object + ") gamma");
   }
 
   const Scene& scene_;
@@ -417,12 +424,13 @@ std::vector<std::string> ConstraintInstances(const ConstraintNetwork& network) {
   // Kinematic constraints are listed after the rows of their action, rows in build order.
   std::vector<std::string> names;
   auto add = [&names](std::string name) {
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(std::move(name));
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      names.push_back(std::move(name));
   };
   size_t k = 0;
   for (size_t r = 0; r <= network.rows.size(); ++r) {
-    const int action = r < network.rows.size() ? network.rows[r].action
-                                               : std::numeric_limits<int>::max();
+    const int action =
+        r < network.rows.size() ? network.rows[r].action : std::numeric_limits<int>::max();
     while (k < network.kinematic.size() && network.kinematic[k].action < action) {
       add(ConstraintInstanceName(network.kinematic[k++]));
     }

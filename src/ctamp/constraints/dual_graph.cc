@@ -109,9 +109,12 @@ void WriteDualGraphDot(const ConstraintNetwork& network, std::ostream& out) {
       << "  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n"
       << "  edge [fontname=\"Helvetica\", fontsize=10];\n";
   for (const DualGraph::Node& n : graph.nodes) {
-    out << "  " << DotQuote(n.name) << " [label="
-        << DotQuote(n.name + (n.vars.empty() ? "" : "\n" + CompactVariableList(network, n.vars)))
-        << "];\n";
+    std::string label = n.name;
+    if (!n.vars.empty()) {
+      label += '\n';
+      label += CompactVariableList(network, n.vars);
+    }
+    out << "  " << DotQuote(n.name) << " [label=" << DotQuote(label) << "];\n";
   }
   for (const DualGraph::Edge& e : graph.edges) {
     out << "  " << DotQuote(graph.nodes[e.a].name) << " -- " << DotQuote(graph.nodes[e.b].name)

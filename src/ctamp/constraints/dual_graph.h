@@ -13,15 +13,15 @@ namespace ctamp {
 
 struct DualGraph {
   struct Node {
-    std::string name;        ///< "C_G(1)", "C_K(2)", "C_S(4)", "C_F(cup1)", ...
-    std::vector<int> vars;   ///< its non-fixed variables, ascending
+    std::string name;       ///< "C_G(1)", "C_K(2)", "C_S(4)", "C_F(cup1)", ...
+    std::vector<int> vars;  ///< its non-fixed variables, ascending
   };
   struct Edge {
-    int a = 0, b = 0;        ///< node indices, a < b
-    std::vector<int> vars;   ///< the shared non-fixed variables, ascending
+    int a = 0, b = 0;       ///< node indices, a < b
+    std::vector<int> vars;  ///< the shared non-fixed variables, ascending
   };
-  std::vector<Node> nodes;   ///< in ConstraintInstances order
-  std::vector<Edge> edges;   ///< sorted by (a, b)
+  std::vector<Node> nodes;  ///< in ConstraintInstances order
+  std::vector<Edge> edges;  ///< sorted by (a, b)
 };
 
 /// The dual graph of the network. A variable counts as fixed when its initial bounds are equal

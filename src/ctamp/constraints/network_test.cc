@@ -1,3 +1,5 @@
+#include "ctamp/constraints/network.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 
 #include "ctamp/common/error.h"
 #include "ctamp/constraints/build_network.h"
-#include "ctamp/constraints/network.h"
 #include "ctamp/filter/filter.h"
 #include "ctamp/geometry/hybrid_pose.h"
 #include "ctamp/kinmap/kinematic_bounds.h"
@@ -71,8 +72,8 @@ Scene SevenCupScene() {
   scene.locations = {Rectangle("table", 0.7, 0.0, 0.1, 0.0, 0.3, 0.6),
                      Rectangle("rack", 0.8, 0.4, 0.2, 0.0, 0.2, 0.2)};
   for (int i = 0; i < 7; ++i) {
-    scene.objects.push_back(Cup("cup" + std::to_string(i + 1), 0.5 + 0.05 * i, -0.3 + 0.1 * i,
-                                0.1 * i));
+    scene.objects.push_back(
+        Cup("cup" + std::to_string(i + 1), 0.5 + 0.05 * i, -0.3 + 0.1 * i, 0.1 * i));
   }
   return scene;
 }
@@ -360,8 +361,8 @@ TEST(NetworkTest, StackCountsNineVariablesAndItsEqualitiesFixTheUpperCups) {
 TEST(NetworkTest, StackWithoutEqualOrientationHasNoPeriodicVariable) {
   Scene scene = SevenCupScene();
   scene.objects[0].stack_same_orientation = false;
-  const Sequence seq = Parse("pick left_hand top Oz1 cup2\nstack left_hand top cup1 Oz1 cup2\n",
-                             scene);
+  const Sequence seq =
+      Parse("pick left_hand top Oz1 cup2\nstack left_hand top cup1 Oz1 cup2\n", scene);
   const ConstraintNetwork net = BuildNetwork(scene, seq);
   EXPECT_TRUE(net.periodic.empty());
   EXPECT_EQ(FindRow(net, "C_S(2) gamma"), nullptr);
@@ -475,8 +476,8 @@ TEST(NetworkTest, PourConstraintsOfFigure13) {
       scene);
   const ConstraintNetwork net = BuildNetwork(scene, seq);
   const std::vector<std::string> expected = {
-      "C_G(1)", "C_K(1)",     "C_G(2)",  "C_T(2)",     "C_P(2)",     "C_K(2)", "C_G(4)",
-      "C_K(4)", "C_Pour1(5)", "C_K(5)",  "C_Pour2(6)", "C_Pour3(6)", "C_K(6)"};
+      "C_G(1)", "C_K(1)",     "C_G(2)", "C_T(2)",     "C_P(2)",     "C_K(2)", "C_G(4)",
+      "C_K(4)", "C_Pour1(5)", "C_K(5)", "C_Pour2(6)", "C_Pour3(6)", "C_K(6)"};
   EXPECT_EQ(ConstraintInstances(net), expected);
   EXPECT_EQ(net.actions[2].tcp[0], -1);  // move_away assigns nothing
   const LinearRow* pour1 = FindRow(net, "C_Pour1(5) y");
@@ -492,7 +493,8 @@ TEST(NetworkTest, PourConstraintsOfFigure13) {
   // its mouth over the glass.
   EXPECT_NEAR(pour3->lo, -kPi / 2, 1e-15);
   EXPECT_EQ(pour3->lo, pour3->hi);
-  const Eigen::Vector3d mouth = Rotation(Eigen::Vector3d::UnitX(), pour3->lo) * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d mouth =
+      Rotation(Eigen::Vector3d::UnitX(), pour3->lo) * Eigen::Vector3d::UnitZ();
   EXPECT_GT(mouth.y(), 0.99);
   PourParams left_side = *scene.objects[1].pour;
   left_side.tcp_offset.lo.y() = 0.1;
@@ -513,8 +515,8 @@ TEST(NetworkTest, PourConstraintsOfFigure13) {
 TEST(NetworkTest, PourWithoutPourParametersIsRefused) {
   Scene scene = GlassBottleScene();
   scene.objects[1].pour.reset();
-  const Sequence seq = Parse(
-      "pick right_hand side Oz1 bottle\npour_prepare right_hand side glass bottle\n", scene);
+  const Sequence seq =
+      Parse("pick right_hand side Oz1 bottle\npour_prepare right_hand side glass bottle\n", scene);
   try {
     BuildNetwork(scene, seq);
     FAIL() << "expected InputError";
@@ -599,7 +601,7 @@ class ExtraTurnBounds : public KinematicBounds {
  public:
   LinearBounds Linearize(Arm, std::string_view, const Box3& box) const override {
     double lo = 1.3, hi = 1.3 + 2 * kPi;
-    if (box.hi.x() < 0.65) hi = 1.3;           // at the cup's initial place (x = 0.6)
+    if (box.hi.x() < 0.65) hi = 1.3;            // at the cup's initial place (x = 0.6)
     if (box.lo.x() > 0.65) lo = 1.3 + 2 * kPi;  // on the rack
     return {.feasible = true, .m_lo = lo, .m_hi = hi};
   }

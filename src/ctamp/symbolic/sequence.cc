@@ -257,7 +257,8 @@ class Parser {
       } else if (p == "location") {
         if (!IsLocation(t)) {
           std::string what = "unknown location '" + t + "'";
-          if (FindState(t) != nullptr) what += " (it is an object; to put it on an object use stack)";
+          if (FindState(t) != nullptr)
+            what += " (it is an object; to put it on an object use stack)";
           if (ParseOrientation(t)) what += " (an orientation; usage: " + Usage(*row) + ")";
           Fail(line, p, what + "; the scene's locations are " + LocationList());
         }
@@ -323,11 +324,11 @@ class Parser {
         }
         if (a.kind == ActionKind::kPick) {
           if (s.held_by) {
-            Fail(a.line, "object",
-                 a.object + " is held by the " + std::string(HandToken(*s.held_by)) +
-                     (other.offering && other.object == a.object
-                          ? "; take it over with pick_regrasp"
-                          : ""));
+            Fail(
+                a.line, "object",
+                a.object + " is held by the " + std::string(HandToken(*s.held_by)) +
+                    (other.offering && other.object == a.object ? "; take it over with pick_regrasp"
+                                                                : ""));
           }
         } else if (!s.held_by || *s.held_by == a.arm || !other.offering) {
           Fail(a.line, "object",
@@ -372,8 +373,8 @@ class Parser {
           }
           if (below.orientation != a.orientation) {
             Fail(a.line, "orientation",
-                 "a stacked object takes the orientation of the one below: " + a.below +
-                     " is in " + std::string(ToString(below.orientation)));
+                 "a stacked object takes the orientation of the one below: " + a.below + " is in " +
+                     std::string(ToString(below.orientation)));
           }
           below.carries = a.object;
           s.on_object = a.below;
@@ -405,7 +406,8 @@ class Parser {
                "upright object about x)");
         }
         ObjectState& target = *FindState(a.target);
-        if (a.target == a.object) Fail(a.line, "target", "cannot pour " + a.object + " into itself");
+        if (a.target == a.object)
+          Fail(a.line, "target", "cannot pour " + a.object + " into itself");
         if (target.held_by) {
           Fail(a.line, "target",
                a.target + " is held by the " + std::string(HandToken(*target.held_by)));
@@ -420,9 +422,8 @@ class Parser {
         CheckHolding(a, hand);
         if (!was_pour_prepared || pour_target != a.target) {
           Fail(a.line, "keyword",
-               "pour must follow pour_prepare " + hand_name + " " +
-                   std::string(ToString(a.grasp)) + " " + a.target + " " + a.object +
-                   " (the hand's previous action)");
+               "pour must follow pour_prepare " + hand_name + " " + std::string(ToString(a.grasp)) +
+                   " " + a.target + " " + a.object + " (the hand's previous action)");
         }
         if (FindState(a.target)->moves != pour_target_moves || FindState(a.target)->held_by) {
           Fail(a.line, "target", a.target + " was moved after pour_prepare");

@@ -48,9 +48,8 @@ TEST(SequenceTest, FillGlassHasTheSixActionsOfSectionVIIC2) {
   const Sequence seq =
       LoadSequence(kData / "sequences" / "fill_glass.txt", ShippedScene("fill_glass"));
   ASSERT_EQ(seq.actions.size(), 6u);
-  const ActionKind kinds[] = {ActionKind::kPick,      ActionKind::kPlace,
-                              ActionKind::kMoveAway,  ActionKind::kPick,
-                              ActionKind::kPourPrepare, ActionKind::kPour};
+  const ActionKind kinds[] = {ActionKind::kPick, ActionKind::kPlace,       ActionKind::kMoveAway,
+                              ActionKind::kPick, ActionKind::kPourPrepare, ActionKind::kPour};
   for (int i = 0; i < 6; ++i) EXPECT_EQ(seq.actions[i].kind, kinds[i]) << i;
   EXPECT_EQ(seq.actions[0].arm, Arm::kLeft);
   EXPECT_EQ(seq.actions[3].arm, Arm::kRight);
