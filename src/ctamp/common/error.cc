@@ -2,18 +2,22 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 
 namespace ctamp {
 namespace {
 
 std::string FormatInputError(const std::string& file, int line, const std::string& field,
                              const std::string& what) {
-  std::string out = file;
-  if (line > 0) out += ":" + std::to_string(line);
-  out += ": ";
-  if (!field.empty()) out += field + ": ";
-  out += what;
-  return out;
+  // A stream rather than operator+ chains: GCC 12 warns (-Wrestrict, a false positive) on the
+  // inlined concatenations.
+  std::ostringstream out;
+  out << file;
+  if (line > 0) out << ':' << line;
+  out << ": ";
+  if (!field.empty()) out << field << ": ";
+  out << what;
+  return out.str();
 }
 
 }  // namespace
