@@ -37,7 +37,8 @@ std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot) {
   robot.JointAxes(Arm::kRight, JointVector::Zero(), &pr, &ar);
   const ArmChain& left = robot.arm(Arm::kLeft);
   const ArmChain& right = robot.arm(Arm::kRight);
-  JointVector sign;
+  // q_right = sign .* q_left + offset, with the limit intervals mapped onto each other.
+  JointVector sign, offset;
   for (int i = 0; i < kArmDofs; ++i) {
     if ((pr[i] - M * pl[i]).norm() > kTol) return std::nullopt;
     // M Rot(a, q) M = Rot(M a, -q): a right axis M a turns by -q, an axis -M a by +q.
@@ -50,12 +51,11 @@ std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot) {
     }
     const double lo = sign[i] > 0 ? left.joints[i].lower : -left.joints[i].upper;
     const double hi = sign[i] > 0 ? left.joints[i].upper : -left.joints[i].lower;
-    if (std::abs(lo - right.joints[i].lower) > kTol || std::abs(hi - right.joints[i].upper) > kTol) {
-      return std::nullopt;
-    }
+    offset[i] = right.joints[i].lower - lo;
+    if (std::abs(hi + offset[i] - right.joints[i].upper) > kTol) return std::nullopt;
   }
   const Eigen::Isometry3d X_L0 = robot.TcpPose(Arm::kLeft, JointVector::Zero());
-  const Eigen::Isometry3d X_R0 = robot.TcpPose(Arm::kRight, JointVector::Zero());
+  const Eigen::Isometry3d X_R0 = robot.TcpPose(Arm::kRight, offset);
   const Eigen::Matrix3d D = X_L0.linear().transpose() * M * X_R0.linear();
   // The FK agrees at random configurations (deterministic seed): a check of the whole chain,
   // TCP offsets included.
@@ -70,7 +70,7 @@ std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot) {
       q[i] = left.joints[i].lower + (left.joints[i].upper - left.joints[i].lower) * uniform();
     }
     const Eigen::Isometry3d X_L = robot.TcpPose(Arm::kLeft, q);
-    const Eigen::Isometry3d X_R = robot.TcpPose(Arm::kRight, sign.cwiseProduct(q));
+    const Eigen::Isometry3d X_R = robot.TcpPose(Arm::kRight, sign.cwiseProduct(q) + offset);
     if ((X_R.translation() - M * X_L.translation()).norm() > 1e-9 ||
         (X_R.linear() - M * X_L.linear() * D).cwiseAbs().maxCoeff() > 1e-9) {
       return std::nullopt;

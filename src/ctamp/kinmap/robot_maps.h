@@ -14,8 +14,9 @@
 namespace ctamp {
 
 /// D when the right arm is the mirror image of the left about the world xz-plane: joint
-/// origins and axes mirrored at q = 0 (each joint angle kept or negated), joint limits mapped
-/// accordingly, and FK agreeing at random configurations: TcpPose(right, s .* q) =
+/// origins and axes mirrored at q = 0, q_right = s .* q_left + c (s = ±1 from the axes, c from
+/// the limits) mapping the joint limits onto each other, and FK agreeing at random
+/// configurations: TcpPose(right, s .* q + c) =
 /// (M p, M R D) with (p, R) = TcpPose(left, q), M = diag(1, -1, 1). nullopt otherwise.
 std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot);
 
