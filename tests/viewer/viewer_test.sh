@@ -41,10 +41,11 @@ if [[ ! -s maps.ctkm ]]; then
   "$ctamp" kinmap build --resolution 0.1 --angle-step 0.2 --out maps.ctkm --quiet >/dev/null
 fi
 
-# A solved plan: the stacking sequence, or pick_place while stacking does not solve.
+# A solved plan: the stacking sequence, or pick_place while stacking does not solve (DFS
+# exhausts its 20 s on stacking with these coarse maps as of this writing).
 solved=""
 for name in stacking pick_place; do
-  if "$ctamp" solve --scene "$name" --sequence "$name" --algorithm dfs --maps maps.ctkm \
+  if "$ctamp" solve --scene "$name" --sequence "$name" --algorithm dfs --maps maps.ctkm --time-limit 20 \
       --out solution.json >solve.log 2>&1; then
     solved=$name
     break
@@ -75,7 +76,7 @@ status_of() {  # the last status the page logged
   grep -o 'ctamp-viewer status: [^"]*' "$1" | tail -1 | sed 's/ctamp-viewer status: //'
 }
 no_errors() {  # no error the page or three.js logged, no uncaught exception
-  ! grep -E 'CONSOLE.*(Uncaught|error:|THREE\.WebGLRenderer)|"ctamp-viewer status: error' "$1"
+  ! grep -E 'CONSOLE.*(Uncaught|THREE\.)|ctamp-viewer status: error' "$1"
 }
 
 shoot plan.html "t=0" t0.png

@@ -25,15 +25,23 @@ const kColors = {
 const kObjectColors = [0x43a047, 0x1e88e5, 0xfdd835, 0x8e24aa, 0x00acc1, 0xfb8c00, 0x6d4c41];
 
 // The status line is also logged, so that a headless browser's log shows it.
+const consoleError = console.error.bind(console);
 function setStatus(text) {
   const el = document.getElementById('status');
   if (el) el.textContent = text;
-  (text.startsWith('error') ? console.error : console.log)('ctamp-viewer status: ' + text);
+  (text.startsWith('error') ? consoleError : console.log)('ctamp-viewer status: ' + text);
 }
 
 function fail(message) {
   setStatus('error: ' + message);
 }
+
+// Whatever three.js reports with console.error (shader or WebGL context failures) turns the
+// status into an error too.
+console.error = (...args) => {
+  consoleError(...args);
+  fail(args.map(String).join(' '));
+};
 
 window.addEventListener('error', (e) => fail(e.message || String(e)));
 window.addEventListener('unhandledrejection', (e) => fail(String(e.reason)));
@@ -220,7 +228,7 @@ function main() {
     const step = a.step;
     const current = step >= 0 ? data.steps[step] : null;
     actionEl.textContent = current ? 'action ' + current.action + ' (line ' + current.line + '): ' +
-        current.text : (data.outcome === 'solved' ? 'initial state' : data.outcome_text);
+        current.text : 'initial state';
     for (const [action, li] of lineEls) {
       li.classList.toggle('current', current !== null && current.action === action);
       li.classList.toggle('done', current !== null && action < current.action);

@@ -61,12 +61,11 @@ int RunView(ViewArgs& args) {
   args.options.Validate();
   const nlohmann::json solution = ReadSolution(args.solution);
 
-  const RobotModel robot = args.robot.urdf.empty() && args.robot.profile.empty()
-                               ? RobotModel::LoadDefault()
-                               : [&] {
-                                   const RobotFiles files = ResolveRobotFiles(args.robot);
-                                   return RobotModel::Load(files.urdf, files.profile);
-                                 }();
+  const RobotModel robot =
+      args.robot.urdf.empty() && args.robot.profile.empty() ? RobotModel::LoadDefault() : [&] {
+        const RobotFiles files = ResolveRobotFiles(args.robot);
+        return RobotModel::Load(files.urdf, files.profile);
+      }();
   const std::string scene_arg =
       args.scene.empty() ? RecordedName(solution, "scene", args.solution) : args.scene;
   const Scene scene = LoadSceneArg(scene_arg, args.objects);
@@ -81,9 +80,10 @@ int RunView(ViewArgs& args) {
     if (fs::exists(file)) {
       sequence = LoadSequence(file, scene);
     } else {
-      std::cerr << fmt::format("ctamp view: sequence '{}' not found, showing the steps only "
-                               "(pass --sequence)\n",
-                               file.string());
+      std::cerr << fmt::format(
+          "ctamp view: sequence '{}' not found, showing the steps only "
+          "(pass --sequence)\n",
+          file.string());
     }
   }
 
@@ -102,11 +102,11 @@ int RunView(ViewArgs& args) {
     }
     FilterSummary filter_summary;
     inputs.tcp_boxes = FilteredTcpBoxes(scene, *sequence, maps, culprit, {}, {}, &filter_summary);
-    inputs.tcp_boxes_note = fmt::format(
-        "TCP (x, y, z) intervals after the initial filtering of {} ({})",
-        culprit > 1 ? fmt::format("actions 1 to {}, the consistent prefix", culprit - 1)
-                    : std::string("the whole sequence"),
-        filter_summary.message);
+    inputs.tcp_boxes_note =
+        fmt::format("TCP (x, y, z) intervals after the initial filtering of {} ({})",
+                    culprit > 1 ? fmt::format("actions 1 to {}, the consistent prefix", culprit - 1)
+                                : std::string("the whole sequence"),
+                    filter_summary.message);
     std::cout << fmt::format("  filter: {} TCP boxes ({})\n", inputs.tcp_boxes.size(),
                              filter_summary.message);
   }
@@ -142,8 +142,7 @@ void AddViewCommand(CLI::App& app) {
   sub->add_option("--speed", args->options.replay.joint_speed,
                   "animation speed, joint-space radians per second")
       ->capture_default_str();
-  sub->add_option("--pause", args->options.replay.pause_s,
-                  "seconds of rest after each action")
+  sub->add_option("--pause", args->options.replay.pause_s, "seconds of rest after each action")
       ->capture_default_str();
   AddRobotOptions(sub, &args->robot);
   SetAction(sub, [args] { return RunView(*args); });

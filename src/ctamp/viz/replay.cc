@@ -60,17 +60,16 @@ class Reader {
     const json& q = Member(j, "quaternion", field);
     if (!p.is_array() || p.size() != 3) Fail(field + ".position", "expected [x, y, z]");
     if (!q.is_array() || q.size() != 4) Fail(field + ".quaternion", "expected [w, x, y, z]");
-    Eigen::Quaterniond rotation(Number(q[0], field + ".quaternion"),
-                                Number(q[1], field + ".quaternion"),
-                                Number(q[2], field + ".quaternion"),
-                                Number(q[3], field + ".quaternion"));
+    Eigen::Quaterniond rotation(
+        Number(q[0], field + ".quaternion"), Number(q[1], field + ".quaternion"),
+        Number(q[2], field + ".quaternion"), Number(q[3], field + ".quaternion"));
     if (!(rotation.norm() > 1e-6)) Fail(field + ".quaternion", "zero quaternion");
     rotation.normalize();
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = rotation.toRotationMatrix();
-    X.translation() = Eigen::Vector3d(Number(p[0], field + ".position"),
-                                      Number(p[1], field + ".position"),
-                                      Number(p[2], field + ".position"));
+    X.translation() =
+        Eigen::Vector3d(Number(p[0], field + ".position"), Number(p[1], field + ".position"),
+                        Number(p[2], field + ".position"));
     return X;
   }
 
@@ -106,9 +105,8 @@ void ReplayOptions::Validate() const {
   check(pause_s >= 0 && std::isfinite(pause_s), "pause_s", pause_s);
 }
 
-ReplayResult ReplaySolution(const json& solution, const std::string& file,
-                            const RobotModel& robot, const Scene& scene,
-                            const ReplayOptions& options) {
+ReplayResult ReplaySolution(const json& solution, const std::string& file, const RobotModel& robot,
+                            const Scene& scene, const ReplayOptions& options) {
   options.Validate();
   const Reader r(file);
   if (!solution.is_object() || solution.value("format", "") != "ctamp-solution") {

@@ -51,8 +51,8 @@ struct ReplayFrame {
 
 /// What ReplaySolution produced.
 struct ReplayResult {
-  std::string outcome;  ///< the solution's "outcome" ("solved", "rejected", ...)
-  std::string message;  ///< summary.message
+  std::string outcome;     ///< the solution's "outcome" ("solved", "rejected", ...)
+  std::string message;     ///< summary.message
   int culprit_action = 0;  ///< summary.culprit_action, 0 when none
   std::vector<ReplayStep> steps;
   /// At least one frame (the initial state at t = 0), sorted by time; the last one is the

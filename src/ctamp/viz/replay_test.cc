@@ -33,8 +33,8 @@ TEST(ReplayTest, ConsecutiveFramesAreAtMostOneJointStepApart) {
   const TestSolution t;
   const ReplayOptions options{.max_joint_step = 0.02, .joint_speed = 2.0, .pause_s = 0.5};
   const ReplayResult r = ReplaySolution(t.Json(), "s.json", t.robot, t.scene, options);
-  const double path_length = (t.q_pick - t.result.initial.q[0]).norm() +
-                             (t.q_place - t.q_pick).norm();
+  const double path_length =
+      (t.q_pick - t.result.initial.q[0]).norm() + (t.q_place - t.q_pick).norm();
   for (std::size_t i = 1; i < r.frames.size(); ++i) {
     EXPECT_LE((r.frames[i].world.q[0] - r.frames[i - 1].world.q[0]).norm(), 0.02 + 1e-12);
   }

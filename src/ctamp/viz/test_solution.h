@@ -25,8 +25,8 @@ struct TestSolution {
   JointVector q_place = JointVector::Zero();
 
   TestSolution() {
-    sequence = ParseSequence(
-        "pick  left_hand top Oz1 cup1\nplace left_hand top rack Oz1 cup1\n", "two.txt", scene);
+    sequence = ParseSequence("pick  left_hand top Oz1 cup1\nplace left_hand top rack Oz1 cup1\n",
+                             "two.txt", scene);
     result.summary.outcome = SearchOutcome::kSolved;
     result.initial = InitialWorldState(scene);
     const JointVector q0 = result.initial.q[0];

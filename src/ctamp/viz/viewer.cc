@@ -92,8 +92,9 @@ json Camera(const std::vector<ShapePose>& shapes) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (const ShapePose& s : shapes) {
-    const double r = s.shape.type == CollisionShape::Type::kBox ? 0.5 * s.shape.size.norm()
-                                                                : s.shape.size.x() + 0.5 * s.shape.size.y();
+    const double r = s.shape.type == CollisionShape::Type::kBox
+                         ? 0.5 * s.shape.size.norm()
+                         : s.shape.size.x() + 0.5 * s.shape.size.y();
     lo = lo.cwiseMin(s.X_WS.translation() - Eigen::Vector3d::Constant(r));
     hi = hi.cwiseMax(s.X_WS.translation() + Eigen::Vector3d::Constant(r));
   }
@@ -103,7 +104,7 @@ json Camera(const std::vector<ShapePose>& shapes) {
   }
   const Eigen::Vector3d target = 0.5 * (lo + hi);
   const double radius = std::max(0.5 * (hi - lo).norm(), 0.3);
-  const Eigen::Vector3d eye = target + 2.2 * radius * Eigen::Vector3d(1.0, -0.75, 0.65).normalized();
+  const Eigen::Vector3d eye = target + 1.8 * radius * Eigen::Vector3d(1.0, -0.7, 0.6).normalized();
   return {{"target", {target.x(), target.y(), target.z()}}, {"eye", {eye.x(), eye.y(), eye.z()}}};
 }
 
@@ -130,8 +131,7 @@ std::string ViewerSummary::BriefReport() const {
                      html_bytes / 1024.0);
 }
 
-json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options,
-                ViewerSummary* summary) {
+json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options, ViewerSummary* summary) {
   CTAMP_DEMAND(inputs.robot && inputs.scene && inputs.solution);
   options.Validate();
   const RobotModel& robot = *inputs.robot;
@@ -145,8 +145,8 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options,
       if (step.action < 1 || step.action > static_cast<int>(sequence->actions.size()) ||
           sequence->actions[step.action - 1].text != step.text) {
         throw InputError(inputs.solution_file, 0, "steps",
-                         fmt::format("action {} '{}' is not in sequence {}", step.action,
-                                     step.text, sequence->file.string()));
+                         fmt::format("action {} '{}' is not in sequence {}", step.action, step.text,
+                                     sequence->file.string()));
       }
     }
   }
@@ -172,15 +172,15 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options,
     std::string what = fmt::format("action {}", k);
     if (sequence != nullptr) {
       if (k > static_cast<int>(sequence->actions.size())) {
-        throw InputError(inputs.solution_file, 0, "summary.culprit_action",
-                         fmt::format("{} is beyond the sequence's {} actions", k,
-                                     sequence->actions.size()));
+        throw InputError(
+            inputs.solution_file, 0, "summary.culprit_action",
+            fmt::format("{} is beyond the sequence's {} actions", k, sequence->actions.size()));
       }
       const Action& action = sequence->actions[k - 1];
       culprit_object = action.object;
       what = fmt::format("action {} (line {}) '{}'", k, action.line, action.text);
-      culprit = {{"action", k}, {"line", action.line}, {"text", action.text},
-                 {"object", culprit_object}};
+      culprit = {
+          {"action", k}, {"line", action.line}, {"text", action.text}, {"object", culprit_object}};
     } else {
       culprit = {{"action", k}, {"line", 0}, {"text", ""}, {"object", ""}};
     }
@@ -198,11 +198,12 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options,
   std::vector<int> track_of(first.size(), -1);
   for (std::size_t i = 0; i < first.size(); ++i) {
     const ShapePose& shape = first[i];
-    json entry = {{"name", shape.name},
-                  {"owner", OwnerName(shape.owner)},
-                  {"type", TypeName(shape.shape.type)},
-                  {"size", {round(shape.shape.size.x()), round(shape.shape.size.y()),
-                            round(shape.shape.size.z())}}};
+    json entry = {
+        {"name", shape.name},
+        {"owner", OwnerName(shape.owner)},
+        {"type", TypeName(shape.shape.type)},
+        {"size",
+         {round(shape.shape.size.x()), round(shape.shape.size.y()), round(shape.shape.size.z())}}};
     if (shape.owner == ShapePose::Owner::kObject && shape.name == culprit_object) {
       entry["culprit"] = true;
     }
@@ -239,8 +240,11 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options,
 
   json steps = json::array();
   for (const ReplayStep& step : replay.steps) {
-    steps.push_back({{"action", step.action}, {"line", step.line}, {"text", step.text},
-                     {"kind", step.kind}, {"arm", std::string(ToString(step.arm))},
+    steps.push_back({{"action", step.action},
+                     {"line", step.line},
+                     {"text", step.text},
+                     {"kind", step.kind},
+                     {"arm", std::string(ToString(step.arm))},
                      {"object", step.object}});
   }
   json lines = json::array();
@@ -264,8 +268,10 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options,
 
   std::string title = options.title;
   if (title.empty()) {
-    title = fmt::format("{} in {}", solution.value("sequence", std::string("plan")),
-                        solution.value("scene", scene.name));
+    title = fmt::format(
+        "{} in scene {}",
+        std::filesystem::path(solution.value("sequence", std::string("plan"))).stem().string(),
+        std::filesystem::path(solution.value("scene", scene.name)).stem().string());
   }
   json data = {{"format", "ctamp-viewer"},
                {"version", 1},
@@ -332,7 +338,7 @@ std::string ViewerHtml(const json& data) {
   li.done { color: #7b8590; } li.current { font-weight: bold; background: #fff3e0; }
   li.culprit { color: #c62828; font-weight: bold; }
   #status { position: absolute; right: 8px; bottom: 6px; font-size: 11px; color: #5f6b76; }
-  #legend span { display: inline-block; width: 10px; height: 10px; margin: 0 3px 0 8px; border-radius: 2px; }
+  #legend { margin-top: 6px; } #legend span { display: inline-block; width: 10px; height: 10px; margin: 0 3px 0 6px; border-radius: 2px; }
 </style>
 </head>
 <body>
@@ -349,7 +355,7 @@ std::string ViewerHtml(const json& data) {
   <div id="action"></div>
   <div id="culprit" hidden></div>
   <ol id="lines"></ol>
-  <div id="legend">robot<span style="background:#9ea3a8"></span>hand<span style="background:#4a4f55"></span>fixed<span style="background:#c19a6b"></span>culprit<span style="background:#e53935"></span></div>
+  <div id="legend"><span style="background:#9ea3a8"></span>robot <span style="background:#4a4f55"></span>hand <span style="background:#c19a6b"></span>fixed body <span style="background:#e53935"></span>culprit</div>
 </div>
 <div id="status">loading</div>
 <script type="application/json" id="ctamp-data">)html";
@@ -381,8 +387,7 @@ ViewerSummary WriteViewer(const std::filesystem::path& out, const ViewerInputs& 
 std::vector<TcpBox> FilteredTcpBoxes(const Scene& scene, const Sequence& sequence,
                                      const KinematicBounds& bounds, int culprit_action,
                                      const NetworkOptions& network_options,
-                                     const FilterOptions& filter_options,
-                                     FilterSummary* summary) {
+                                     const FilterOptions& filter_options, FilterSummary* summary) {
   const auto filter = [&](const ConstraintNetwork& network, DomainList* domains) {
     *domains = InitialDomains(network);
     const FilterSummary s = FilterDomainList(network, bounds, filter_options, domains);

@@ -35,9 +35,9 @@ TEST(ViewerTest, DataHasEveryShapeAndTracksOnlyTheMovingOnes) {
   const TestSolution t;
   const json solution = t.Json();
   ViewerSummary summary;
-  const json data = ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution,
-                                .sequence = &t.sequence},
-                               {}, &summary);
+  const json data = ViewerData(
+      {.robot = &t.robot, .scene = &t.scene, .solution = &solution, .sequence = &t.sequence}, {},
+      &summary);
   EXPECT_EQ(data["format"], "ctamp-viewer");
   EXPECT_EQ(data["outcome"], "solved");
   EXPECT_GT(summary.robot_shapes, 5);
@@ -87,9 +87,8 @@ TEST(ViewerTest, DataHasEveryShapeAndTracksOnlyTheMovingOnes) {
 TEST(ViewerTest, RejectedSolutionShowsTheCulpritAndItsObjectInRed) {
   const TestSolution t;
   const json solution = t.RejectedJson(2);
-  const json data =
-      ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution,
-                  .sequence = &t.sequence});
+  const json data = ViewerData(
+      {.robot = &t.robot, .scene = &t.scene, .solution = &solution, .sequence = &t.sequence});
   EXPECT_EQ(data["outcome"], "rejected");
   EXPECT_EQ(data["frames"].size(), 1u);
   ASSERT_TRUE(data["culprit"].is_object());
@@ -101,18 +100,20 @@ TEST(ViewerTest, RejectedSolutionShowsTheCulpritAndItsObjectInRed) {
   EXPECT_FALSE(FindShape(data, "cup2")->contains("culprit"));
   // A culprit beyond the sequence is bad input.
   const json beyond = t.RejectedJson(5);
-  EXPECT_THROW((void)ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &beyond,
-                                 .sequence = &t.sequence}),
-               InputError);
+  EXPECT_THROW(
+      (void)ViewerData(
+          {.robot = &t.robot, .scene = &t.scene, .solution = &beyond, .sequence = &t.sequence}),
+      InputError);
 }
 
 TEST(ViewerTest, StepsMustBelongToTheGivenSequence) {
   const TestSolution t;
   json solution = t.Json();
   solution["steps"][0]["text"] = "pick left_hand top Oz1 cup2";
-  EXPECT_THROW((void)ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution,
-                                 .sequence = &t.sequence}),
-               InputError);
+  EXPECT_THROW(
+      (void)ViewerData(
+          {.robot = &t.robot, .scene = &t.scene, .solution = &solution, .sequence = &t.sequence}),
+      InputError);
   // Without a sequence the steps are listed as they are.
   const json data = ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution});
   EXPECT_EQ(data["lines"][0]["text"], "pick left_hand top Oz1 cup2");
@@ -123,8 +124,8 @@ TEST(ViewerTest, HtmlIsSelfContainedAndNothingInTheDataEndsTheScript) {
   const json solution = t.Json();
   ViewerOptions options;
   options.title = "</script><b>x</b> & more";
-  const std::string html = ViewerHtml(ViewerData(
-      {.robot = &t.robot, .scene = &t.scene, .solution = &solution}, options));
+  const std::string html = ViewerHtml(
+      ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution}, options));
   EXPECT_GT(ViewerBundle().size(), 100000u);
   EXPECT_NE(html.find(ViewerBundle()), std::string::npos);
   EXPECT_EQ(Count(html, "</script>"), 2);
@@ -185,8 +186,7 @@ TEST(ViewerTest, FilteredTcpBoxesHoldTheGraspAndComeFromTheConsistentPrefix) {
   EXPECT_TRUE(boxes[0].box.Contains(p_cup + Eigen::Vector3d(0, 0, 0.08), 1e-6));
   EXPECT_LT(boxes[0].box.Size().maxCoeff(), 0.05);
   const Location& rack = *t.scene.FindLocation("rack");
-  EXPECT_NEAR(0.5 * (boxes[1].box.lo.y() + boxes[1].box.hi.y()), rack.X_WL.translation().y(),
-              0.05);
+  EXPECT_NEAR(0.5 * (boxes[1].box.lo.y() + boxes[1].box.hi.y()), rack.X_WL.translation().y(), 0.05);
   // cup1 out of reach: the whole sequence is inconsistent; with culprit 2 the boxes are those
   // of action 1 alone... which is itself unreachable here, so there are none.
   t.scene.objects[0].X_WO.translation().x() = 1.2;
