@@ -1,0 +1,129 @@
+// End-to-end solves of the paper's three tasks on the default robot with coarse maps (built
+// once, a few seconds), re-checking every solution independently of the search.
+
+#include "ctamp/reasoner/reasoner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "ctamp/common/data_dir.h"
+#include "ctamp/motion/smoothing.h"
+
+namespace ctamp {
+namespace {
+
+const RobotSetup& SharedSetup() {
+  static const std::unique_ptr<RobotSetup> setup = [] {
+    RobotModel robot = RobotModel::LoadDefault();
+    KinematicMaps maps = BuildKinematicMaps(
+        robot, KinmapOptions{.resolution = 0.1, .angle_step = 0.2, .progress = false});
+    auto s = std::make_unique<RobotSetup>(
+        RobotSetup{.robot = std::move(robot), .maps = std::move(maps), .ik = {}});
+    for (Arm arm : kBothArms) s->ik[Index(arm)] = MakeIkSolver(s->robot, arm);
+    return s;
+  }();
+  return *setup;
+}
+
+struct Task {
+  Scene scene;
+  Sequence sequence;
+};
+
+Task LoadTask(const std::string& name) {
+  Task task{.scene = LoadScene(DataDir() / "scenes" / (name + ".yaml")), .sequence = {}};
+  task.sequence = LoadSequence(DataDir() / "sequences" / (name + ".txt"), task.scene);
+  return task;
+}
+
+SolveOptions Options(Algorithm algorithm) {
+  SolveOptions options;
+  options.search.algorithm = algorithm;
+  options.search.time_limit_s = 120;
+  options.search.seed = 3;
+  return options;
+}
+
+// Every waypoint of every path within the joint limits and collision free in the world it was
+// planned in: replays the solution with an independent collision world.
+void ExpectValidPlan(const Task& task, const SearchResult& result) {
+  const RobotModel& robot = SharedSetup().robot;
+  const FclCollisionWorld world(robot, task.scene);
+  ASSERT_EQ(result.steps.size(), task.sequence.actions.size());
+  WorldState before = result.initial;
+  for (const PlanStep& step : result.steps) {
+    const ArmChain& chain = robot.arm(step.arm);
+    ASSERT_GE(step.path.size(), 2u);
+    EXPECT_TRUE(step.path.front().isApprox(before.q[Index(step.arm)], 1e-9));
+    EXPECT_TRUE(step.path.back().isApprox(step.q, 1e-9));
+    for (const JointVector& q : InterpolatePath(step.path, 0.02)) {
+      EXPECT_TRUE(chain.WithinLimits(q, 1e-9)) << "action " << step.action + 1;
+    }
+    // The goal configuration reaches the instance's TCP pose.
+    EXPECT_TRUE(robot.TcpPose(step.arm, step.q).isApprox(step.X_WT, 1e-6)) << "action " << step.action + 1;
+    // The configuration reached is collision free once the action is done.
+    EXPECT_FALSE(world.InCollision(step.after)) << "action " << step.action + 1;
+    before = step.after;
+  }
+}
+
+class TaskTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TaskTest, DfsAndSafBothSolveWithValidPlans) {
+  const Task task = LoadTask(GetParam());
+  const SolveReport dfs = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kDfs));
+  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  ASSERT_EQ(dfs.result.summary.outcome, SearchOutcome::kSolved) << dfs.result.summary.BriefReport();
+  ASSERT_EQ(saf.result.summary.outcome, SearchOutcome::kSolved) << saf.result.summary.BriefReport();
+  ExpectValidPlan(task, dfs.result);
+  ExpectValidPlan(task, saf.result);
+  // SAF's tree is a subtree of DFS's (history-independent randomness, DESIGN.md).
+  EXPECT_LE(saf.result.summary.configs, dfs.result.summary.configs);
+  EXPECT_GT(saf.num_variables, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperTasks, TaskTest,
+                         ::testing::Values("pick_place", "stacking"));
+
+TEST(ReasonerTest, StackedCupsEndUpOnEachOther) {
+  const Task task = LoadTask("stacking");
+  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  ASSERT_EQ(saf.result.summary.outcome, SearchOutcome::kSolved);
+  const WorldState& end = saf.result.steps.back().after;
+  const int cup1 = task.scene.FindObjectIndex("cup1");
+  const int cup2 = task.scene.FindObjectIndex("cup2");
+  const int cup3 = task.scene.FindObjectIndex("cup3");
+  const double h = task.scene.objects[cup1].stack_height;
+  EXPECT_TRUE(end.X_WO[cup2].translation().isApprox(
+      end.X_WO[cup1].translation() + Eigen::Vector3d(0, 0, h), 1e-9));
+  EXPECT_TRUE(end.X_WO[cup3].translation().isApprox(
+      end.X_WO[cup2].translation() + Eigen::Vector3d(0, 0, task.scene.objects[cup2].stack_height), 1e-9));
+  // Same orientation (§V-D, equation (3)).
+  EXPECT_TRUE(end.X_WO[cup3].linear().isApprox(end.X_WO[cup1].linear(), 1e-9));
+}
+
+TEST(ReasonerTest, SafRejectsAnUnreachableCupWithoutSearchAndNamesTheCulprit) {
+  Task task = LoadTask("pick_place");
+  // cup2 far beyond the left arm's reach, at the far right end of the table.
+  OverrideObjectPose(&task.scene, "cup2", Eigen::Vector4d(1.10, -0.7, 0.80, 0.0));
+  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  EXPECT_EQ(saf.result.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(saf.result.summary.configs, 0);
+  EXPECT_EQ(saf.result.summary.culprit_action, 3);  // pick left_hand top Oz1 cup2
+}
+
+TEST(ReasonerTest, SameInputsAndSeedGiveTheSameSolution) {
+  const Task task = LoadTask("stacking");
+  const SolveReport a = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  const SolveReport b = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  ASSERT_EQ(a.result.steps.size(), b.result.steps.size());
+  for (std::size_t i = 0; i < a.result.steps.size(); ++i) {
+    EXPECT_EQ(a.result.steps[i].instance, b.result.steps[i].instance);
+    EXPECT_EQ(a.result.steps[i].path, b.result.steps[i].path);
+  }
+}
+
+}  // namespace
+}  // namespace ctamp
