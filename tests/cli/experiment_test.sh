@@ -70,8 +70,10 @@ diff <(strip "$tmp/stacking/runs.csv") <(strip "$tmp/stacking-1/runs.csv") >/dev
   fail "stacking: rows differ between --jobs 2 and --jobs 1 with the same seed"
 
 # Plots, when matplotlib is present.
-if python3 -c "import matplotlib" 2>/dev/null; then
-  python3 "$src/scripts/plot_experiment.py" "$tmp/stacking" || fail "plot script failed"
+py=python3
+[ -x /usr/bin/python3 ] && py=/usr/bin/python3
+if $py -c "import matplotlib" 2>/dev/null; then
+  $py "$src/scripts/plot_experiment.py" "$tmp/stacking" || fail "plot script failed"
   [ -s "$tmp/stacking/experiment.png" ] || fail "no experiment.png"
 fi
 

@@ -70,7 +70,11 @@ void Plot(const std::filesystem::path& dir, bool quiet) {
                  script.c_str());
     return;
   }
-  const std::string command = "python3 " + Quote(script.string()) + " " + Quote(dir.string());
+  // Debian's matplotlib belongs to Debian's interpreter; a python3 earlier in PATH (pyenv,
+  // venv) may lack it.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " " + Quote(script.string()) + " " + Quote(dir.string());
   if (std::system(command.c_str()) != 0) {
     std::fprintf(stderr, "ctamp: warning: plotting failed (%s); CSV and JSON are written\n",
                  command.c_str());
@@ -116,6 +120,7 @@ void RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& 
   const ExperimentResult result = RunExperiment(setup, kind, options);
   progress.Finish();
   WriteRunsCsv(result, dir / "runs.csv");
+  WriteInstancesCsv(result, dir / "instances.csv");
   const nlohmann::json summary = SummaryJson(result);
   std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
   if (!args.quiet) PrintSummary(summary);

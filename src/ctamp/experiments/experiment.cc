@@ -174,6 +174,24 @@ void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& f
   if (!out) throw InputError(file.string(), 0, "--out", "write failed");
 }
 
+void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file) {
+  const Scene base =
+      LoadScene(DataDir() / "scenes" / (std::string(TaskName(result.kind)) + ".yaml"));
+  std::ofstream out(file);
+  if (!out) throw InputError(file.string(), 0, "--out", "cannot open for writing");
+  out << "run,seed,object,x,y,z,yaw,unreachable\n";
+  for (int run = 0; run < result.options.runs; ++run) {
+    const std::uint64_t seed = result.options.seed + static_cast<std::uint64_t>(run);
+    const ExperimentInstance instance = GenerateInstance(result.kind, base, seed);
+    for (const MovableObject& o : instance.scene.objects) {
+      const Eigen::Vector3d p = o.X_WO.translation();
+      out << fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", run, seed, o.name, p.x(),
+                         p.y(), p.z(), o.initial_angle, o.name == instance.unreachable_object);
+    }
+  }
+  if (!out) throw InputError(file.string(), 0, "--out", "write failed");
+}
+
 nlohmann::json SummaryJson(const ExperimentResult& result) {
   const ExperimentOptions& o = result.options;
   nlohmann::json j;
@@ -244,9 +262,11 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
         ++both_solved;
         if (SameSolution(*dfs[i], *saf[i])) ++same;
       }
-      // "SAF never explores more than DFS" is checked where both searches ran to their end
-      // (no timeout on either side: a timed-out count depends on the machine's speed).
-      if (d.outcome != SearchOutcome::kTimeout && s.outcome != SearchOutcome::kTimeout) {
+      // "SAF never explores more than DFS": violated whenever DFS finished (not timed out)
+      // and SAF explored more, even if SAF then timed out; inconclusive when DFS timed out or
+      // SAF timed out below DFS's count (a timed-out count depends on the machine's speed).
+      const bool dfs_finished = d.outcome != SearchOutcome::kTimeout;
+      if (dfs_finished && (s.outcome != SearchOutcome::kTimeout || s.configs > d.configs)) {
         ++comparable;
         if (s.configs > d.configs) {
           ++saf_more;

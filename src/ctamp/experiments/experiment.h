@@ -87,6 +87,11 @@ bool SameSolution(const RunRecord& a, const RunRecord& b);
 /// filter_time_s,path_time_s,ik_calls,collision_checks`, one row per record.
 void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& file);
 
+/// instances.csv: `run,seed,object,x,y,z,yaw,unreachable`, the initial pose of every object of
+/// every run (regenerated from the seeds), so that a run can be replayed with
+/// `ctamp solve --object NAME=x,y,z,yaw`.
+void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file);
+
 /// summary.json: per algorithm the mean, median and percentiles (10, 25, 75, 90) of configs
 /// and time_s, mean overhead, outcome counts, rejections without search; across algorithms
 /// (when both DFS and SAF ran) false_rejections (DFS solved, SAF rejected), saf_limit_where_dfs_solved

@@ -94,7 +94,8 @@ Rect TableTop(const Scene& scene, double margin) {
 // The pick-place and stacking generators: three cups in `region`, at least `gap` apart, random
 // yaw; for rejection one of them (uniformly chosen, the paper's types 1, 2, 3) anywhere on the
 // table at least kTopGraspUnreachable from the left shoulder.
-ExperimentInstance Cups(const Scene& base, std::uint64_t seed, const Rect& region, bool reject) {
+ExperimentInstance Cups(const Scene& base, std::uint64_t seed, const Rect& region, bool reject,
+                        double max_reach = 1e9) {
   Uniform uniform(seed);
   ExperimentInstance out{.scene = base, .unreachable_object = {}};
   const std::array<std::string, 3> cups{"cup1", "cup2", "cup3"};
@@ -114,7 +115,7 @@ ExperimentInstance Cups(const Scene& base, std::uint64_t seed, const Rect& regio
       out.unreachable_object = cups[i];
     } else {
       xy = Draw(uniform, region, [&](double x, double y) {
-        return ClearOfBodies(out.scene, x, y, radius + 0.02) && ClearOfPlaced(placed, x, y, gap);
+        return Distance(x, y, kLeftShoulderXy) <= max_reach && ClearOfBodies(out.scene, x, y, radius + 0.02) && ClearOfPlaced(placed, x, y, gap);
       });
     }
     placed.push_back(xy);
@@ -199,7 +200,10 @@ ExperimentInstance GenerateInstance(ExperimentKind kind, const Scene& base, std:
     case ExperimentKind::kRejectStacking:
       // Towards the far left of the table, where the left arm has little freedom of
       // orientation (the shipped scene's cups lie in this region).
-      return Cups(base, seed, Rect{0.52, 0.80, -0.05, 0.42}, IsRejection(kind));
+      // The far side of the table, where the left arm has little freedom of orientation left
+      // (the shipped scene's cups stand nearer and make every instance easy for DFS).
+      return Cups(base, seed, Rect{0.74, 0.98, 0.0, 0.48}, IsRejection(kind),
+                  kStackingMaxReach);
     case ExperimentKind::kFillGlass:
     case ExperimentKind::kRejectFillGlass:
       return Glass(base, seed, IsRejection(kind));
