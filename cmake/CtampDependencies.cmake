@@ -12,6 +12,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET GLOBAL clp)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # OMPL 1.5 and urdfdom 3 export variables, not targets: wrap them.
 if(NOT TARGET ctamp_ext_ompl)

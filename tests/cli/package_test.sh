@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The CMake package: `cmake --install` into a temporary prefix, then a separate project finds it
+# with find_package(ctamp), links ctamp::ctamp and runs.
+# Usage: bash package_test.sh <ctamp binary> <source dir>
+set -euo pipefail
+build=$(dirname "$1")
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+test -f "$tmp/prefix/lib/cmake/ctamp/ctampConfig.cmake"
+test -f "$tmp/prefix/include/ctamp/robot/robot_model.h"
+test -x "$tmp/prefix/bin/ctamp"
+cmake -S "$src/tests/package" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
+  -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$tmp/consumer" -j2 >/dev/null
+out=$(CTAMP_DATA_DIR="$tmp/prefix/share/ctamp" "$tmp/consumer/consumer")
+echo "$out"
+[[ "$out" == "justin_torso Oz1 ik ok" ]]
