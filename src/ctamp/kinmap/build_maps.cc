@@ -106,7 +106,7 @@ std::string KinmapSummary::BriefReport() const {
       pairs, tested_pairs, build_time_s, threads, cells_in_reach, cells, cell_tests, CellsPerSecond(),
       angle_tests, ik_calls, angle_tests - ik_calls, wrist_filter[0] ? "on" : "off",
       wrist_filter[1] ? "on" : "off", reachable_cells,
-      mirrored ? "; right arm derived from the left by mirror symmetry" : "");
+      mirrored ? fmt::format("; {} of the right arm's pairs derived from the left by mirror symmetry", mirrored_pairs) : "");
 }
 
 KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::string robot_name,
@@ -174,13 +174,14 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
   // mirrored cell (i, size_y - 1 - j, k), which is mirror pair V of P at -gamma; V must be a
   // tested pair up to RelatePairs.
   std::vector<PairSource> mirror_source(num_pairs);
+  std::array<std::vector<int>, 2> tested_on{tested, tested};
   bool mirrored = false;
   if (arms[1].mirror_D && grids[1].size == grids[0].size &&
       grids[1].origin == Eigen::Vector3i(grids[0].origin.x(),
                                          -(grids[0].origin.y() + grids[0].size.y() - 1),
                                          grids[0].origin.z())) {
     const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
-    mirrored = true;
+    tested_on[1].clear();
     for (int pr : tested) {
       const MapPair image{.name = "", .R_p = M * pairs[pr].R_p * *arms[1].mirror_D,
                           .axis = M * pairs[pr].axis};
@@ -188,15 +189,18 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
         if (const auto relation = RelatePairs(image, pairs[q])) {
           mirror_source[pr] = *relation;
           mirror_source[pr].pair = q;
+          mirrored = true;
           break;
         }
       }
-      if (mirror_source[pr].pair < 0) mirrored = false;
+      // Pairs whose mirror image is no pair of the build are tested on the right arm too.
+      if (mirror_source[pr].pair < 0) tested_on[1].push_back(pr);
     }
   }
   s.cells_in_reach = static_cast<std::int64_t>(work.size());
-  if (mirrored) std::erase_if(work, [](const WorkCell& w) { return w.arm == 1; });
+  if (tested_on[1].empty()) std::erase_if(work, [](const WorkCell& w) { return w.arm == 1; });
   s.mirrored = mirrored;
+  s.mirrored_pairs = mirrored ? num_tested - static_cast<int>(tested_on[1].size()) : 0;
 
   // Raw (not yet unwrapped) arcs, one slot per (arm, pair, cell).
   std::array<std::vector<Arc>, 2> arcs;
@@ -226,7 +230,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
         const Eigen::Vector3d p = grids[a].Centre(cell);
         X_WT.translation() = p;
         const WristFilter* wrist = arms[a].wrist ? &*arms[a].wrist : nullptr;
-        for (int pr : tested) {
+        for (int pr : tested_on[a]) {
           for (int k = 0; k < samples; ++k) {
             const std::size_t r = static_cast<std::size_t>(pr) * samples + k;
             if (wrist != nullptr) {
@@ -273,6 +277,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     const std::size_t n = g.CellCount();
     for (int pr : tested) {
       const PairSource& src = mirror_source[pr];
+      if (src.pair < 0) continue;
       for (std::size_t c = 0; c < n; ++c) {
         const Eigen::Vector3i ijk = g.Coords(static_cast<int>(c));
         const std::size_t from =
@@ -337,7 +342,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
   s.threads = threads;
   s.pairs = num_pairs;
   s.tested_pairs = num_tested;
-  s.cell_tests = static_cast<std::int64_t>(work.size()) * num_tested;
+  for (const WorkCell& w : work) s.cell_tests += static_cast<std::int64_t>(tested_on[w.arm].size());
   s.build_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (summary != nullptr) *summary = s;
   return KinematicMaps(std::move(robot_name), std::move(robot_identity), options.resolution, step,

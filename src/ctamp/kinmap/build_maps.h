@@ -77,8 +77,10 @@ struct KinmapSummary {
   std::int64_t ik_calls = 0;         ///< of those, the samples that passed the wrist filter
   std::int64_t reachable_cells = 0;  ///< (cell, pair) combinations with a feasible angle
   std::array<bool, 2> wrist_filter{false, false};
-  /// True when the right arm's maps were derived from the left arm's by mirror symmetry.
+  /// True when some of the right arm's maps were derived from the left arm's by mirror
+  /// symmetry; mirrored_pairs of the tested pairs were (the others were tested).
   bool mirrored = false;
+  int mirrored_pairs = 0;
   /// Cells (per pair) tested per second of wall time.
   double CellsPerSecond() const;
   /// A few lines for the command line.
