@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
 
 #include "ctamp/constraints/build_network.h"
 #include "ctamp/motion/fake_path_planner.h"
@@ -274,6 +275,58 @@ TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
   EXPECT_GT(dfs.summary.rejected_ik, 0);
   EXPECT_LT(saf.summary.configs, dfs.summary.configs);
   EXPECT_GE(saf.steps[1].after.X_WO[1].translation().y(), 0.1 - 0.011);
+}
+
+
+// SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more
+// configurations, and returns DFS's solution (DESIGN.md, history-independent randomness): on
+// random reachability regions and random path failures that depend only on the two
+// configurations a path connects.
+TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
+  int solved = 0;
+  for (int seed = 0; seed < 40; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> threshold(-0.45, 0.45);
+    const double right_min_y = threshold(rng);
+    const double left_max_x = 0.55 + 0.2 * std::uniform_real_distribution<double>(0, 1)(rng);
+    const std::uint64_t salt = rng();
+    Fixture f(
+        "pick left_hand top Oz1 cup2\n"
+        "place left_hand top table Oz1 cup2\n"
+        "move_away left_hand\n"
+        "pick right_hand top Oz1 cup2\n",
+        [left_max_x](const Eigen::Isometry3d& X) { return X.translation().x() <= left_max_x; }, {},
+        [salt](const PathRequest& r) {
+          const std::uint64_t h = PathSeed(salt, r.arm, r.q_start, r.q_goal);
+          return h % 4 == 0 ? PathStatus::kTimeout : PathStatus::kSolved;
+        });
+    const FakeIk right_ik(
+        [right_min_y](const Eigen::Isometry3d& X) { return X.translation().y() >= right_min_y; });
+    f.problem.ik[Index(Arm::kRight)] = &right_ik;
+    const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+    // Conservative: a box is feasible when it meets the arm's reachable region.
+    const FakeBounds bounds([right_min_y, left_max_x](Arm arm, const Box3& box) {
+      return arm == Arm::kLeft ? box.lo.x() <= left_max_x : box.hi.y() >= right_min_y;
+    });
+    f.problem.network = &network;
+    f.problem.bounds = &bounds;
+    SearchOptions options = DfsOptions(4, 30);
+    const SearchResult dfs = Search(f.problem, options);
+    options.algorithm = Algorithm::kSaf;
+    const SearchResult saf = Search(f.problem, options);
+    SCOPED_TRACE(seed);
+    EXPECT_EQ(dfs.summary.outcome, saf.summary.outcome);
+    EXPECT_LE(saf.summary.configs, dfs.summary.configs);
+    if (dfs.summary.outcome == SearchOutcome::kSolved && saf.summary.outcome == SearchOutcome::kSolved) {
+      ++solved;
+      ASSERT_EQ(dfs.steps.size(), saf.steps.size());
+      for (std::size_t i = 0; i < dfs.steps.size(); ++i) {
+        EXPECT_EQ(dfs.steps[i].instance, saf.steps[i].instance);
+      }
+    }
+  }
+  EXPECT_GT(solved, 10);  // the property is exercised on solvable and unsolvable instances
+  EXPECT_LT(solved, 40);
 }
 
 }  // namespace
