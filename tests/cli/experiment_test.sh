@@ -38,7 +38,7 @@ small=(--runs 2 --seed 5 --place-samples 40 --pour-samples 40 --max-configs 40 -
        --path-time-limit 0.5 --quiet)
 
 check_dir() {  # check_dir DIR NAME
-  python3 - "$1" "$2" <<'PY' || fail "$2: malformed output"
+  python3 - "$1" "$2" <<'PY' || fail "$2: output check failed (malformed, or false rejections: see the assertion)"
 import csv, json, sys
 d, name = sys.argv[1], sys.argv[2]
 rows = list(csv.DictReader(open(d + "/runs.csv")))
