@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# End-to-end test of `ctamp solve`: outcomes and exit codes, JSON keys, the solution file and
+# its determinism, the trace, bad input.
+# Usage: bash solve_test.sh <ctamp binary> <source dir>
+set -u
+ctamp=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+expect_exit() {
+  local want=$1
+  shift
+  "$ctamp" "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [ "$got" != "$want" ]; then
+    fail "ctamp $* exited $got, expected $want"
+    sed 's/^/  | /' "$tmp/err" | head -5
+  fi
+}
+
+json_check() {
+  python3 -c "import json,sys; j=json.load(open('$1')); sys.exit(0 if ($2) else 1)" 2>/dev/null ||
+    fail "JSON check failed on $1: $2"
+}
+
+expect_err() {
+  grep -q -- "$1" "$tmp/err" || { fail "stderr lacks '$1'"; sed 's/^/  | /' "$tmp/err" | head -3; }
+}
+
+maps="$tmp/coarse.ctkm"
+"$ctamp" kinmap build --resolution 0.1 --angle-step 0.2 --out "$maps" --quiet >/dev/null 2>&1 ||
+  fail "could not build coarse maps"
+
+# Solved, with both algorithms; the JSON summary has the documented keys.
+for algorithm in saf dfs; do
+  expect_exit 0 solve --scene stacking --sequence stacking --algorithm $algorithm --maps "$maps" \
+    --json --out "$tmp/$algorithm.json" --trace "$tmp/$algorithm.trace"
+  cp "$tmp/out" "$tmp/$algorithm.summary"
+  json_check "$tmp/$algorithm.summary" "j['outcome'] == 'solved' and all(k in j for k in ['configs','samples','time_s','overhead_s','filter_time_s','path_time_s','rejected_ik','backtracks'])"
+  json_check "$tmp/$algorithm.json" "j['format'] == 'ctamp-solution' and len(j['steps']) == 6 and all(len(s['q']) == 7 and len(s['path']) >= 2 for s in j['steps'])"
+  json_check "$tmp/$algorithm.json" "all(abs(sum(c*c for c in s['tcp']['quaternion']) - 1) < 1e-9 for s in j['steps']) and len(j['joint_names']['left']) == 7"
+  # One trace line per sample, the last ones accepted.
+  samples=$(python3 -c "import json; print(json.load(open('$tmp/$algorithm.summary'))['samples'])")
+  lines=$(wc -l <"$tmp/$algorithm.trace")
+  [ "$samples" = "$lines" ] || fail "$algorithm: $samples samples but $lines trace lines"
+  python3 -c "import json; [json.loads(l) for l in open('$tmp/$algorithm.trace')]" || fail "trace is not JSON lines"
+done
+json_check "$tmp/saf.summary" "j['num_variables'] > 0 and j['domains_created'] == 9"
+
+# Same inputs and seed: the same bytes.
+expect_exit 0 solve --scene stacking --sequence stacking --maps "$maps" --out "$tmp/saf2.json"
+cmp -s "$tmp/saf.json" "$tmp/saf2.json" || fail "two runs with the same seed wrote different solutions"
+
+# Rejected without search: cup2 out of the left arm's reach; the culprit is named.
+expect_exit 1 solve --scene pick_place --sequence pick_place --maps "$maps" \
+  --object cup2=1.10,-0.7,0.80,0 --json
+json_check "$tmp/out" "j['outcome'] == 'rejected' and j['configs'] == 0 and j['culprit_action'] == 3"
+expect_exit 1 solve --scene pick_place --sequence pick_place --maps "$maps" --object cup2=1.10,-0.7,0.80,0
+grep -q "culprit: action 3" "$tmp/out" || fail "text output lacks the culprit"
+
+# A cutoff is an outcome, not an error.
+expect_exit 1 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --max-configs 2 --json
+json_check "$tmp/out" "j['outcome'] == 'cutoff' and j['configs'] == 2"
+
+# Bad input: exit 2 with the option or file named.
+expect_exit 2 solve --scene stacking --sequence stacking --algorithm bfs --maps "$maps"
+expect_err "--algorithm"
+expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --object cup1=1,2
+expect_err "--object"
+expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --object mug=1,2,3,0
+expect_err "mug"
+expect_exit 2 solve --scene no_such_scene --sequence stacking --maps "$maps"
+expect_err "no_such_scene"
+printf 'pick left_hand top Oz1 cup1\nplace left_hand top shelf Oz1 cup1\n' >"$tmp/bad.txt"
+expect_exit 2 solve --scene stacking --sequence "$tmp/bad.txt" --maps "$maps"
+expect_err "bad.txt:2"
+expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --time-limit -1
+expect_err "--time-limit"
+expect_exit 2 solve --scene stacking --sequence stacking --maps "$tmp/missing.ctkm"
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "solve_test: all checks passed"
