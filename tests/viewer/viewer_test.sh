@@ -36,8 +36,9 @@ if [[ -z "$chromium" ]]; then
   exit 1
 fi
 
-# Coarse maps: enough for the filter and quick to build.
-if [[ ! -s maps.ctkm ]]; then
+# Coarse maps: enough for the filter and quick to build; kept between runs until the binary
+# changes.
+if [[ ! -s maps.ctkm || "$ctamp" -nt maps.ctkm ]]; then
   "$ctamp" kinmap build --resolution 0.1 --angle-step 0.2 --out maps.ctkm --quiet >/dev/null
 fi
 
@@ -127,6 +128,21 @@ if [[ -s rejected.json ]]; then
     check "rejected: the culprit object is drawn in red" test "$red" = 1
   fi
 fi
+
+# Bad input: exit code 2 and one message naming the file.
+expect_bad_input() {  # expect_bad_input NAME ARGS...
+  local name=$1 rc=0
+  shift
+  "$ctamp" view "$@" >bad.out 2>bad.err || rc=$?
+  check "bad input: $name (exit $rc, $(head -c 120 bad.err))" test $rc -eq 2
+}
+echo '{"format": "something else"}' >not_a_solution.json
+echo '{"format": ' >broken.json
+expect_bad_input "missing solution file" no_such_solution.json --out bad.html
+expect_bad_input "not a solution" not_a_solution.json --out bad.html
+expect_bad_input "malformed JSON" broken.json --out bad.html
+expect_bad_input "negative speed" solution.json --out bad.html --speed -1
+expect_bad_input "unknown scene" solution.json --out bad.html --scene no_such_scene
 
 echo "$passes passed, $failures failed"
 [[ $failures -eq 0 ]]

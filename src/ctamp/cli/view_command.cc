@@ -60,6 +60,10 @@ int RunView(ViewArgs& args) {
   args.options.title = args.title;
   args.options.Validate();
   const nlohmann::json solution = ReadSolution(args.solution);
+  if (!solution.is_object() || solution.value("format", "") != "ctamp-solution") {
+    throw InputError(args.solution, 0, "format",
+                     "not a ctamp solution (expected \"format\": \"ctamp-solution\")");
+  }
 
   const RobotModel robot =
       args.robot.urdf.empty() && args.robot.profile.empty() ? RobotModel::LoadDefault() : [&] {
