@@ -712,5 +712,183 @@ TEST(FilterTest, BriefReportNamesTheOutcome) {
   EXPECT_NE(report.find("C_K(1)"), std::string::npos) << report;
 }
 
+// The side grasp of a bottle (fill_glass.yaml, `pick right_hand side Oz1 bottle`, coarse
+// maps): over the initial TCP box the map gives the constants [-6.67588, 15.9043], over the
+// grasp box [0.57, 0.67] x [-0.37, -0.27] x {0.92} the planes below. The minimum of gamma on
+// the final rows is -2.356 (at x = 0.57, y = -0.37); filtering once returned 1.492, the
+// minimum of the *upper* plane.
+class SideGraspMap final : public KinematicBounds {
+ public:
+  LinearBounds Linearize(Arm, std::string_view, const Box3& box) const override {
+    ++calls;
+    LinearBounds b;
+    b.feasible = true;
+    if (box.Size().maxCoeff() > 0.2) {
+      b.m_lo = -6.67588;
+      b.m_hi = 15.9043;
+    } else {
+      b.n_lo = {1.9634962025601417, 1.9634962138216956, 0};
+      b.m_lo = -2.748893971580771;
+      b.n_hi = {1.400062077990614e-15, 3.9269912355504926, 0};
+      b.m_hi = 2.9452433039489585;
+    }
+    return b;
+  }
+  mutable int calls = 0;
+};
+
+ConstraintNetwork SideGraspNetwork() {
+  ConstraintNetwork net;
+  const char* axes[] = {"x", "y", "z", "gamma"};
+  const double glass[] = {0.62, 0.3, 0.8, 0.0};
+  const double bottle[] = {0.62, -0.32, 0.8, 0.0};
+  for (int a = 0; a < 4; ++a)
+    AddVar(&net, std::string("glass.") + axes[a] + "@0", glass[a], glass[a]);
+  int obj[4], tcp[4];
+  for (int a = 0; a < 4; ++a) {
+    obj[a] = AddVar(&net, std::string("bottle.") + axes[a] + "@0", bottle[a], bottle[a]);
+  }
+  for (int a = 0; a < 4; ++a) {
+    tcp[a] = AddVar(&net, std::string("right.") + axes[a] + "@1", -10, 10, 1);
+  }
+  AddRow(&net, {{tcp[0], 1}, {obj[0], -1}}, -0.05, 0.05, "C_G(1) u");
+  AddRow(&net, {{tcp[1], 1}, {obj[1], -1}}, -0.05, 0.05, "C_G(1) v");
+  AddRow(&net, {{tcp[2], 1}, {obj[2], -1}}, 0.12, 0.12, "C_G(1) w");
+  net.kinematic.push_back({.arm = Arm::kRight,
+                           .pair = "side/Oz1",
+                           .vars = {tcp[0], tcp[1], tcp[2], tcp[3]},
+                           .action = 1});
+  net.actions.push_back({.arm = Arm::kRight,
+                         .tcp = {tcp[0], tcp[1], tcp[2], tcp[3]},
+                         .object = {obj[0], obj[1], obj[2], obj[3]}});
+  return net;
+}
+
+TEST(FilterTest, SideGraspKeepsTheMinimumOfGammaUnderEveryOptionCombination) {
+  const ConstraintNetwork net = SideGraspNetwork();
+  const int gamma = 11, x = 8, y = 9;
+  for (int mask = 0; mask < 128; ++mask) {
+    SCOPED_TRACE("mask " + std::to_string(mask));
+    FilterOptions o;
+    o.propagate = (mask & 1) != 0;
+    o.eliminate_fixed = (mask & 2) != 0;
+    o.substitute_equalities = (mask & 4) != 0;
+    o.split_components = (mask & 8) != 0;
+    o.warm_start = (mask & 16) != 0;
+    o.skip_certified = (mask & 32) != 0;
+    o.stop_when_kinematics_unchanged = (mask & 64) != 0;
+    SideGraspMap map;
+    Domain d = InitialDomain(net);
+    const FilterSummary s = FilterDomain(net, map, o, &d);
+    ASSERT_TRUE(s.consistent()) << s.message;
+    EXPECT_LE(d.lo[gamma], -2.35);
+    EXPECT_NEAR(d.lo[gamma], -2.356194, 1e-4);
+    EXPECT_NEAR(d.hi[gamma], 1.884956, 1e-4);
+    EXPECT_NEAR(d.lo[x], 0.57, 1e-5);
+    EXPECT_NEAR(d.hi[y], -0.27, 1e-5);
+  }
+}
+
+// A map of the "true" kinematic set |gamma - g(r)| <= 0.01, g(r) = c.r + s r_x^2 (s > 0):
+// over a box wider than 1 m the constants [-9, 9]; over a smaller one the tangent plane at
+// the box centre (below, valid everywhere since g is convex) and the secant over the box
+// (above, valid inside the box). So every shrink of the TCP box changes both C_K rows. One
+// coefficient of c may be 1e-15, the badly scaled case of the side-grasp regression.
+class ConvexBandMap final : public KinematicBounds {
+ public:
+  ConvexBandMap(Eigen::Vector3d c, double s) : c_(std::move(c)), s_(s) {}
+  LinearBounds Linearize(Arm, std::string_view, const Box3& box) const override {
+    LinearBounds b;
+    b.feasible = true;
+    if (box.Size().maxCoeff() > 1.0) {
+      b.m_lo = -9;
+      b.m_hi = 9;
+      return b;
+    }
+    const double l = box.lo.x(), u = box.hi.x(), m = 0.5 * (l + u);
+    b.n_lo = c_ + Eigen::Vector3d(2 * s_ * m, 0, 0);
+    b.m_lo = -s_ * m * m - kBand;
+    b.n_hi = c_ + Eigen::Vector3d(s_ * (l + u), 0, 0);
+    b.m_hi = -s_ * l * u + kBand;
+    return b;
+  }
+  double Gamma(const std::vector<double>& x) const {
+    return c_.dot(Eigen::Vector3d(x[0], x[1], x[2])) + s_ * x[0] * x[0];
+  }
+  static constexpr double kBand = 0.01;
+
+ private:
+  Eigen::Vector3d c_;
+  double s_;
+};
+
+TEST(FilterTest, PointsOfTheTrueKinematicSetSurviveRowsThatChangeBetweenPasses) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int checked = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const Eigen::Vector3d c(u(rng), trial % 3 == 0 ? 1.4e-15 : u(rng), u(rng));
+    const ConvexBandMap map(c, 0.2 + std::abs(u(rng)));
+    ConstraintNetwork net;
+    const int n = 6 + trial % 5;
+    for (int i = 0; i < n; ++i) AddVar(&net, "v" + std::to_string(i), -10, 10, 1);
+    // Feasible points: the TCP (v0..v2) near a centre, v3 = gamma on the true set.
+    std::vector<std::vector<double>> points(1 + trial % 4, std::vector<double>(n));
+    const double cx = 0.5 * u(rng), cy = 0.5 * u(rng), cz = 0.5 * u(rng);
+    for (auto& x : points) {
+      x[0] = cx + 0.2 * u(rng);
+      x[1] = cy + 0.2 * u(rng);
+      x[2] = cz + 0.2 * u(rng);
+      for (int i = 4; i < n; ++i) x[i] = u(rng);
+      x[3] = map.Gamma(x) + ConvexBandMap::kBand * 0.9 * u(rng);
+    }
+    auto hull_row = [&](std::vector<LinearRow::Term> terms, double margin, int kind,
+                        const std::string& label) {
+      double lo = kInf, hi = -kInf;
+      for (const auto& x : points) {
+        double act = 0;
+        for (const auto& t : terms) act += t.coef * x[t.var];
+        lo = std::min(lo, act);
+        hi = std::max(hi, act);
+      }
+      AddRow(&net, std::move(terms), kind == 1 ? -kInf : lo - margin,
+             kind == 2 ? kInf : hi + margin, label);
+    };
+    for (int a = 0; a < 3; ++a)
+      hull_row({{a, 1}, {4, 0.3 * u(rng)}}, 0.05, 0, "tcp" + std::to_string(a));
+    for (int r = 0; r < 6 + trial % 5; ++r) {
+      std::vector<LinearRow::Term> terms;
+      for (int j = 0; j < n; ++j) {
+        if (u(rng) < -0.5) terms.push_back({j, u(rng)});
+      }
+      if (!terms.empty())
+        hull_row(std::move(terms), 0.01, static_cast<int>(rng() % 3), "row" + std::to_string(r));
+    }
+    net.kinematic.push_back({.arm = Arm::kLeft, .pair = "band", .vars = {0, 1, 2, 3}, .action = 1});
+    for (int mask = 0; mask < 128; mask += 1 + static_cast<int>(rng() % 9)) {
+      SCOPED_TRACE("trial " + std::to_string(trial) + " mask " + std::to_string(mask));
+      FilterOptions o;
+      o.propagate = (mask & 1) != 0;
+      o.eliminate_fixed = (mask & 2) != 0;
+      o.substitute_equalities = (mask & 4) != 0;
+      o.split_components = (mask & 8) != 0;
+      o.warm_start = (mask & 16) != 0;
+      o.skip_certified = (mask & 32) != 0;
+      o.stop_when_kinematics_unchanged = (mask & 64) != 0;
+      Domain d = InitialDomain(net);
+      const FilterSummary s = FilterDomain(net, map, o, &d);
+      ASSERT_TRUE(s.consistent()) << s.message;
+      for (const auto& x : points) {
+        for (int i = 0; i < n; ++i) {
+          EXPECT_LE(d.lo[i], x[i]) << net.variables[i].name;
+          EXPECT_GE(d.hi[i], x[i]) << net.variables[i].name;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
 }  // namespace
 }  // namespace ctamp

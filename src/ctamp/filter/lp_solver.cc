@@ -1,5 +1,6 @@
 #include "ctamp/filter/lp_solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinPackedMatrix.hpp>
@@ -96,7 +97,15 @@ class ClpLpSolver final : public LpSolver {
       result.status = LpStatus::kOptimal;
       const double* x = simplex_->primalColumnSolution();
       solution_.assign(x, x + model_.num_cols());
-      result.value = solution_[col];
+      // CLP's "proven optimal" is not a proof: on badly scaled rows (a plane coefficient of
+      // 1e-15 next to ones of order 1) its primal simplex, started from the slack basis,
+      // stopped at a vertex 3.8 above the minimum and called it optimal, and the filter
+      // removed feasible values. The value reported is therefore the weak-duality bound of
+      // CLP's row duals, which is valid for any duals; it equals the optimum when they are
+      // right, and it is never tighter than the feasible point's value.
+      const double sign = maximize ? -1.0 : 1.0;
+      const double bound = DualBound(col, sign, simplex_->dualRowSolution());
+      result.value = maximize ? std::max(solution_[col], -bound) : std::min(solution_[col], bound);
     } else if (simplex_->isProvenPrimalInfeasible()) {
       result.status = LpStatus::kInfeasible;
     } else if (simplex_->isProvenDualInfeasible()) {
@@ -110,6 +119,48 @@ class ClpLpSolver final : public LpSolver {
   std::span<const double> Solution() const override { return solution_; }
 
  private:
+  // A lower bound on min sign * x[col] over the loaded model, from row multipliers y
+  // (weak duality; hand-written because CLP offers no safe bound): for every x in the
+  // polytope, sign * x[col] = (c - A^T y)^T x + y^T A x, and each term is bounded below by
+  // the column or row bounds it meets. Any y gives a valid bound, so both signs of CLP's
+  // duals are tried (its convention flips with the optimisation direction) and y = 0, the
+  // column's own bound, is the fallback; the best of the three is returned. A multiplier
+  // that meets an infinite row bound is dropped (set to zero), which keeps the bound valid.
+  double DualBound(int col, double sign, const double* duals) const {
+    const int n = model_.num_cols();
+    auto column_part = [&](const std::vector<double>& reduced) {
+      double sum = 0;
+      for (int k = 0; k < n; ++k) {
+        const double r = reduced[k];
+        if (r == 0) continue;
+        const double b = r > 0 ? model_.col_lo[k] : model_.col_hi[k];
+        if (std::isinf(b)) return -std::numeric_limits<double>::infinity();
+        sum += r * b;
+      }
+      return sum;
+    };
+    std::vector<double> reduced(n, 0.0);
+    reduced[col] = sign;
+    double best = column_part(reduced);  // y = 0
+    if (duals == nullptr) return best;
+    for (const double flip : {1.0, -1.0}) {
+      std::fill(reduced.begin(), reduced.end(), 0.0);
+      reduced[col] = sign;
+      double row_part = 0;
+      for (std::size_t i = 0; i < model_.rows.size(); ++i) {
+        const LpRow& row = model_.rows[i];
+        const double y = flip * duals[i];
+        if (y == 0 || !std::isfinite(y)) continue;
+        const double b = y > 0 ? row.lo : row.hi;
+        if (std::isinf(b)) continue;  // y_i = 0 for this row
+        row_part += y * b;
+        for (const LpRow::Term& t : row.terms) reduced[t.col] -= y * t.coef;
+      }
+      best = std::max(best, row_part + column_part(reduced));
+    }
+    return best;
+  }
+
   // Frees what startFinishOptions 1 kept, before the model changes under it.
   void ReleaseWorkAreas() {
     if (work_areas_kept_ && simplex_ != nullptr) simplex_->finish(0);

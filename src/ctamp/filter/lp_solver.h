@@ -40,7 +40,10 @@ enum class LpStatus { kOptimal, kInfeasible, kUnbounded, kFailed };
 /// Result of LpSolver::Optimize.
 struct LpResult {
   LpStatus status = LpStatus::kFailed;
-  double value = 0;    ///< the optimal value of the column (kOptimal only)
+  /// kOptimal only: a bound on the column's optimum that is valid even when the simplex
+  /// stopped early (the weak-duality bound of the returned duals, never tighter than the
+  /// returned point's value); it equals the optimum up to the dual feasibility tolerance.
+  double value = 0;
   int iterations = 0;  ///< simplex iterations of this solve
 };
 

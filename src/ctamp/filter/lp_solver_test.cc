@@ -139,5 +139,37 @@ TEST(LpSolverTest, IterationLimitIsAFailureNotAProof) {
   EXPECT_EQ(s, LpStatus::kFailed);
 }
 
+// The LP of the side grasp of docs/filtering.md's regression (filter_test.cc,
+// SideGraspKeepsTheMinimumOfGammaUnderEveryOptionCombination): columns 0-7 fixed objects,
+// 8-10 the TCP, 11 gamma; the upper plane has an x coefficient of 1.4e-15. Solved cold (slack
+// basis), CLP's primal simplex called the vertex gamma = 1.492 optimal although gamma =
+// -2.356 is feasible; the reported value must be a valid bound all the same.
+TEST(LpSolverTest, ReportedOptimumIsAValidBoundOnABadlyScaledModel) {
+  LpModel m;
+  m.col_lo = {0.62, 0.3, 0.8, 0, 0.62, -0.32, 0.8, 0, 0.5699999, -0.3700001, 0.92, -2.3562};
+  m.col_hi = {0.62, 0.3, 0.8, 0, 0.62, -0.32, 0.8, 0, 0.6700001, -0.2699999, 0.92, 1.88496};
+  m.rows.push_back({.terms = {{8, 1}, {4, -1}}, .lo = -0.05, .hi = 0.05});
+  m.rows.push_back({.terms = {{9, 1}, {5, -1}}, .lo = -0.05, .hi = 0.05});
+  m.rows.push_back({.terms = {{10, 1}, {6, -1}}, .lo = 0.12, .hi = 0.12});
+  m.rows.push_back({.terms = {{11, 1}, {8, -1.9634962025601417}, {9, -1.9634962138216956}},
+                    .lo = -2.748893971580771,
+                    .hi = kInf});
+  m.rows.push_back({.terms = {{11, 1}, {8, -1.400062077990614e-15}, {9, -3.9269912355504926}},
+                    .lo = -kInf,
+                    .hi = 2.9452433039489585});
+  for (const bool warm : {false, true}) {
+    SCOPED_TRACE(warm ? "warm" : "cold");
+    auto lp = MakeClpLpSolver();
+    lp->Load(m);
+    const LpResult lo = lp->Optimize(11, /*maximize=*/false, warm);
+    ASSERT_EQ(lo.status, LpStatus::kOptimal);
+    EXPECT_LE(lo.value, -2.3561939);  // the true minimum, at x = 0.57, y = -0.37
+    const LpResult hi = lp->Optimize(11, /*maximize=*/true, warm);
+    ASSERT_EQ(hi.status, LpStatus::kOptimal);
+    EXPECT_GE(hi.value, 1.8849555);  // 2.94524 - 3.92699 * 0.27
+    EXPECT_LE(hi.value, 1.88496);
+  }
+}
+
 }  // namespace
 }  // namespace ctamp
