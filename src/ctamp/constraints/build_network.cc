@@ -61,7 +61,7 @@ class Builder {
     if (static_cast<int>(net_.periodic.size()) > options_.max_periodic) {
       throw InputError(sequence_.file.string(), 0, "periodic",
                        "the sequence needs " + std::to_string(net_.periodic.size()) +
-                           " periodic variables (stacks with equal orientation and finals), " +
+                           " periodic variables (stacks with equal orientation, pours and finals), " +
                            "3^" + std::to_string(net_.periodic.size()) + " domains; the limit is " +
                            std::to_string(options_.max_periodic));
     }
@@ -293,7 +293,12 @@ class Builder {
         }
         // The bottle is upright in the side-grasp template frame, at angle 0 about z, so that
         // the pour map's template frame (side/Oz1 rotated about +x) applies to the next action.
-        AddRow({{tcp[3], 1.0}}, 0.0, 0.0, ConstraintKind::kPour, action, name + " gamma");
+        // The kinematic maps are unwrapped (§VI-D), so the map may hold this angle one turn
+        // away: gamma = 0 + 2 pi k with a periodic k, as for stacks and finals.
+        const int k = AddVariable("k@pour" + std::to_string(action), -1, 1, action);
+        net_.periodic.push_back(k);
+        AddRow({{tcp[3], 1.0}, {k, -2 * kPi}}, 0.0, 0.0, ConstraintKind::kPour, action,
+               name + " gamma");
         AddKinematic(a.arm, MapPairName(GraspType::kSide, Orientation::kOz1), tcp, action);
         pour_prepare_tcp_[Index(a.arm)] = tcp;
         av.tcp = tcp;
@@ -311,7 +316,10 @@ class Builder {
         const MovableObject& bottle = scene_.objects[ObjectIndex(a.object, &a)];
         CTAMP_DEMAND_MSG(bottle.pour.has_value(), "checked at pour_prepare: " + a.text);
         const double end = PourEndAngle(*bottle.pour);
-        AddRow({{tcp[3], 1.0}}, end, end, ConstraintKind::kPour, action,
+        // gamma = end + 2 pi k, k periodic: the pour map is unwrapped too.
+        const int k = AddVariable("k@pour" + std::to_string(action), -1, 1, action);
+        net_.periodic.push_back(k);
+        AddRow({{tcp[3], 1.0}, {k, -2 * kPi}}, end, end, ConstraintKind::kPour, action,
                "C_Pour3(" + std::to_string(action) + ") gamma");
         AddKinematic(a.arm, std::string(kPourPairName), tcp, action);
         pour_prepare_tcp_[Index(a.arm)] = {-1, -1, -1, -1};

@@ -69,6 +69,14 @@ void LinearizeOptions::Validate() const {
     throw InputError("--max-fit-cells", 0, "max_fit_cells",
                      "must be at least 1, got " + std::to_string(max_fit_cells));
   }
+  if (dilation_cells < 0) {
+    throw InputError("LinearizeOptions", 0, "dilation_cells",
+                     "must be at least 0, got " + std::to_string(dilation_cells));
+  }
+  if (!(angle_margin_steps >= 0) || !std::isfinite(angle_margin_steps)) {
+    throw InputError("LinearizeOptions", 0, "angle_margin_steps",
+                     "must be a finite number >= 0, got " + std::to_string(angle_margin_steps));
+  }
 }
 
 KinematicMaps::KinematicMaps(std::string robot_name, std::string robot_identity,
@@ -147,8 +155,10 @@ LinearBounds KinematicMaps::Linearize(Arm arm, std::string_view pair, const Box3
     if (box.lo[d] > box.hi[d]) return {};
     const double ulo = std::max(box.lo[d] / h - grid.origin[d], -1.0);
     const double uhi = std::min(box.hi[d] / h - grid.origin[d], static_cast<double>(grid.size[d]));
-    range[d].first = std::max(0, static_cast<int>(std::ceil(ulo - 0.5 - 1e-9)));
-    range[d].last = std::min(grid.size[d] - 1, static_cast<int>(std::floor(uhi + 0.5 + 1e-9)));
+    const int dilation = linearize_options_.dilation_cells;
+    range[d].first = std::max(0, static_cast<int>(std::ceil(ulo - 0.5 - 1e-9)) - dilation);
+    range[d].last =
+        std::min(grid.size[d] - 1, static_cast<int>(std::floor(uhi + 0.5 + 1e-9)) + dilation);
     if (range[d].Count() <= 0) return {};
   }
   const long cells = static_cast<long>(range[0].Count()) * range[1].Count() * range[2].Count();
@@ -171,7 +181,8 @@ LinearBounds KinematicMaps::Linearize(Arm arm, std::string_view pair, const Box3
       }
     }
     if (lo > hi) return {};
-    return {.feasible = true, .m_lo = lo, .m_hi = hi};
+    const double margin = linearize_options_.angle_margin_steps * angle_step_;
+    return {.feasible = true, .m_lo = lo - margin, .m_hi = hi + margin};
   }
 
   // Local coordinates t = r - r0 about the middle of the cell range, for conditioning. Per axis
@@ -200,8 +211,10 @@ LinearBounds KinematicMaps::Linearize(Arm arm, std::string_view pair, const Box3
       const double c = h * (grid.origin[d] + cell);
       const int s = cell - range[d].first;
       centre[s] = c - r0[d];
-      a[s] = std::max(c - 0.5 * h, box.lo[d]) - r0[d];
-      b[s] = std::min(c + 0.5 * h, box.hi[d]) - r0[d];
+      // The part of the cell inside the box; a dilated cell outside the box applies at the
+      // nearest face of the box.
+      a[s] = std::clamp(c - 0.5 * h, box.lo[d], box.hi[d]) - r0[d];
+      b[s] = std::clamp(c + 0.5 * h, box.lo[d], box.hi[d]) - r0[d];
     }
   }
   const double* cx = column(0, kCentre);
@@ -285,11 +298,12 @@ LinearBounds KinematicMaps::Linearize(Arm arm, std::string_view pair, const Box3
     }
   }
   // Back to world coordinates: f(r) = n . (r - r0) + m.
+  const double margin = linearize_options_.angle_margin_steps * angle_step_;
   return {.feasible = true,
           .n_lo = n_lo,
-          .m_lo = m_lo - n_lo.dot(r0) - kOffsetSlack,
+          .m_lo = m_lo - n_lo.dot(r0) - kOffsetSlack - margin,
           .n_hi = n_hi,
-          .m_hi = m_hi - n_hi.dot(r0) + kOffsetSlack};
+          .m_hi = m_hi - n_hi.dot(r0) + kOffsetSlack + margin};
 }
 
 }  // namespace ctamp

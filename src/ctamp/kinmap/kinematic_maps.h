@@ -70,6 +70,15 @@ struct LinearizeOptions {
   /// Boxes that touch more cells than this get constant bounds (min gamma_min, max gamma_max of
   /// their reachable cells) instead of fitted planes. At least 1.
   int max_fit_cells = 512;
+  /// Cells around the box whose values also bound it (dilation). The maps hold IK tests at
+  /// cell centres only; a TCP off a centre, or between two sampled angles, may be feasible
+  /// where the nearest centre is not. With one cell of dilation and the angle margin, the
+  /// bounds hold for every TCP whose feasible angles vary no faster than the map does over one
+  /// cell (measured by `ctamp kinmap check`, off-grid rates). At least 0.
+  int dilation_cells = 1;
+  /// Added outside both bounds, in angle steps of the map (one step covers angles between two
+  /// samples). At least 0.
+  double angle_margin_steps = 1.0;
   /// @throws InputError when out of range.
   void Validate() const;
 };

@@ -43,7 +43,10 @@ KinematicMaps SyntheticMaps(double wiggle) {
     a.reach = 0.4;
     a.maps = {m};
   }
-  return KinematicMaps("synthetic", "id", kH, 0.1, {*FindMapPair("top/Oz1")}, std::move(arms), 0);
+  KinematicMaps maps("synthetic", "id", kH, 0.1, {*FindMapPair("top/Oz1")}, std::move(arms), 0);
+  // The raw fit: the tests below check the planes against the cells the box touches.
+  maps.set_linearize_options({.dilation_cells = 0, .angle_margin_steps = 0});
+  return maps;
 }
 
 Box3 MakeBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return {lo, hi}; }
@@ -147,7 +150,7 @@ TEST(LinearizeTest, ThinBoxGivesNoSlopeAcrossItsSingleLayer) {
 
 TEST(LinearizeTest, LargeBoxesGetConstantBounds) {
   KinematicMaps maps = SyntheticMaps(0.3);
-  maps.set_linearize_options({.max_fit_cells = 100});
+  maps.set_linearize_options({.max_fit_cells = 100, .dilation_cells = 0, .angle_margin_steps = 0});
   const Box3 box = MakeBox({0.3, 0.3, 0.3}, {0.7, 0.7, 0.7});  // 9^3 cells
   const LinearBounds b = maps.Linearize(Arm::kLeft, "top/Oz1", box);
   ASSERT_TRUE(b.feasible);
@@ -164,6 +167,37 @@ TEST(LinearizeTest, LargeBoxesGetConstantBounds) {
   EXPECT_EQ(b.m_lo, lo);
   EXPECT_EQ(b.m_hi, hi);
   EXPECT_THROW(maps.set_linearize_options({.max_fit_cells = 0}), InputError);
+}
+
+// The default options also bound the values of the neighbouring cells and one angle step more,
+// so that a TCP off a cell centre or between two sampled angles is not cut off.
+TEST(LinearizeTest, DilationBoundsTheNeighbouringCellsAndOneAngleStep) {
+  KinematicMaps maps = SyntheticMaps(0.3);
+  const Box3 point = MakeBox(Eigen::Vector3d(0.5, 0.5, 0.5), Eigen::Vector3d(0.5, 0.5, 0.5));
+  const LinearBounds raw = maps.Linearize(Arm::kLeft, "top/Oz1", point);
+  maps.set_linearize_options({});
+  const LinearBounds dilated = maps.Linearize(Arm::kLeft, "top/Oz1", point);
+  ASSERT_TRUE(raw.feasible && dilated.feasible);
+  const Eigen::Vector3d p(0.5, 0.5, 0.5);
+  EXPECT_LE(dilated.n_lo.dot(p) + dilated.m_lo, raw.n_lo.dot(p) + raw.m_lo - maps.angle_step() + 1e-9);
+  EXPECT_GE(dilated.n_hi.dot(p) + dilated.m_hi, raw.n_hi.dot(p) + raw.m_hi + maps.angle_step() - 1e-9);
+  // Every neighbouring cell's values hold at the point.
+  const MapGrid& grid = maps.arm(Arm::kLeft).grid;
+  const KinematicMap& map = maps.map(Arm::kLeft, 0);
+  const int centre = *grid.CellOf(p);
+  const Eigen::Vector3i c = grid.Coords(centre);
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int cell = grid.Index(c.x() + dx, c.y() + dy, c.z() + dz);
+        if (!map.reachable[cell]) continue;
+        EXPECT_LE(dilated.n_lo.dot(p) + dilated.m_lo, map.gamma_min[cell] + 1e-6);
+        EXPECT_GE(dilated.n_hi.dot(p) + dilated.m_hi, map.gamma_max[cell] - 1e-6);
+      }
+    }
+  }
+  EXPECT_THROW(maps.set_linearize_options({.dilation_cells = -1}), InputError);
+  EXPECT_THROW(maps.set_linearize_options({.angle_margin_steps = -0.5}), InputError);
 }
 
 TEST(LinearizeTest, RejectsBadInput) {

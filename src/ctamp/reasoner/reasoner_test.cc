@@ -61,8 +61,11 @@ void ExpectValidPlan(const Task& task, const SearchResult& result) {
     for (const JointVector& q : InterpolatePath(step.path, 0.02)) {
       EXPECT_TRUE(chain.WithinLimits(q, 1e-9)) << "action " << step.action + 1;
     }
-    // The goal configuration reaches the instance's TCP pose.
-    EXPECT_TRUE(robot.TcpPose(step.arm, step.q).isApprox(step.X_WT, 1e-6)) << "action " << step.action + 1;
+    // The goal configuration reaches the instance's TCP pose (move_away goes home instead).
+    if (task.sequence.actions[step.action].kind != ActionKind::kMoveAway) {
+      EXPECT_TRUE(robot.TcpPose(step.arm, step.q).isApprox(step.X_WT, 1e-6))
+          << "action " << step.action + 1;
+    }
     // The configuration reached is collision free once the action is done.
     EXPECT_FALSE(world.InCollision(step.after)) << "action " << step.action + 1;
     before = step.after;
@@ -85,7 +88,7 @@ TEST_P(TaskTest, DfsAndSafBothSolveWithValidPlans) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperTasks, TaskTest,
-                         ::testing::Values("pick_place", "stacking"));
+                         ::testing::Values("pick_place", "stacking", "fill_glass"));
 
 TEST(ReasonerTest, StackedCupsEndUpOnEachOther) {
   const Task task = LoadTask("stacking");
