@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev liburdfdom-dev libfcl-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   coinor-libclp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   python3 python3-matplotlib graphviz
 )
 packages+=(chromium); command -v npm >/dev/null || packages+=(nodejs npm)  # viewer: npm may come with a non-Debian nodejs
