@@ -66,7 +66,13 @@ grep -q "culprit: action 3" "$tmp/out" || fail "text output lacks the culprit"
 expect_exit 1 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --max-configs 2 --json
 json_check "$tmp/out" "j['outcome'] == 'cutoff' and j['configs'] == 2"
 
+# The paper's planner, RRT, as an option.
+expect_exit 0 solve --scene stacking --sequence stacking --planner rrt --maps "$maps" --json
+json_check "$tmp/out" "j['outcome'] == 'solved'"
+
 # Bad input: exit 2 with the option or file named.
+expect_exit 2 solve --scene stacking --sequence stacking --planner prm --maps "$maps"
+expect_err "--planner"
 expect_exit 2 solve --scene stacking --sequence stacking --algorithm bfs --maps "$maps"
 expect_err "--algorithm"
 expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --object cup1=1,2

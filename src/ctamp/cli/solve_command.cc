@@ -25,6 +25,7 @@ struct SolveArgs {
   std::vector<std::string> objects;
   std::string maps;
   std::string algorithm = "saf";
+  std::string planner = "rrtconnect";
   std::string out;
   std::string trace;
   bool json = false;
@@ -80,6 +81,13 @@ int RunSolve(SolveArgs& args) {
 
   SolveOptions options;
   options.search = args.search;
+  if (args.planner == "rrtconnect") {
+    options.planner.algorithm = PlannerAlgorithm::kRrtConnect;
+  } else if (args.planner == "rrt") {
+    options.planner.algorithm = PlannerAlgorithm::kRrt;
+  } else {
+    throw InputError("--planner", 0, "", "expected rrtconnect or rrt, got '" + args.planner + "'");
+  }
   const SolveReport report = SolveSequence(*setup, scene, sequence, options, trace);
   const SearchSummary& summary = report.result.summary;
 
@@ -115,6 +123,8 @@ void AddSolveCommand(CLI::App& app) {
   sub->add_option("--sequence", args->sequence, "sequence file, or a shipped sequence name")
       ->required();
   sub->add_option("--algorithm", args->algorithm, "saf (SearchAndFilter) or dfs")
+      ->capture_default_str();
+  sub->add_option("--planner", args->planner, "rrtconnect (OMPL RRTConnect) or rrt (OMPL RRT)")
       ->capture_default_str();
   sub->add_option("--seed", args->search.seed, "seed of path planning and smoothing")
       ->capture_default_str();
