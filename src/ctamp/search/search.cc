@@ -65,8 +65,8 @@ class SearchRun {
       root.state.AttachVariables(*problem_.network);
       root.domains = InitialDomains(*problem_.network);
       summary_.domains_created = static_cast<int>(root.domains.size());
-      const FilterSummary filtered =
-          FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, &root.domains);
+      const FilterSummary filtered = FilterDomainList(*problem_.network, *problem_.bounds,
+                                                      options_.filter, &root.domains, Cache());
       summary_.lp_solves += filtered.lp_solves;
       summary_.domains_kept = static_cast<int>(root.domains.size());
     }
@@ -100,6 +100,8 @@ class SearchRun {
 
  private:
   enum class Stop { kNone, kCutoff, kTimeout };
+
+  FilterCache* Cache() { return options_.filter_cache ? &filter_cache_ : nullptr; }
 
   // §VIII-B: each raw path of the solution is shortcut in the world it was planned in.
   void Smooth() {
@@ -169,7 +171,8 @@ class SearchRun {
     FilterSummary filtered;
     {
       ScopedTimer timer(&summary_.filter_time_s);
-      filtered = FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, next);
+      filtered =
+          FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, next, Cache());
     }
     summary_.lp_solves += filtered.lp_solves;
     if (next->empty()) {
@@ -282,6 +285,7 @@ class SearchRun {
   SearchSummary summary_;
   std::vector<PlanStep> steps_;
   std::vector<WorldState> during_;
+  FilterCache filter_cache_;
 };
 
 }  // namespace

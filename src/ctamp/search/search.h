@@ -73,6 +73,9 @@ struct SearchOptions {
   double domain_tolerance = 1e-6;
   /// Options of FilterDomainList at every step (SAF only).
   FilterOptions filter;
+  /// Let each filtering skip the LP components an earlier one of this search left at their
+  /// fixpoint (FilterCache, docs/filtering.md); never changes the bounds, only the time.
+  bool filter_cache = true;
   /// Shortcut-smooth every path once a whole solution is found (§VIII-B); raw paths during
   /// the search. Smoothing time is reported apart from time_s, as in the paper.
   bool smooth = true;
