@@ -4,29 +4,7 @@
 set -u
 ctamp=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# expect_exit CODE ARGS...: runs ctamp ARGS, stdout to $tmp/out, stderr to $tmp/err.
-expect_exit() {
-  local want=$1
-  shift
-  "$ctamp" "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [ "$got" != "$want" ]; then
-    fail "ctamp $* exited $got, expected $want"
-    sed 's/^/  | /' "$tmp/err" | head -5
-  fi
-}
-
-# json_check PYTHON-EXPRESSION: evaluates it with j = the JSON on $tmp/out.
-json_check() {
-  python3 -c "import json,sys; j=json.load(open('$tmp/out')); sys.exit(0 if ($1) else 1)" ||
-    fail "JSON check failed: $1"
-}
+source "$(dirname "$0")/lib.sh"
 
 # Every shipped scene starts collision free, and each task object is reachable by its arm.
 for s in pick_place stacking fill_glass; do
@@ -72,8 +50,4 @@ expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --robot "$src/data/
 expect_exit 2 scene check
 expect_exit 0 scene check --help
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "scene_test: all passed"
+finish scene_test

@@ -5,31 +5,7 @@
 set -u
 ctamp=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-expect_exit() {
-  local want=$1
-  shift
-  "$ctamp" "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [ "$got" != "$want" ]; then
-    fail "ctamp $* exited $got, expected $want"
-    sed 's/^/  | /' "$tmp/err" | head -5
-  fi
-}
-
-json_check() {
-  python3 -c "import json,sys; j=json.load(open('$1')); sys.exit(0 if ($2) else 1)" 2>/dev/null ||
-    fail "JSON check failed on $1: $2"
-}
-
-expect_err() {
-  grep -q -- "$1" "$tmp/err" || { fail "stderr lacks '$1'"; sed 's/^/  | /' "$tmp/err" | head -3; }
-}
+source "$(dirname "$0")/lib.sh"
 
 maps="$tmp/coarse.ctkm"
 "$ctamp" kinmap build --resolution 0.1 --angle-step 0.2 --out "$maps" --quiet >/dev/null 2>&1 ||
@@ -88,8 +64,4 @@ expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --time-l
 expect_err "--time-limit"
 expect_exit 2 solve --scene stacking --sequence stacking --maps "$tmp/missing.ctkm"
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures check(s) failed"
-  exit 1
-fi
-echo "solve_test: all checks passed"
+finish solve_test
