@@ -6,23 +6,8 @@
 set -u
 ctamp=$1
 src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-failures=0
+source "$(dirname "$0")/lib.sh"
 export CTAMP_PLOT_SCRIPT="$src/scripts/plot_experiment.py"
-
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-expect_exit() {
-  local want=$1
-  shift
-  "$ctamp" "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [ "$got" != "$want" ]; then
-    fail "ctamp $* exited $got, expected $want"
-    sed 's/^/  | /' "$tmp/err" | head -5
-  fi
-}
 
 # Bad input: exit 2 with a message naming the option.
 expect_exit 2 experiment juggling --out "$tmp/x"
@@ -88,8 +73,4 @@ assert rows[0]["num_variables"] == "32"
 PY
 expect_exit 2 experiment filter-scaling --out "$tmp/scaling" --max-actions 11
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "experiment_test: all passed"
+finish experiment_test

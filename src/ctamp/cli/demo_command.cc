@@ -109,8 +109,12 @@ int RunDemo(const DemoArgs& args) {
   const nlohmann::json solution = SolutionToJson(context, saf.result);
   WriteJsonFile(out / "solution.json", solution);
 
-  ViewerInputs inputs{.robot = &setup->robot, .scene = &scene, .solution = &solution,
-                      .solution_file = "solution.json", .sequence = &sequence};
+  ViewerInputs inputs;
+  inputs.robot = &setup->robot;
+  inputs.scene = &scene;
+  inputs.solution = &solution;
+  inputs.solution_file = "solution.json";
+  inputs.sequence = &sequence;
   inputs.tcp_boxes = FilteredTcpBoxes(scene, sequence, setup->maps, s.culprit_action);
   inputs.tcp_boxes_note = "TCP position intervals after the initial filtering (SAF)";
   const ViewerSummary viewer = WriteViewer(out / "plan.html", inputs);

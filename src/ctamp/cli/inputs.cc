@@ -46,6 +46,13 @@ void ApplyObjectOverride(Scene* scene, const std::string& arg) {
   OverrideObjectPose(scene, name, v);
 }
 
+RobotModel LoadRobotFiles(const RobotFiles& files) {
+  if (files.urdf.empty() && files.profile.empty()) return RobotModel::LoadDefault();
+  if (files.urdf.empty()) throw InputError("--robot", 0, "robot", "--profile needs --robot");
+  if (files.profile.empty()) throw InputError("--profile", 0, "profile", "--robot needs --profile");
+  return RobotModel::Load(files.urdf, files.profile);
+}
+
 Scene LoadSceneArg(const std::string& arg, const std::vector<std::string>& overrides) {
   Scene scene = LoadScene(ResolveDataFile(arg, "scenes", ".yaml"));
   for (const std::string& o : overrides) ApplyObjectOverride(&scene, o);

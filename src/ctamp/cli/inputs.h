@@ -21,6 +21,10 @@ std::filesystem::path ResolveDataFile(const std::string& arg, const std::string&
 /// @throws InputError naming --object and the object for a malformed value or unknown object.
 void ApplyObjectOverride(Scene* scene, const std::string& arg);
 
+/// The robot of --robot/--profile: the default robot when both are empty, else both files.
+/// @throws InputError when only one of the two is given, or as RobotModel::Load.
+RobotModel LoadRobotFiles(const RobotFiles& files);
+
 /// Loads a scene given as a path or a shipped name, then applies the overrides.
 Scene LoadSceneArg(const std::string& arg, const std::vector<std::string>& overrides);
 

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "ctamp/cli/command.h"
+#include "ctamp/cli/inputs.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/kinmap/check_maps.h"
@@ -23,13 +24,6 @@
 
 namespace ctamp::cli {
 namespace {
-
-RobotModel LoadRobotFiles(const RobotFiles& files) {
-  if (files.urdf.empty() && files.profile.empty()) return RobotModel::LoadDefault();
-  if (files.urdf.empty()) throw InputError("--robot", 0, "robot", "--profile needs --robot");
-  if (files.profile.empty()) throw InputError("--profile", 0, "profile", "--robot needs --profile");
-  return RobotModel::Load(files.urdf, files.profile);
-}
 
 Arm ParseArmOption(const std::string& text) {
   const std::optional<Arm> arm = ParseArm(text);

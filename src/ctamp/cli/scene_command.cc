@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ctamp/cli/command.h"
+#include "ctamp/cli/inputs.h"
 #include "ctamp/collision/fcl_world.h"
 #include "ctamp/common/error.h"
 #include "ctamp/robot/ik.h"
@@ -32,40 +33,6 @@ struct SceneCheckArgs {
   int angles = 36;
   std::vector<std::string> object_poses;
 };
-
-RobotModel LoadRobotFiles(const RobotFiles& files) {
-  if (files.urdf.empty() && files.profile.empty()) return RobotModel::LoadDefault();
-  if (files.urdf.empty()) throw InputError("--robot", 0, "robot", "--profile needs --robot");
-  if (files.profile.empty()) throw InputError("--profile", 0, "profile", "--robot needs --profile");
-  return RobotModel::Load(files.urdf, files.profile);
-}
-
-/// Applies one --object NAME=x,y,z,yaw.
-void ApplyObjectPose(Scene* scene, const std::string& text) {
-  const std::size_t eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw InputError("--object", 0, text, "expected NAME=x,y,z,yaw");
-  }
-  const std::string name = text.substr(0, eq);
-  Eigen::Vector4d v;
-  std::size_t pos = eq + 1;
-  for (int i = 0; i < 4; ++i) {
-    const std::size_t end = text.find(',', pos);
-    const std::string part = text.substr(pos, end == std::string::npos ? end : end - pos);
-    std::size_t used = 0;
-    try {
-      v[i] = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != part.size() || (i < 3) != (end != std::string::npos)) {
-      throw InputError("--object", 0, name, "expected NAME=x,y,z,yaw with four numbers, got '" +
-                                                text.substr(eq + 1) + "'");
-    }
-    pos = end + 1;
-  }
-  OverrideObjectPose(scene, name, v);
-}
 
 std::string ArmName(Arm a) { return a == Arm::kLeft ? "left" : "right"; }
 
@@ -89,7 +56,7 @@ int RunSceneCheck(const SceneCheckArgs& args) {
   }
   const RobotModel robot = LoadRobotFiles(args.robot);
   Scene scene = LoadScene(args.scene);
-  for (const std::string& o : args.object_poses) ApplyObjectPose(&scene, o);
+  for (const std::string& o : args.object_poses) ApplyObjectOverride(&scene, o);
 
   const FclCollisionWorld world(robot, scene);
   const WorldState initial = InitialWorldState(scene);
