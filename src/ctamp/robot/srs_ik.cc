@@ -74,18 +74,19 @@ double DistanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& p0,
 }
 
 // Moves `angle` by multiples of 2 pi into [lo, hi], nearest to `near`; false when impossible.
-bool WrapNear(double angle, double lo, double hi, double near, double* out) {
+inline bool WrapNear(double angle, double lo, double hi, double near, double* out) {
   constexpr double kSlack = 1e-9;
-  if (hi - lo < kTwoPi - 2 * kSlack && angle > -4 * kPi && angle < 4 * kPi) {
-    // The common case: at most one representative lies in the limits; no floor/round.
-    for (double a : {angle, angle - kTwoPi, angle + kTwoPi, angle - 2 * kTwoPi,
-                     angle + 2 * kTwoPi}) {
-      if (a >= lo - kSlack && a <= hi + kSlack) {
-        *out = std::clamp(a, lo, hi);
-        return true;
-      }
+  if (hi - lo < kTwoPi - 2 * kSlack) {
+    // The common case: at most one representative lies in the limits, so `near` is moot.
+    double a = angle;
+    if (a < lo - kSlack) {
+      a += kTwoPi * std::ceil((lo - kSlack - a) / kTwoPi);
+    } else if (a > hi + kSlack) {
+      a -= kTwoPi * std::ceil((a - hi - kSlack) / kTwoPi);
     }
-    return false;
+    if (a < lo - kSlack || a > hi + kSlack) return false;
+    *out = a < lo ? lo : (a > hi ? hi : a);
+    return true;
   }
   const double k_lo = std::ceil((lo - kSlack - angle) / kTwoPi);
   const double k_hi = std::floor((hi + kSlack - angle) / kTwoPi);
@@ -156,6 +157,37 @@ AnalyticSrsIk::AnalyticSrsIk(const RobotModel& robot, Arm a, const SrsGeometry& 
     } else {
       lo_[i] = -chain.joints[i].upper;
       hi_[i] = -chain.joints[i].lower;
+    }
+  }
+  for (int i = 0; i < kArmDofs; ++i) {
+    if (hi_[i] - lo_[i] < kTwoPi) {
+      const double m = 0.5 * (lo_[i] + hi_[i]);
+      outer_[i] = {false, std::cos(m), std::sin(m), std::cos(0.5 * (hi_[i] - lo_[i]))};
+    }
+    // The angles a in [0, pi] with +a (k = 0) or -a (k = 1) within the limits: the overlaps
+    // of [0, pi] with the limits shifted by whole turns.
+    for (int k = 0; k < 2; ++k) {
+      const double lo = k == 0 ? lo_[i] : -hi_[i], hi = k == 0 ? hi_[i] : -lo_[i];
+      MiddleLimit& limit = middle_[i][k];
+      if (hi - lo >= kTwoPi) continue;
+      int pieces = 0;
+      double l = 0, h = 0;
+      for (int turn = -3; turn <= 3; ++turn) {
+        const double a = std::max(0.0, lo + kTwoPi * turn), b = std::min(kPi, hi + kTwoPi * turn);
+        if (a > b) continue;
+        l = pieces == 0 ? a : std::min(l, a);
+        h = pieces == 0 ? b : std::max(h, b);
+        ++pieces;
+      }
+      if (pieces == 0) {
+        limit.z_lo = 2.0;  // never
+        limit.z_hi = -2.0;
+      } else if (pieces == 1) {
+        limit.z_lo = std::cos(h);
+        limit.z_hi = std::cos(l);
+      } else {
+        limit.exact = false;
+      }
     }
   }
   // Range of cos(q4) over the elbow limits, hence of the squared wrist distance.
@@ -309,24 +341,33 @@ inline bool GroupAngles(const Eigen::Matrix3d& R, double s, const double* lo, co
 }  // namespace
 
 int AnalyticSrsIk::GroupBits(const Eigen::Matrix3d& R, int j1) const {
-  // Bits (plus, minus) of one z-y-z group; the - branch is (a1 + pi, -a2, a3 + pi), so one
-  // acos and two atan2 serve both (the singular case needs the full treatment).
-  if (R(0, 2) * R(0, 2) + R(1, 2) * R(1, 2) < 1e-14) {
+  // Bits (plus, minus) of one z-y-z group; the - branch is (a1 + pi, -a2, a3 + pi), i.e. the
+  // outer joints' vectors negated (the singular case needs the full treatment).
+  const double x1 = R(0, 2), y1 = R(1, 2);
+  const double r1 = x1 * x1 + y1 * y1;
+  if (r1 < 1e-14) {
     double a[3];
     return (GroupAngles(R, 1.0, &lo_[j1], &hi_[j1], 0, 0, a) ? 1 : 0) |
            (GroupAngles(R, -1.0, &lo_[j1], &hi_[j1], 0, 0, a) ? 2 : 0);
   }
-  const double a2 = std::acos(Clamp1(R(2, 2)));
-  const bool p2 = InLimits(a2, lo_[j1 + 1], hi_[j1 + 1]);
-  const bool m2 = InLimits(-a2, lo_[j1 + 1], hi_[j1 + 1]);
+  const int j2 = j1 + 1, j3 = j1 + 2;
+  const double z = R(2, 2);
+  const auto middle_ok = [&](int k) {
+    const MiddleLimit& m = middle_[j2][k];
+    if (m.exact) return z >= m.z_lo && z <= m.z_hi;
+    const double a2 = std::acos(Clamp1(z));
+    return InLimits(k == 0 ? a2 : -a2, lo_[j2], hi_[j2]);
+  };
+  const bool p2 = middle_ok(0), m2 = middle_ok(1);
   if (!p2 && !m2) return 0;
-  const double a1 = std::atan2(R(1, 2), R(0, 2));
-  const double a3 = std::atan2(R(2, 1), -R(2, 0));
+  // atan2(y, x) is within [lo, hi] iff cos(angle - middle) >= cos(half width).
+  const double x3 = -R(2, 0), y3 = R(2, 1);
+  const double r3 = std::sqrt(x3 * x3 + y3 * y3);
+  const double d1 = x1 * outer_[j1].cm + y1 * outer_[j1].sm, e1 = outer_[j1].ch * std::sqrt(r1);
+  const double d3 = x3 * outer_[j3].cm + y3 * outer_[j3].sm, e3 = outer_[j3].ch * r3;
   int bits = 0;
-  if (p2 && InLimits(a1, lo_[j1], hi_[j1]) && InLimits(a3, lo_[j1 + 2], hi_[j1 + 2])) bits |= 1;
-  if (m2 && InLimits(a1 + kPi, lo_[j1], hi_[j1]) && InLimits(a3 + kPi, lo_[j1 + 2], hi_[j1 + 2])) {
-    bits |= 2;
-  }
+  if (p2 && (outer_[j1].all || d1 >= e1) && (outer_[j3].all || d3 >= e3)) bits |= 1;
+  if (m2 && (outer_[j1].all || -d1 >= e1) && (outer_[j3].all || -d3 >= e3)) bits |= 2;
   return bits;
 }
 
@@ -435,31 +476,43 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
 }
 
 int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                               std::array<JointVector, 4>* q) const {
+                               std::array<JointVector, 4>* q,
+                               std::array<JointVector, 4>* dq) const {
   const double s = std::sin(psi), c = std::cos(psi);
   const ArmChain& chain = robot_.arm(arm_);
-  // Canonical near configuration, for the singular case and for the 2 pi representatives.
-  JointVector near;
-  for (int i = 0; i < kArmDofs; ++i) near[i] = g_.sign[i] * q_near[i];
-  // qs[k]: URDF angles of group (shoulder 0, wrist 1) for sign index k (+ 0, - 1).
-  std::array<std::array<std::array<double, 3>, 2>, 2> qs;
+  // qs[grp][k]: URDF angles of group grp (shoulder 0, wrist 1) for sign index k (+ 0, - 1),
+  // ds[grp][k] their derivatives by psi.
+  std::array<std::array<std::array<double, 3>, 2>, 2> qs, ds;
   int valid[2] = {0, 0};
   for (int grp = 0; grp < 2; ++grp) {
     const int j1 = grp == 0 ? 0 : 4;
-    const Eigen::Matrix3d R = grp == 0 ? Eigen::Matrix3d(b.As * s + b.Bs * c + b.Cs)
-                                       : Eigen::Matrix3d(b.Aw * s + b.Bw * c + b.Cw);
-    const bool singular = R(0, 2) * R(0, 2) + R(1, 2) * R(1, 2) < 1e-14;
-    double plus[3];
+    const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
+    const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
+    const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
+    // Only five entries of R(psi) = A sin + B cos + C decide the angles (two more in the
+    // singular case, where the whole matrix is formed).
+    const auto at = [&](int r, int k) { return A(r, k) * s + B(r, k) * c + C(r, k); };
+    const double r02 = at(0, 2), r12 = at(1, 2), r20 = at(2, 0), r21 = at(2, 1), r22 = at(2, 2);
+    const double sin2 = r02 * r02 + r12 * r12;
+    const bool singular = sin2 < 1e-14;
+    double plus[3] = {0, 0, 0}, slope[3] = {0, 0, 0};
     if (!singular) {  // the - branch is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
-      plus[1] = std::acos(Clamp1(R(2, 2)));
-      plus[0] = std::atan2(R(1, 2), R(0, 2));
-      plus[2] = std::atan2(R(2, 1), -R(2, 0));
+      plus[1] = std::acos(Clamp1(r22));
+      plus[0] = std::atan2(r12, r02);
+      plus[2] = std::atan2(r21, -r20);
+      if (dq != nullptr) {  // d/dpsi of atan2 and acos, with R' = A cos - B sin
+        const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
+        slope[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
+        slope[1] = -diff(2, 2) / std::sqrt(sin2);
+        slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
+      }
     }
     for (int k = 0; k < 2; ++k) {
       double a[3];
-      if (singular) {
-        if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], near[j1], near[j1 + 2],
-                         a)) {
+      if (singular) {  // the outer joints are not functions of psi here: no derivative
+        const Eigen::Matrix3d R = A * s + B * c + C;
+        if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], g_.sign[j1] * q_near[j1],
+                         g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
           continue;
         }
       } else if (k == 0) {
@@ -476,6 +529,7 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
         const int i = j1 + t;
         ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper,
                       q_near[i], &qs[grp][k][t]);
+        ds[grp][k][t] = g_.sign[i] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
       }
       if (ok) valid[grp] |= 1 << k;
     }
@@ -490,63 +544,188 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
     if (!(valid[0] & (1 << si))) continue;
     for (int wi = 0; wi < 2; ++wi) {
       if (!(valid[1] & (1 << wi))) continue;
-      JointVector& v = (*q)[si * 2 + wi];
-      v << qs[0][si][0], qs[0][si][1], qs[0][si][2], q4, qs[1][wi][0], qs[1][wi][1],
-          qs[1][wi][2];
-      mask |= 1 << (si * 2 + wi);
+      const int combo = si * 2 + wi;
+      JointVector& v = (*q)[combo];
+      for (int t = 0; t < 3; ++t) {
+        v[t] = qs[0][si][t];
+        v[4 + t] = qs[1][wi][t];
+      }
+      v[3] = q4;
+      if (dq != nullptr) {
+        JointVector& d = (*dq)[combo];
+        for (int t = 0; t < 3; ++t) {
+          d[t] = ds[0][si][t];
+          d[4 + t] = ds[1][wi][t];
+        }
+        d[3] = 0.0;
+      }
+      mask |= 1 << combo;
     }
   }
   return mask;
 }
 
+namespace {
+
+// One evaluation of the cost J(psi) = |q(psi) - q_near|^2 of one (branch, combination), with
+// its slope J'(psi); infeasible arm angles have no cost.
+struct CostPoint {
+  double psi = 0;
+  bool feasible = false;
+  double cost = std::numeric_limits<double>::infinity();
+  double slope = 0;
+};
+
+}  // namespace
+
 std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& X_WT,
                                                        const JointVector& q_near) const {
+  // The cost is smooth in psi on each feasible arc (away from the singular points of a middle
+  // joint), and SolutionsAt gives its exact slope. Per elbow branch: a 12-point grid started at
+  // the psi whose shoulder rotation is nearest q_near's finds the basins (a slope sign change
+  // between neighbours, or a descent into an infeasible neighbour: a minimum on a limit);
+  // each promising basin is then solved by regula falsi on the slope (Illinois), or by
+  // bisection for the limit. Near a singular point of a middle joint the grid is too coarse:
+  // extra samples at the scale of the singularity find the basins there. The second elbow
+  // branch is skipped when its fixed elbow term alone costs more than the best solution found
+  // (q4 does not depend on psi).
   Eigen::Matrix3d R07;
   Eigen::Vector3d p_CW;
   if (!WristTarget(X_WT, &R07, &p_CW)) return std::nullopt;
-  // psi* maximises trace(R03_near^T R03(psi)): the arm angle whose shoulder rotation is
-  // nearest to q_near's. A cheap, usually excellent seed.
   const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
                                    Rz(g_.sign[2] * q_near[2]);
+  const ArmChain& chain = robot_.arm(arm_);
   std::array<Branch, 2> branches;
-  int n_branches = 0;
-  // The best few samples of distinct (branch, combination): candidates for refinement.
-  struct Sample {
-    double cost = std::numeric_limits<double>::infinity();
-    int branch = -1, combo = 0;
-    double psi = 0, step = 0;
+  std::array<double, 2> bound{std::numeric_limits<double>::infinity(),
+                              std::numeric_limits<double>::infinity()};
+  for (int bi = 0; bi < 2; ++bi) {
+    if (!MakeBranch(R07, p_CW, bi == 0 ? 1 : -1, &branches[bi])) continue;
+    if (bi == 1 && branches[1].q4 == 0.0) break;  // both elbow signs are one configuration
+    double q4 = 0;
+    if (WrapNear(g_.sign[3] * branches[bi].q4, chain.joints[3].lower, chain.joints[3].upper,
+                 q_near[3], &q4)) {
+      bound[bi] = (q4 - q_near[3]) * (q4 - q_near[3]);
+    }
+  }
+  const int first = bound[1] < bound[0] ? 1 : 0;
+
+  double best_cost = std::numeric_limits<double>::infinity();
+  JointVector best_q = q_near;
+  std::array<JointVector, 4> q, dq;
+  // The cost point of a combination from the last SolutionsAt (mask, q, dq), keeping the best.
+  const auto point = [&](int mask, int combo, double psi) {
+    CostPoint p;
+    p.psi = psi;
+    if (!(mask & (1 << combo))) return p;
+    const JointVector e = q[combo] - q_near;
+    p.feasible = true;
+    p.cost = e.squaredNorm();
+    p.slope = 2.0 * e.dot(dq[combo]);
+    if (p.cost < best_cost) {
+      best_cost = p.cost;
+      best_q = q[combo];
+    }
+    return p;
   };
-  constexpr int kKeep = 3;
-  std::array<Sample, kKeep> top;
-  const auto offer = [&](const Sample& x) {
-    int slot = kKeep - 1;
-    for (int k = 0; k < kKeep; ++k) {
-      if (top[k].branch == x.branch && top[k].combo == x.combo) {
-        slot = k;
-        break;
+  const auto eval = [&](const Branch& b, int combo, double psi) {
+    return point(SolutionsAt(b, psi, q_near, &q, &dq), combo, psi);
+  };
+  // Regula falsi (Illinois) on the slope between lo (descending) and hi (ascending), or
+  // bisection towards the limit when one end is infeasible; a feasible point whose slope
+  // points away from the infeasible end turns the bracket into an interior one.
+  const auto refine = [&](const Branch& b, int combo, CostPoint lo, CostPoint hi) {
+    // Towards a limit: bisection, until the bracket is tiny or a minimum shows before it.
+    while (!(lo.feasible && hi.feasible)) {
+      if (hi.psi - lo.psi < 1e-4) return;
+      const CostPoint m = eval(b, combo, 0.5 * (lo.psi + hi.psi));
+      const bool towards_hi = lo.feasible;  // the feasible end descends towards the other
+      if (!m.feasible || (towards_hi ? m.slope < 0 : m.slope > 0)) {
+        (m.feasible == towards_hi ? lo : hi) = m;
+      } else {
+        (towards_hi ? hi : lo) = m;  // the slope turned: an interior minimum in between
       }
     }
-    if (!(x.cost < top[slot].cost)) return;
-    top[slot] = x;
-    for (int k = slot; k > 0 && top[k].cost < top[k - 1].cost; --k) std::swap(top[k], top[k - 1]);
-  };
-  std::array<JointVector, 4> q;
-  const auto consider = [&](int bi, double psi, double h) {
-    const int mask = SolutionsAt(branches[bi], psi, q_near, &q);
-    for (int combo = 0; combo < 4; ++combo) {
-      if (mask & (1 << combo)) offer({(q[combo] - q_near).squaredNorm(), bi, combo, psi, h});
+    // Interior: slope(lo) < 0 < slope(hi). Illinois halves the slope of an end kept twice.
+    double gl = lo.slope, gh = hi.slope;
+    int kept = 0;  // -1: hi moved last (lo kept), +1: lo moved last
+    double last = std::numeric_limits<double>::quiet_NaN();
+    for (int it = 0; it < 12 && hi.psi - lo.psi > 1e-9; ++it) {
+      double x = lo.psi - gl * (hi.psi - lo.psi) / (gh - gl);
+      if (!(x > lo.psi && x < hi.psi)) x = 0.5 * (lo.psi + hi.psi);
+      // Converged: a step of 1e-7 rad changes the cost by less than ~1e-13 near the minimum.
+      if (std::abs(x - last) < 1e-7) return;
+      last = x;
+      const CostPoint m = eval(b, combo, x);
+      if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
+      if (m.slope < 0) {
+        lo = m;
+        gl = m.slope;
+        if (kept == 1) gh *= 0.5;
+        kept = 1;
+      } else {
+        hi = m;
+        gh = m.slope;
+        if (kept == -1) gl *= 0.5;
+        kept = -1;
+      }
     }
   };
+  // A basin between two neighbouring samples of one combination: a slope sign change (an
+  // interior minimum) or a descent into an infeasible neighbour (a minimum on a limit).
+  struct Candidate {
+    double estimate;
+    int combo;
+    CostPoint lo, hi;
+  };
+  std::vector<Candidate> candidates;
+  // Evaluates the arm angles psi[0..n) (increasing; with `circular`, psi[n-1] neighbours
+  // psi[0] + 2 pi) and collects the basins between neighbours.
+  const auto sample = [&](const Branch& b, const double* psi, int n, bool circular) {
+    std::array<std::array<CostPoint, 4>, 13> run;
+    for (int k = 0; k < n; ++k) {
+      const int mask = SolutionsAt(b, psi[k], q_near, &q, &dq);
+      for (int combo = 0; combo < 4; ++combo) run[k][combo] = point(mask, combo, psi[k]);
+    }
+    for (int k = 0; k + 1 < n || (circular && k < n); ++k) {
+      for (int combo = 0; combo < 4; ++combo) {
+        const CostPoint& x = run[k][combo];
+        CostPoint y = run[(k + 1) % n][combo];
+        if (k + 1 == n) y.psi += kTwoPi;
+        if (x.feasible && y.feasible) {
+          if (x.slope < 0 && y.slope > 0) {
+            candidates.push_back({std::min(x.cost, y.cost), combo, x, y});
+          }
+        } else if (x.feasible && x.slope < 0) {
+          candidates.push_back({x.cost, combo, x, y});
+        } else if (y.feasible && y.slope > 0) {
+          candidates.push_back({y.cost, combo, x, y});
+        }
+      }
+    }
+  };
+  // Refines the best basins: those that may beat the best sample by more than a little.
+  const auto refine_best = [&](const Branch& b) {
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& x, const Candidate& y) { return x.estimate < y.estimate; });
+    for (std::size_t i = 0; i < candidates.size() && i < 3; ++i) {
+      if (candidates[i].estimate > 1.5 * best_cost + 1e-3) break;
+      refine(b, candidates[i].combo, candidates[i].lo, candidates[i].hi);
+    }
+    candidates.clear();
+  };
+
   constexpr int kGrid = 12;  // samples per full turn
-  constexpr double kStep = kTwoPi / kGrid;
-  for (int bi = 0; bi < 2; ++bi) {
-    Branch& b = branches[bi];
-    if (!MakeBranch(R07, p_CW, bi == 0 ? 1 : -1, &b)) continue;
-    if (bi == 1 && b.q4 == 0.0) break;
-    n_branches = bi + 1;
+  bool searched = false;
+  for (int order = 0; order < 2; ++order) {
+    const int bi = order == 0 ? first : 1 - first;
+    if (!(bound[bi] < best_cost)) continue;
+    const Branch& b = branches[bi];
+    searched = true;
     const double psi_star = std::atan2((R03_near.cwiseProduct(b.As)).sum(),
                                        (R03_near.cwiseProduct(b.Bs)).sum());
-    for (int k = 0; k < kGrid; ++k) consider(bi, psi_star + k * kStep, kStep);
+    double psi[kGrid];
+    for (int k = 0; k < kGrid; ++k) psi[k] = psi_star + k * (kTwoPi / kGrid);
+    sample(b, psi, kGrid, true);
     // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
     // range of the order of its sine there: the grid cannot see that, so sample the
     // neighbourhood of each such extremum of R22(psi) at that scale.
@@ -561,74 +740,31 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
         const double sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
         if (sine > 0.2) continue;
         const double w = std::max(sine, 1e-9);
-        consider(bi, e, w);
-        for (double f : {0.3, 1.0, 3.0}) {
-          consider(bi, e - f * w, w);
-          consider(bi, e + f * w, w);
-        }
+        const double near[] = {e - 3 * w, e - w, e - 0.3 * w, e, e + 0.3 * w, e + w, e + 3 * w};
+        sample(b, near, 7, false);
       }
     }
+    refine_best(b);
   }
-  if (n_branches == 0) return std::nullopt;
-  if (top[0].branch < 0) {
-    // The grid missed every feasible arc (they are thin): take their midpoints, found by the
-    // exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
-    double crit[32];
-    for (int bi = 0; bi < n_branches; ++bi) {
-      const int n = CriticalAngles(branches[bi], crit);
-      for (int i = 0; i < n; ++i) {
-        const double lo = crit[i], hi = (i + 1 < n) ? crit[i + 1] : crit[0] + kTwoPi;
-        if (hi > lo) consider(bi, 0.5 * (lo + hi), 0.5 * (hi - lo));
-      }
+  if (!searched) return std::nullopt;
+  if (best_cost < std::numeric_limits<double>::infinity()) return best_q;
+  // The samples missed every feasible arc (they are thin): sample inside the arcs found by
+  // the exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
+  double crit[32];
+  for (int bi = 0; bi < 2; ++bi) {
+    if (!(bound[bi] < std::numeric_limits<double>::infinity())) continue;
+    const int n = CriticalAngles(branches[bi], crit);
+    for (int i = 0; i < n; ++i) {
+      const double lo = crit[i], hi = (i + 1 < n) ? crit[i + 1] : crit[0] + kTwoPi;
+      if (!(hi > lo)) continue;
+      double inside[5];
+      for (int k = 0; k < 5; ++k) inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
+      sample(branches[bi], inside, 5, false);
     }
-    if (top[0].branch < 0) return std::nullopt;
+    refine_best(branches[bi]);
   }
-
-  // Golden-section refinement of the candidates within [psi - step, psi + step]; infeasible
-  // arm angles cost infinity, so the search stays inside the feasible arc.
-  double best_cost = std::numeric_limits<double>::infinity();
-  JointVector best_q;
-  for (const Sample& t : top) {
-    if (t.branch < 0) break;
-    if (t.cost > 1.5 * top[0].cost + 1e-3) break;  // a clearly worse basin
-    const Branch& b = branches[t.branch];
-    const auto cost_at = [&](double psi) {
-      if (!(SolutionsAt(b, psi, q_near, &q) & (1 << t.combo))) {
-        return std::numeric_limits<double>::infinity();
-      }
-      return (q[t.combo] - q_near).squaredNorm();
-    };
-    double x0 = t.psi - t.step, x3 = t.psi + t.step;
-    constexpr double kInvPhi = 0.6180339887498949;
-    double x1 = x3 - kInvPhi * (x3 - x0), x2 = x0 + kInvPhi * (x3 - x0);
-    double f1 = cost_at(x1), f2 = cost_at(x2);
-    // 16 steps shrink the bracket to 5e-4 of a grid step: the cost is then within ~1e-7 rad^2
-    // of the local minimum (the solution itself is exact at every psi).
-    for (int it = 0; it < 16; ++it) {
-      if (f1 < f2) {
-        x3 = x2;
-        x2 = x1;
-        f2 = f1;
-        x1 = x3 - kInvPhi * (x3 - x0);
-        f1 = cost_at(x1);
-      } else {
-        x0 = x1;
-        x1 = x2;
-        f1 = f2;
-        x2 = x0 + kInvPhi * (x3 - x0);
-        f2 = cost_at(x2);
-      }
-    }
-    const double psi = f1 < f2 ? x1 : x2;
-    double f = cost_at(psi);
-    if (!(f <= t.cost)) f = cost_at(t.psi);
-    if (f < best_cost) {
-      best_cost = f;
-      best_q = q[t.combo];
-    }
-  }
-  if (!(best_cost < std::numeric_limits<double>::infinity())) return std::nullopt;
-  return best_q;
+  if (best_cost < std::numeric_limits<double>::infinity()) return best_q;
+  return std::nullopt;
 }
 
 std::vector<ArmAngleInterval> AnalyticSrsIk::FeasibleIntervals(

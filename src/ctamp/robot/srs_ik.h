@@ -105,13 +105,28 @@ class AnalyticSrsIk final : public IkSolver {
   // URDF joint angles of the four (shoulder, wrist) sign combinations at psi, index
   // 2 * (shoulder < 0) + (wrist < 0), wrapped into the limits nearest q_near. Returns the bit
   // mask of the combinations within the limits.
+  // With dq, also the derivatives of the angles by psi (zero at a singular point).
   int SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                  std::array<JointVector, 4>* q) const;
+                  std::array<JointVector, 4>* q, std::array<JointVector, 4>* dq = nullptr) const;
+
+  // The limits of the outer (z) joints of a z-y-z group, tested on the vector whose atan2 is
+  // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
+  // the existence test, which runs them a few dozen times per pose.
+  struct OuterLimit {
+    bool all = true;             // the limits span a full turn
+    double cm = 1, sm = 0, ch = -1;  // cos, sin of the limits' middle; cos of half their width
+  };
+  struct MiddleLimit {
+    bool exact = true;        // false: the feasible part of [0, pi] is not one interval
+    double z_lo = -1, z_hi = 1;  // acos(z) is within the limits iff z_lo <= z <= z_hi
+  };
 
   const RobotModel& robot_;
   Arm arm_;
   SrsGeometry g_;
   std::array<double, kArmDofs> lo_, hi_;  // canonical limits
+  std::array<OuterLimit, kArmDofs> outer_;          // of joints 1, 3, 5, 7 (indices 0, 2, 4, 6)
+  std::array<std::array<MiddleLimit, 2>, kArmDofs> middle_;  // of joints 2, 6: +acos, -acos
   double d2_min_ = 0, d2_max_ = 0;        // squared wrist distance range over the q4 limits
 };
 
