@@ -65,14 +65,15 @@ class AnalyticSrsIk final : public IkSolver {
   /// Exact: true iff some psi and branch give joint angles within the limits (up to arcs of
   /// measure zero, i.e. tangential contact with a limit). Rejects on the wrist distance first.
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override;
-  /// A solution within limits close to q_near: per elbow branch a 12-point arm-angle grid
-  /// started at the psi whose shoulder rotation is nearest q_near's, extra samples where a
-  /// middle joint passes near its singularity, then golden-section refinement of the best
-  /// (branch, sign) candidates. Exact whenever q_near is itself a solution (distance 0); on
-  /// random poses with q_near at mid-range it is within 1e-3 rad of the closest of a 3600-point
-  /// arm-angle scan in 98% of the cases (worst seen 0.16 rad): thin arcs between grid points
-  /// can be missed for *closeness* (never for existence: when the grid finds nothing, the arc
-  /// midpoints of the exact analysis are used, so it succeeds whenever HasSolution does).
+  /// A solution within limits close to q_near (a local minimum of |q - q_near| over the arm
+  /// angle, usually the global one): per elbow branch a 12-point arm-angle grid started at the
+  /// psi whose shoulder rotation is nearest q_near's, extra samples where a middle joint passes
+  /// near its singularity, then the best basins refined with the exact slope of the cost
+  /// (regula falsi) or, for a minimum on a joint limit, by bisection. The other elbow branch is
+  /// skipped when its elbow term alone exceeds the best cost. Exact whenever q_near is itself a
+  /// solution; thin arcs between grid points can be missed for *closeness* (never for
+  /// existence: when the samples find nothing, the arcs of the exact analysis are sampled, so
+  /// it succeeds whenever HasSolution does).
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                           const JointVector& q_near) const override;
   bool IsAnalytic() const override { return true; }
