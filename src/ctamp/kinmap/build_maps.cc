@@ -310,6 +310,21 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     }
   }
 
+  // The unwrapping's cut straight behind each shoulder (the robot faces +x, REP 103): the
+  // cells behind it are placed after all others (arc widths are below 16), in order of their
+  // azimuth about the shoulder's vertical (40 per radian outweighs the widths of neighbouring
+  // cells), so the two fronts of the fill that flow round the shoulder meet straight behind it.
+  std::array<std::vector<double>, 2> delay;
+  for (int a = 0; a < 2; ++a) {
+    const int n = grids[a].CellCount();
+    delay[a].resize(n);
+    for (int c = 0; c < n; ++c) {
+      const Eigen::Vector3d d = grids[a].Centre(c) - arms[a].p_W_shoulder;
+      const double azimuth = std::abs(std::atan2(d.y(), d.x()));
+      delay[a][c] = azimuth > 0.5 * M_PI ? 16.0 + 40.0 * azimuth : 0.0;
+    }
+  }
+
   std::array<ArmMaps, 2> arm_maps;
   for (int a = 0; a < 2; ++a) {
     ArmMaps& am = arm_maps[a];
@@ -324,7 +339,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
       KinematicMap& m = am.maps[pr];
       m.reachable.assign(reachable[a].begin() + static_cast<std::ptrdiff_t>(pr) * n,
                          reachable[a].begin() + static_cast<std::ptrdiff_t>(pr + 1) * n);
-      UnwrapArcs(grids[a].size, m.reachable, &map_arcs);
+      UnwrapArcs(grids[a].size, m.reachable, &map_arcs, delay[a]);
       m.gamma_min.assign(n, 0.0f);
       m.gamma_max.assign(n, 0.0f);
       for (int c = 0; c < n; ++c) {

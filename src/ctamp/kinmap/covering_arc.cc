@@ -68,7 +68,7 @@ std::optional<Arc> CoveringArc(std::span<const std::uint8_t> feasible) {
 }
 
 void UnwrapArcs(const Eigen::Vector3i& size, std::span<const std::uint8_t> reachable,
-                std::vector<Arc>* arcs) {
+                std::vector<Arc>* arcs, std::span<const double> delay) {
   const int nx = size.x(), ny = size.y(), nz = size.z();
   const int count = nx * ny * nz;
   CTAMP_DEMAND(static_cast<int>(reachable.size()) == count);
@@ -84,7 +84,9 @@ void UnwrapArcs(const Eigen::Vector3i& size, std::span<const std::uint8_t> reach
       if (reachable[d]) f(d);
     }
   };
-  auto width = [&](int c) { return a[c].hi - a[c].lo; };
+  CTAMP_DEMAND(delay.empty() || static_cast<int>(delay.size()) == count);
+  // The placement priority: the arc's width plus the cell's delay.
+  auto width = [&](int c) { return a[c].hi - a[c].lo + (delay.empty() ? 0.0 : delay[c]); };
 
   // Quality-guided flood fill (as in phase unwrapping): narrow arcs, whose position is well
   // defined, are placed first; wide arcs last, so that where the field winds round a line (a

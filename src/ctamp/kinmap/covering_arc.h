@@ -38,9 +38,14 @@ std::optional<Arc> CoveringArc(std::span<const std::uint8_t> feasible);
 /// narrowest arc, which keeps its value; then the narrowest arc next to the placed cells is
 /// placed next, taking the shift whose midpoint is closest to the mean midpoint of its placed
 /// neighbours (full arcs are centred on that mean). Where the angle field winds round a line, no
-/// unwrapping is continuous everywhere; this puts the cut where the arcs are widest.
+/// unwrapping is continuous everywhere; this puts the cut where the arcs are widest, or, with
+/// `delay` (added to a cell's width in the placement order, when given), where the fronts of
+/// the fill meet last: for a robot arm, straight behind its shoulder (build_maps.cc), so that
+/// the cut never crosses the workspace in front of it. A cut there would make the transfer
+/// constraints, which tie angles at different places, inconsistent by turns the LP's periodic
+/// variables cannot absorb (§VI-D).
 /// Deterministic. `size` is the grid size, cell index (k * size.y + j) * size.x + i.
 void UnwrapArcs(const Eigen::Vector3i& size, std::span<const std::uint8_t> reachable,
-                std::vector<Arc>* arcs);
+                std::vector<Arc>* arcs, std::span<const double> delay = {});
 
 }  // namespace ctamp

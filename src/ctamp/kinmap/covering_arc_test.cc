@@ -153,6 +153,45 @@ TEST(UnwrapArcsTest, UnwrapsAThreeDimensionalFieldThatWrapsManyTimes) {
   }
 }
 
+TEST(UnwrapArcsTest, PutsTheCutOfAFieldWindingRoundALineAmongTheLateCells) {
+  // A 21 x 21 slice round a centre, the arcs following the azimuth (as an arm's grasp angles
+  // follow it round the shoulder), narrowest in front (x > centre). With the cells behind the
+  // centre delayed by their azimuth, as build_maps.cc does, the field is
+  // continuous everywhere but on the line straight behind the centre.
+  const Eigen::Vector3i size(21, 21, 1);
+  const int count = size.prod();
+  std::vector<std::uint8_t> reachable(count, 0);
+  std::vector<double> delay(count, 0.0);
+  std::vector<Arc> arcs(count);
+  for (int c = 0; c < count; ++c) {
+    const int x = c % 21 - 10, y = c / 21 - 10;
+    const double r = std::hypot(x, y);
+    if (r < 3 || r > 10) continue;  // an annulus: the field winds round the hole
+    reachable[c] = 1;
+    delay[c] = x < 0 ? 16.0 + 40.0 * std::abs(std::atan2(y, x)) : 0.0;
+    const double mid = std::atan2(y, x);
+    const double half = x > 0 ? 0.1 + 0.01 * r : 0.5;
+    arcs[c] = Arc{mid - half, mid + half};
+  }
+  UnwrapArcs(size, reachable, &arcs, delay);
+  int jumps_elsewhere = 0, jumps_behind = 0;
+  for (int c = 0; c < count; ++c) {
+    if (!reachable[c]) continue;
+    const double mid = 0.5 * (arcs[c].lo + arcs[c].hi);
+    EXPECT_LT(std::abs(mid), 2 * kPi);
+    for (int d : {c + 1, c + 21}) {
+      if (d >= count || !reachable[d] || (d == c + 1 && c % 21 == 20)) continue;
+      if (std::abs(0.5 * (arcs[d].lo + arcs[d].hi) - mid) > kPi) {
+        // Straight behind: the vertical step between rows y = -1, 0, 1 left of the hole.
+        const int x = c % 21 - 10, y = c / 21 - 10;
+        (x < -2 && d == c + 21 && y >= -1 && y <= 0 ? jumps_behind : jumps_elsewhere) += 1;
+      }
+    }
+  }
+  EXPECT_EQ(jumps_elsewhere, 0);
+  EXPECT_GT(jumps_behind, 0);  // the winding forces a cut somewhere
+}
+
 TEST(UnwrapArcsTest, CentresFullArcsOnTheirNeighbours) {
   const Eigen::Vector3i size(5, 1, 1);
   std::vector<std::uint8_t> reachable(5, 1);

@@ -24,7 +24,7 @@
 namespace ctamp {
 
 /// The format version Save writes and Load accepts.
-inline constexpr std::uint32_t kKinmapFormatVersion = 1;
+inline constexpr std::uint32_t kKinmapFormatVersion = 2;  // 2: the unwrapping cut behind the shoulders
 
 /// The cell grid of one arm: axis-aligned in the world, cell (i, j, k) centred at
 /// resolution * (origin + (i, j, k)) and spanning ± resolution / 2 about its centre, so that the
