@@ -1,7 +1,10 @@
 # Stacking cups (§VIII, Experiment 2, Fig. 14): move one cup on the table, then stack the two
-# others on it with the same orientation (the cups have handles). Kinematically constrained:
-# the cups stand towards the far side of the table, where the left arm has little freedom of
-# orientation left. Format: docs/formats/scene.md. Units: metres, radians.
+# others on it with the same orientation (the cups have handles). The cups are grasped from the
+# side (as Justin does in Fig. 1), high enough (delta 0.08) for the hand to clear the rim of the
+# cup below, and nest only 2 cm (stack_height 0.07). Kinematically constrained: a side grasp
+# fixes the approach direction, which the left arm can take only in a narrow range towards the
+# far side of the table, so the first cup's pose decides whether the stacks are reachable.
+# Format: docs/formats/scene.md. Units: metres, radians.
 name: stacking
 bodies:
   table:
@@ -26,9 +29,9 @@ objects:
     height: 0.09
     grasps:
       top: {delta: 0.10, epsilon: 0.01}
-      side: {delta: 0.05, epsilon: 0.05}
+      side: {delta: 0.08, epsilon: 0.05}
     stackable: true
-    stack_height: 0.025
+    stack_height: 0.07
     stack_same_orientation: true
     location: table
     orientation: Oz1
@@ -39,9 +42,9 @@ objects:
     height: 0.09
     grasps:
       top: {delta: 0.10, epsilon: 0.01}
-      side: {delta: 0.05, epsilon: 0.05}
+      side: {delta: 0.08, epsilon: 0.05}
     stackable: true
-    stack_height: 0.025
+    stack_height: 0.07
     stack_same_orientation: true
     location: table
     orientation: Oz1
@@ -52,9 +55,9 @@ objects:
     height: 0.09
     grasps:
       top: {delta: 0.10, epsilon: 0.01}
-      side: {delta: 0.05, epsilon: 0.05}
+      side: {delta: 0.08, epsilon: 0.05}
     stackable: true
-    stack_height: 0.025
+    stack_height: 0.07
     stack_same_orientation: true
     location: table
     orientation: Oz1

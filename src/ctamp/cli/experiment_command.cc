@@ -196,7 +196,11 @@ void AddExperimentCommand(CLI::App& app) {
   sub->add_option("--time-limit", args->options.time_limit_s, "seconds per solve")
       ->capture_default_str();
   sub->add_option("--path-time-limit", args->options.search.path_time_limit_s,
-                  "seconds per path-planning call")
+                  "seconds per path-planning call (a safety net behind --path-checks)")
+      ->capture_default_str();
+  sub->add_option("--path-checks", args->options.path_checks,
+                  "collision checks per path-planning call: a budget independent of the "
+                  "machine, so runs are reproducible (0: time limit only)")
       ->capture_default_str();
   sub->add_option("--pick-samples", args->options.search.pick_samples, "grasp angles per pick")
       ->capture_default_str();

@@ -53,6 +53,10 @@ bool IsLimit(SearchOutcome o) { return o == SearchOutcome::kCutoff || o == Searc
 void ExperimentOptions::Validate() const {
   if (runs < 1) throw InputError("--runs", 0, "runs", fmt::format("must be >= 1, got {}", runs));
   if (jobs < 1) throw InputError("--jobs", 0, "jobs", fmt::format("must be >= 1, got {}", jobs));
+  if (path_checks < 0) {
+    throw InputError("--path-checks", 0, "path_checks",
+                     fmt::format("must be >= 0, got {}", path_checks));
+  }
   if (max_configs < -1) {
     throw InputError("--max-configs", 0, "max_configs",
                      fmt::format("must be >= 0 (or -1 for the default), got {}", max_configs));
@@ -109,6 +113,7 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
         solve.search.seed = seed;
         solve.search.max_configs = result.options.max_configs;
         solve.search.time_limit_s = options.time_limit_s;
+        solve.planner.max_validity_checks = options.path_checks;
         const SolveReport report = SolveSequence(setup, instance.scene, sequence, solve);
         RunRecord& r = result.records[index];
         r.run = run;
@@ -203,6 +208,8 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["max_configs"] = o.max_configs;
   j["time_limit_s"] = o.time_limit_s;
   j["jobs"] = o.jobs;
+  j["path_checks"] = o.path_checks;
+  j["path_time_limit_s"] = o.search.path_time_limit_s;
   j["wall_time_s"] = result.wall_time_s;
   j["samples_per_action"] = {{"pick", o.search.pick_samples},
                              {"stack", o.search.stack_samples},

@@ -31,6 +31,11 @@ struct ExperimentOptions {
   double time_limit_s = 60;
   /// Threads solving instances in parallel. >= 1.
   int jobs = 1;
+  /// Budget of one path-planning call in collision checks (OMPL's validity checks), the
+  /// planner's machine-independent limit: with it a run's result does not depend on the
+  /// machine's speed or load, so the same seed gives the same runs anywhere. 0: time only.
+  /// >= 0. The time limit search.path_time_limit_s still applies as a safety net.
+  std::int64_t path_checks = 200000;
   /// Search options other than algorithm, seed, max_configs and time_limit_s (sample counts of
   /// Table I, path budget, filter). Smoothing is off by default: the paper's times exclude it
   /// and the experiment compares searches.

@@ -102,7 +102,9 @@ class ExperimentRunTest : public ::testing::TestWithParam<ExperimentKind> {
     o.jobs = jobs;
     o.search.place_samples = 40;
     o.search.pour_samples = 40;
-    o.search.path_time_limit_s = 0.5;
+    // The check budget, not the (load-dependent) time limit, ends a hard path-planning call.
+    o.path_checks = 20000;
+    o.search.path_time_limit_s = 30;
     return o;
   }
   static const RobotSetup* setup_;

@@ -93,9 +93,9 @@ Rect TableTop(const Scene& scene, double margin) {
 
 // The pick-place and stacking generators: three cups in `region`, at least `gap` apart, random
 // yaw; for rejection one of them (uniformly chosen, the paper's types 1, 2, 3) anywhere on the
-// table at least kTopGraspUnreachable from the left shoulder.
+// table at least `unreachable_from` from the left shoulder (out of reach of the task's grasp).
 ExperimentInstance Cups(const Scene& base, std::uint64_t seed, const Rect& region, bool reject,
-                        double max_reach = 1e9) {
+                        double unreachable_from, double max_reach = 1e9) {
   Uniform uniform(seed);
   ExperimentInstance out{.scene = base, .unreachable_object = {}};
   const std::array<std::string, 3> cups{"cup1", "cup2", "cup3"};
@@ -109,7 +109,7 @@ ExperimentInstance Cups(const Scene& base, std::uint64_t seed, const Rect& regio
     Eigen::Vector2d xy;
     if (i == unreachable) {
       xy = Draw(uniform, table, [&](double x, double y) {
-        return Distance(x, y, kLeftShoulderXy) >= kTopGraspUnreachable &&
+        return Distance(x, y, kLeftShoulderXy) >= unreachable_from &&
                ClearOfBodies(out.scene, x, y, radius + 0.02) && ClearOfPlaced(placed, x, y, gap);
       });
       out.unreachable_object = cups[i];
@@ -195,15 +195,14 @@ ExperimentInstance GenerateInstance(ExperimentKind kind, const Scene& base, std:
     case ExperimentKind::kRejectPickPlace:
       // In front of the left shoulder, right of the rack (the rack is kept clear by
       // ClearOfBodies), as in Fig. 12.
-      return Cups(base, seed, Rect{0.48, 0.74, -0.20, 0.30}, IsRejection(kind));
+      return Cups(base, seed, Rect{0.48, 0.74, -0.20, 0.30}, IsRejection(kind),
+                  kTopGraspUnreachable);
     case ExperimentKind::kStacking:
     case ExperimentKind::kRejectStacking:
-      // Towards the far left of the table, where the left arm has little freedom of
-      // orientation (the shipped scene's cups lie in this region).
-      // The far side of the table, where the left arm has little freedom of orientation left
-      // (the shipped scene's cups stand nearer and make every instance easy for DFS).
-      return Cups(base, seed, Rect{0.74, 0.98, 0.0, 0.48}, IsRejection(kind),
-                  kStackingMaxReach);
+      // Side grasps (the cups are stacked from the side, as Justin does in Fig. 1) towards the
+      // far left of the table, where the left arm approaches a cup only from few directions.
+      return Cups(base, seed, Rect{0.60, 0.86, 0.0, 0.42}, IsRejection(kind),
+                  kSideGraspUnreachable, kStackingMaxReach);
     case ExperimentKind::kFillGlass:
     case ExperimentKind::kRejectFillGlass:
       return Glass(base, seed, IsRejection(kind));

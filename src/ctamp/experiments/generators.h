@@ -53,13 +53,13 @@ struct ExperimentInstance {
 ExperimentInstance GenerateInstance(ExperimentKind kind, const Scene& base, std::uint64_t seed);
 
 /// Horizontal distance from an arm's shoulder (the default robot's, world frame) beyond which
-/// a cup's top grasp (pick-place, stacking) or the bottle's side grasp (fill-glass) is out of
-/// reach: the wrist cannot get there with upper arm + forearm = 0.79 m. Used by the
+/// a cup's top grasp (pick-place) or a side grasp (stacking's cups, fill-glass's bottle) is out
+/// of reach: the wrist cannot get there with upper arm + forearm = 0.79 m. Used by the
 /// rejection generators; exposed for the tests.
 inline constexpr double kTopGraspUnreachable = 0.75;
 inline constexpr double kSideGraspUnreachable = 0.90;
 /// Stacking cups are drawn at most this far (horizontally) from the left shoulder.
-inline constexpr double kStackingMaxReach = 0.68;
+inline constexpr double kStackingMaxReach = 0.58;
 /// The default robot's shoulder centres (x, y) in the world: left at +y, right at -y.
 inline constexpr std::array<double, 2> kLeftShoulderXy{0.35, 0.256};
 inline constexpr std::array<double, 2> kRightShoulderXy{0.35, -0.256};

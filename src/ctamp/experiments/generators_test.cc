@@ -88,7 +88,10 @@ TEST(GeneratorsTest, RejectionInstancesPutOneObjectOutOfReach) {
       const ExperimentInstance inst = GenerateInstance(k, base, seed);
       const MovableObject* cup = inst.scene.FindObject(inst.unreachable_object);
       ASSERT_NE(cup, nullptr) << inst.unreachable_object;
-      EXPECT_GE(ShoulderDistance(*cup, kLeftShoulderXy), kTopGraspUnreachable);
+      // Out of reach of the task's grasp: top grasps for pick-place, side grasps for stacking.
+      EXPECT_GE(ShoulderDistance(*cup, kLeftShoulderXy),
+                k == ExperimentKind::kRejectPickPlace ? kTopGraspUnreachable
+                                                      : kSideGraspUnreachable);
       ++per_cup[inst.unreachable_object.back() - '1'];
       for (const MovableObject& o : inst.scene.objects) {
         if (o.name != cup->name) {

@@ -134,9 +134,9 @@ TEST_F(MapFileTest, RefusesAnyFlippedByte) {
 
 TEST_F(MapFileTest, RefusesAnotherVersion) {
   std::string bad = bytes_;
-  bad[8] = 2;
-  const std::string error = LoadError(Write("v2.ctkm", bad));
-  EXPECT_NE(error.find("format version 2 not supported"), std::string::npos) << error;
+  bad[8] = 99;
+  const std::string error = LoadError(Write("v99.ctkm", bad));
+  EXPECT_NE(error.find("format version 99 not supported"), std::string::npos) << error;
 }
 
 TEST_F(MapFileTest, RefusesMapsOfAnotherRobot) {
