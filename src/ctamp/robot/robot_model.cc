@@ -1,10 +1,12 @@
 #include "ctamp/robot/robot_model.h"
 
+#include <console_bridge/console.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
@@ -12,6 +14,8 @@
 #include <functional>
 #include <initializer_list>
 #include <map>
+#include <mutex>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -37,6 +41,70 @@ void Fnv1a(const std::string& bytes, std::uint64_t* h) {
     *h ^= c;
     *h *= 0x100000001b3ULL;
   }
+}
+
+// urdfdom reports through console_bridge: lines of its own on stderr, and some defects only
+// as a log line (an invalid collision element is dropped and parsing goes on). While it
+// parses, its errors are collected here instead, so that a URDF with any error is refused,
+// with urdfdom's words, as one InputError. console_bridge's handler is global: one parse at a
+// time.
+class UrdfErrorCapture : public console_bridge::OutputHandler {
+ public:
+  UrdfErrorCapture() { console_bridge::useOutputHandler(this); }
+  ~UrdfErrorCapture() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfErrorCapture(const UrdfErrorCapture&) = delete;
+  UrdfErrorCapture& operator=(const UrdfErrorCapture&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*file*/,
+           int /*line*/) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    errors_.push_back(text);
+  }
+  const std::vector<std::string>& errors() const { return errors_; }
+
+ private:
+  std::vector<std::string> errors_;
+};
+
+// The 1-based line of `<kind name="name"` in the URDF text, 0 if absent (urdfdom keeps no
+// line numbers, so messages find the element by its name).
+int ElementLine(const std::string& text, const std::string& kind, const std::string& name) {
+  const std::string open = "<" + kind;
+  for (std::size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+    const std::size_t end = text.find('>', at);
+    const std::string tag = text.substr(at, end == std::string::npos ? end : end - at);
+    if (tag.find("name=\"" + name + "\"") == std::string::npos &&
+        tag.find("name='" + name + "'") == std::string::npos) {
+      continue;
+    }
+    if (tag.size() > open.size() && !std::isspace(static_cast<unsigned char>(tag[open.size()]))) {
+      continue;  // <jointX ...>, not <joint ...>
+    }
+    return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  }
+  return 0;
+}
+
+// Where urdfdom's errors point: the last "[name]" in them that names a joint or a link of the
+// text, as (line, "joint 'name'"); (0, "robot") when none does.
+std::pair<int, std::string> ErrorElement(const std::string& text,
+                                         const std::vector<std::string>& errors) {
+  static const std::regex kBracketed(R"(\[([^\]\s]+)\])");
+  for (auto e = errors.rbegin(); e != errors.rend(); ++e) {
+    std::vector<std::string> names;
+    for (auto m = std::sregex_iterator(e->begin(), e->end(), kBracketed);
+         m != std::sregex_iterator(); ++m) {
+      names.push_back((*m)[1].str());
+    }
+    for (auto n = names.rbegin(); n != names.rend(); ++n) {
+      for (const char* kind : {"joint", "link"}) {
+        if (const int line = ElementLine(text, kind, *n); line > 0) {
+          return {line, std::string(kind) + " '" + *n + "'"};
+        }
+      }
+    }
+  }
+  return {0, "robot"};
 }
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
@@ -210,14 +278,31 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
                                    const Profile& profile) {
   const std::string ufile = urdf_path.string();
   urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(urdf_text);
-  } catch (const std::exception& e) {
-    throw InputError(ufile, 0, "robot", std::string("not a valid URDF: ") + e.what());
+  std::vector<std::string> errors;
+  {
+    static std::mutex parse_mutex;
+    const std::lock_guard lock(parse_mutex);
+    UrdfErrorCapture capture;
+    try {
+      model = urdf::parseURDF(urdf_text);
+    } catch (const std::exception& e) {
+      errors.push_back(e.what());
+    }
+    errors.insert(errors.end(), capture.errors().begin(), capture.errors().end());
   }
-  if (!model || !model->getRoot()) {
-    throw InputError(ufile, 0, "robot", "not a valid URDF (urdfdom could not parse it)");
+  if (!errors.empty() || !model || !model->getRoot()) {
+    std::string what;
+    for (const std::string& e : errors) what += (what.empty() ? "" : "; ") + e;
+    if (what.empty()) what = "urdfdom could not parse it";
+    const auto [line, field] = ErrorElement(urdf_text, errors);
+    throw InputError(ufile, line, field, "not a valid URDF: " + what);
   }
+  const auto joint_line = [&](const std::string& name) {
+    return ElementLine(urdf_text, "joint", name);
+  };
+  const auto link_line = [&](const std::string& name) {
+    return ElementLine(urdf_text, "link", name);
+  };
 
   RobotModel robot;
   robot.name_ = profile.name;
@@ -233,14 +318,15 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
         if (const auto& j = l->parent_joint) {
           const std::string where = "joint '" + j->name + "'";
           if (!Finite(j->parent_to_joint_origin_transform)) {
-            throw InputError(ufile, 0, where + " origin", "must be finite");
+            throw InputError(ufile, joint_line(j->name), where + " origin", "must be finite");
           }
           link.X_PJ = ToIsometry(j->parent_to_joint_origin_transform);
           joint_of_link[l->name] = j->name;
           if (j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS) {
             Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
             if (!axis.allFinite() || axis.norm() < 1e-9) {
-              throw InputError(ufile, 0, where + " axis", "must be a finite non-zero vector");
+              throw InputError(ufile, joint_line(j->name), where + " axis",
+                               "must be a finite non-zero vector");
             }
             link.movable = true;
             link.axis = axis.normalized();
@@ -249,7 +335,9 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
         const auto add_shape = [&](const urdf::CollisionSharedPtr& c) {
           if (!c || !c->geometry) return;
           const std::string where = "link '" + l->name + "' collision";
-          if (!Finite(c->origin)) throw InputError(ufile, 0, where + " origin", "must be finite");
+          if (!Finite(c->origin)) {
+            throw InputError(ufile, link_line(l->name), where + " origin", "must be finite");
+          }
           CollisionShape shape;
           shape.X_LS = ToIsometry(c->origin);
           switch (c->geometry->type) {
@@ -274,9 +362,11 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
             default:
               return;  // meshes are not used for collisions (docs/formats/robot_profile.md)
           }
-          if (!shape.size.allFinite()) throw InputError(ufile, 0, where + " size", "must be finite");
+          if (!shape.size.allFinite()) {
+            throw InputError(ufile, link_line(l->name), where + " size", "must be finite");
+          }
           if ((shape.size.array() < 0).any() || shape.size[0] <= 0) {
-            throw InputError(ufile, 0, where + " size", "must be positive");
+            throw InputError(ufile, link_line(l->name), where + " size", "must be positive");
           }
           link.shapes.push_back(shape);
         };
@@ -339,7 +429,7 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
       const auto j = model->getJoint(joint_of_link[l.name]);
       if (j->type == urdf::Joint::FIXED) continue;
       if (!l.movable) {
-        throw InputError(ufile, 0, "joint '" + j->name + "'",
+        throw InputError(ufile, joint_line(j->name), "joint '" + j->name + "'",
                          "the " + std::string(ToString(a)) +
                              " arm chain may hold only revolute and fixed joints");
       }
@@ -364,12 +454,13 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
           aj.upper = M_PI;
         } else {
           if (!j->limits) {
-            throw InputError(ufile, 0, "joint '" + j->name + "' limit", "missing");
+            throw InputError(ufile, joint_line(j->name), "joint '" + j->name + "' limit",
+                             "missing");
           }
           aj.lower = j->limits->lower;
           aj.upper = j->limits->upper;
           if (!std::isfinite(aj.lower) || !std::isfinite(aj.upper) || aj.lower > aj.upper) {
-            throw InputError(ufile, 0, "joint '" + j->name + "' limit",
+            throw InputError(ufile, joint_line(j->name), "joint '" + j->name + "' limit",
                              "lower and upper must be finite with lower <= upper");
           }
         }
