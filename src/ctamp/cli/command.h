@@ -14,6 +14,20 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitNegative = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInternal = 3;
+/// Stopped by SIGINT (Ctrl-C) with its partial results written: 128 + SIGINT, the shell's
+/// convention.
+inline constexpr int kExitInterrupted = 130;
+
+/// Accepts the digits of a non-negative integer only. CLI11 reads "-1" into an unsigned
+/// option as 2^64 - 1; seeds take this check so that a negative seed is refused.
+inline const CLI::Validator kNonNegativeInteger(
+    [](const std::string& text) -> std::string {
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+        return "'" + text + "' is not a non-negative integer";
+      }
+      return {};
+    },
+    "UINT");
 
 /// Makes `action` the body of subcommand `sub`; its return value becomes the exit code.
 void SetAction(CLI::App* sub, std::function<int()> action);

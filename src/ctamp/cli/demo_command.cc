@@ -152,7 +152,9 @@ void AddDemoCommand(CLI::App& app) {
       "demo", "Solve the stacking task with DFS and SAF, compare, and write a 3-D viewer");
   sub->add_option("--out", args->out, "output folder")->capture_default_str();
   sub->add_option("--maps", args->maps, "kinematic map file (default: the cache, built if missing)");
-  sub->add_option("--seed", args->seed, "seed of path planning")->capture_default_str();
+  sub->add_option("--seed", args->seed, "seed of path planning")
+      ->check(kNonNegativeInteger)
+      ->capture_default_str();
   SetAction(sub, [args] { return RunDemo(*args); });
 }
 

@@ -185,7 +185,9 @@ void AddExperimentCommand(CLI::App& app) {
       ->required();
   sub->add_option("--out", args->out, "output folder (runs.csv, summary.json, *.png)")->required();
   sub->add_option("--runs", args->options.runs, "randomised instances")->capture_default_str();
-  sub->add_option("--seed", args->options.seed, "run r uses seed + r")->capture_default_str();
+  sub->add_option("--seed", args->options.seed, "run r uses seed + r")
+      ->check(kNonNegativeInteger)
+      ->capture_default_str();
   sub->add_option("--max-configs", args->options.max_configs,
                   "cutoff on configurations (-1: none for 1-3, 500 for the rejections)")
       ->capture_default_str();

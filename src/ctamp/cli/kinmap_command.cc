@@ -240,7 +240,9 @@ void AddKinmapCommand(CLI::App& app) {
     AddRobotOptions(sub, robot_files.get());
     sub->add_option("--samples", options->samples, "random poses at cell centres (and as many off)")
         ->capture_default_str();
-    sub->add_option("--seed", options->seed, "random seed")->capture_default_str();
+    sub->add_option("--seed", options->seed, "random seed")
+        ->check(kNonNegativeInteger)
+        ->capture_default_str();
     sub->add_flag("--json", *json, "machine-readable output");
     SetAction(sub, [=] {
       const RobotModel robot = LoadRobotFiles(*robot_files);

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <regex>
+#include <string>
 
 #include "ctamp/cli/command.h"
 #include "ctamp/common/error.h"
@@ -12,6 +14,23 @@ namespace ctamp::cli {
 namespace {
 int g_exit_code = kExitOk;
 }  // namespace
+
+// CLI11's messages in the `FILE[:LINE]: WHAT` form of every other bad input (the option stands
+// for the file), on one line: "Could not convert: --runs = abc" becomes
+// "--runs: 'abc' is not a valid value"; messages that name no option get "arguments: ".
+std::string FormatParseError(const CLI::ParseError& e) {
+  const std::string what = e.what();
+  std::smatch m;
+  static const std::regex kConvert(R"(^Could not convert: (\S+) = (.*)$)");
+  static const std::regex kRequired(R"(^(\S+) is required$)");
+  static const std::regex kNamed(R"(^(-{1,2}[A-Za-z0-9][\w-]*|[A-Z][A-Z_]*): .*)");
+  if (std::regex_match(what, m, kConvert)) {
+    return m[1].str() + ": '" + m[2].str() + "' is not a valid value";
+  }
+  if (std::regex_match(what, m, kRequired)) return m[1].str() + ": is required";
+  if (std::regex_match(what, kNamed)) return what;
+  return "arguments: " + what;
+}
 
 void SetAction(CLI::App* sub, std::function<int()> action) {
   sub->callback([action = std::move(action)] { g_exit_code = action(); });
@@ -44,8 +63,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "ctamp: error: %s (see --help)\n", FormatParseError(e).c_str());
+    return kExitBadInput;
   } catch (const ctamp::InputError& e) {
     std::fprintf(stderr, "ctamp: error: %s\n", e.what());
     return kExitBadInput;

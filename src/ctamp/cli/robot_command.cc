@@ -376,7 +376,7 @@ void AddRobotCommand(CLI::App& app) {
     auto as_json = std::make_shared<bool>(false);
     AddRobotOptions(sub, files.get());
     sub->add_option("--samples", *samples, "configurations per arm (default 1000)");
-    sub->add_option("--seed", *seed, "random seed (default 1)");
+    sub->add_option("--seed", *seed, "random seed (default 1)")->check(kNonNegativeInteger);
     sub->add_flag("--json", *as_json, "machine-readable output");
     SetAction(sub, [=] { return RunCheck(*files, *samples, *seed, *as_json); });
   }

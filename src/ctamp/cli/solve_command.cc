@@ -135,6 +135,7 @@ void AddSolveCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--path-time-limit", args->search.path_time_limit_s,
                   "seconds for one path-planning call")
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   sub->add_option("--pick-samples", args->search.pick_samples, "grasp angles per pick")
       ->capture_default_str();
