@@ -35,6 +35,7 @@ struct ViewArgs {
 };
 
 nlohmann::json ReadSolution(const std::string& file) {
+  RequireInputFile(file, "solution");
   std::ifstream in(file);
   if (!in) throw InputError(file, 0, "", "cannot open the solution");
   try {

@@ -36,3 +36,15 @@ void DemandFailed(const char* condition, const char* file, int line, const std::
 }
 
 }  // namespace ctamp
+void RequireInputFile(const std::filesystem::path& path, std::string_view kind) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) {
+    throw InputError(path.string(), 0, "file",
+                     "cannot open the " + std::string(kind) + " file: no such file");
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw InputError(path.string(), 0, "file", "is a directory, not a " + std::string(kind) + " file");
+  }
+}
+

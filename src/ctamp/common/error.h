@@ -5,8 +5,10 @@
 //  2. our own invariant broke: CTAMP_DEMAND aborts with a message;
 //  3. an expected outcome (no IK, LP infeasible, timeout): a status value, not this file.
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace ctamp {
 
@@ -30,6 +32,11 @@ class InputError : public std::runtime_error {
   int line_;
   std::string field_;
 };
+
+/// Checks, before a loader opens `path`, that it names a file: throws InputError(path, 0, "file",
+/// ...) when it does not exist or is a directory (an ifstream opens a directory and reads
+/// nothing, or throws from the read). `kind` names the file in the message, e.g. "scene".
+void RequireInputFile(const std::filesystem::path& path, std::string_view kind);
 
 /// Aborts the process with the failed condition, file and line. For invariants of ctamp's
 /// own code only, never for user input.

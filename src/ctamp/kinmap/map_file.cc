@@ -179,6 +179,7 @@ void KinematicMaps::Save(const std::filesystem::path& path) const {
 KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
                                   std::string_view expected_identity) {
   const std::string file = path.string();
+  RequireInputFile(path, "kinematic map");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(file, 0, "", "cannot open the kinematic map file");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -25,7 +25,8 @@
 namespace ctamp {
 namespace {
 
-std::string ReadFileOrThrow(const std::filesystem::path& path) {
+std::string ReadFileOrThrow(const std::filesystem::path& path, std::string_view kind) {
+  RequireInputFile(path, kind);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, "file", "cannot be read");
   std::ostringstream out;
@@ -518,8 +519,8 @@ bool ArmChain::WithinLimits(const JointVector& q, double slack) const {
 
 RobotModel RobotModel::Load(const std::filesystem::path& urdf,
                             const std::filesystem::path& profile) {
-  const std::string urdf_text = ReadFileOrThrow(urdf);
-  const std::string profile_text = ReadFileOrThrow(profile);
+  const std::string urdf_text = ReadFileOrThrow(urdf, "URDF");
+  const std::string profile_text = ReadFileOrThrow(profile, "robot profile");
   const Profile parsed = ParseProfile(profile, profile_text);
   RobotModel robot = RobotModelLoader::Build(urdf, urdf_text, profile, parsed);
   std::uint64_t h = 0xcbf29ce484222325ULL;

@@ -437,6 +437,7 @@ Scene ParseScene(const std::string& yaml, const std::filesystem::path& file) {
 }
 
 Scene LoadScene(const std::filesystem::path& file) {
+  RequireInputFile(file, "scene");
   std::ifstream in(file);
   if (!in) throw InputError(file.string(), 0, "", "cannot open the scene file");
   std::stringstream text;

@@ -449,6 +449,7 @@ Sequence ParseSequence(const std::string& text, const std::filesystem::path& fil
 }
 
 Sequence LoadSequence(const std::filesystem::path& file, const Scene& scene) {
+  RequireInputFile(file, "sequence");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), 0, "", "cannot read the sequence file");
   std::stringstream buffer;
