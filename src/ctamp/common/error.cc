@@ -17,7 +17,19 @@ std::string FormatInputError(const std::string& file, int line, const std::strin
   out << ": ";
   if (!field.empty()) out << field << ": ";
   out << what;
-  return out.str();
+  // One line, whatever bytes the bad input held: control characters (a NUL, a newline in a
+  // quoted YAML key, terminal escapes) are shown as \xNN.
+  std::string text;
+  for (const char c : out.str()) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      text += {'\\', 'x', kHex[u >> 4], kHex[u & 15]};
+    } else {
+      text += c;
+    }
+  }
+  return text;
 }
 
 }  // namespace
@@ -28,14 +40,6 @@ InputError::InputError(std::string file, int line, std::string field, const std:
       line_(line),
       field_(std::move(field)) {}
 
-void DemandFailed(const char* condition, const char* file, int line, const std::string& message) {
-  std::fprintf(stderr, "ctamp: internal error: %s:%d: CTAMP_DEMAND(%s) failed%s%s\n", file, line,
-               condition, message.empty() ? "" : ": ", message.c_str());
-  std::fflush(stderr);
-  std::abort();
-}
-
-}  // namespace ctamp
 void RequireInputFile(const std::filesystem::path& path, std::string_view kind) {
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
@@ -48,3 +52,11 @@ void RequireInputFile(const std::filesystem::path& path, std::string_view kind) 
   }
 }
 
+void DemandFailed(const char* condition, const char* file, int line, const std::string& message) {
+  std::fprintf(stderr, "ctamp: internal error: %s:%d: CTAMP_DEMAND(%s) failed%s%s\n", file, line,
+               condition, message.empty() ? "" : ": ", message.c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+}  // namespace ctamp

@@ -18,6 +18,17 @@ TEST(InputErrorTest, OmitsLineWhenUnknown) {
   EXPECT_STREQ(e.what(), "--seed: must be a non-negative integer");
 }
 
+TEST(InputErrorTest, StaysOnOneLineWhateverTheInputHeld) {
+  const InputError e("seq.txt", 3, "keyword", std::string("unknown action 'a\nb\x01\0'", 22));
+  EXPECT_EQ(std::string(e.what()), "seq.txt:3: keyword: unknown action 'a\\x0ab\\x01\\x00'");
+}
+
+TEST(InputErrorTest, ChecksThatAnInputFileIsAFile) {
+  EXPECT_THROW(RequireInputFile(CTAMP_TEST_DATA_DIR, "scene"), InputError);
+  EXPECT_THROW(RequireInputFile("/no/such/file.yaml", "scene"), InputError);
+  EXPECT_NO_THROW(RequireInputFile(std::string(CTAMP_TEST_DATA_DIR) + "/bad/cases.txt", "case"));
+}
+
 TEST(DemandTest, AbortsWithTheCondition) {
   EXPECT_DEATH(CTAMP_DEMAND(1 + 1 == 3), "CTAMP_DEMAND\\(1 \\+ 1 == 3\\) failed");
 }
