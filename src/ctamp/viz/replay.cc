@@ -95,14 +95,15 @@ Eigen::Isometry3d ObjectPoseIn(const RobotModel& robot, const WorldState& world,
 }  // namespace
 
 void ReplayOptions::Validate() const {
-  const auto check = [](bool ok, const char* field, double value) {
-    if (!ok) {
-      throw InputError("ReplayOptions", 0, field, fmt::format("out of range: {}", value));
-    }
+  // Named by the `ctamp view` options that set them, as SearchOptions::Validate does.
+  const auto check = [](bool ok, const char* option, const char* what, double value) {
+    if (!ok) throw InputError(option, 0, "", fmt::format("must be {}, got {}", what, value));
   };
-  check(max_joint_step > 0 && std::isfinite(max_joint_step), "max_joint_step", max_joint_step);
-  check(joint_speed > 0 && std::isfinite(joint_speed), "joint_speed", joint_speed);
-  check(pause_s >= 0 && std::isfinite(pause_s), "pause_s", pause_s);
+  check(max_joint_step > 0 && std::isfinite(max_joint_step), "--max-step",
+        "a finite number > 0", max_joint_step);
+  check(joint_speed > 0 && std::isfinite(joint_speed), "--speed", "a finite number > 0",
+        joint_speed);
+  check(pause_s >= 0 && std::isfinite(pause_s), "--pause", "a finite number >= 0", pause_s);
 }
 
 ReplayResult ReplaySolution(const json& solution, const std::string& file, const RobotModel& robot,

@@ -27,7 +27,8 @@ struct ReplayOptions {
   /// release), >= 0 and finite.
   double pause_s = 0.4;
 
-  /// @throws InputError (file "ReplayOptions") naming the field out of range.
+  /// @throws InputError naming the `ctamp view` option (--max-step, --speed, --pause) out of
+  ///         range.
   void Validate() const;
 };
 
