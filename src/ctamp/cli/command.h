@@ -2,7 +2,7 @@
 
 // The small framework every `ctamp` subcommand uses: a subcommand registers one action that
 // returns the process exit code (0 solved/consistent/ok, 1 a normal negative answer,
-// 2 bad input, 3 internal error; see docs/CLI.md).
+// 2 bad input, 3 internal error, 130 interrupted by SIGINT; see docs/CLI.md).
 
 #include <CLI/CLI.hpp>
 #include <functional>

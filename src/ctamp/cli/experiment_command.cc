@@ -17,6 +17,7 @@
 #include "ctamp/cli/command.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 #include "ctamp/common/progress.h"
 #include "ctamp/experiments/experiment.h"
 #include "ctamp/experiments/filter_scaling.h"
@@ -84,8 +85,11 @@ void Plot(const std::filesystem::path& dir, bool quiet) {
 }
 
 void PrintSummary(const nlohmann::json& j) {
-  std::cout << fmt::format("experiment {} ({} runs, seed {}, max_configs {}, wall {:.1f} s)\n",
+  std::cout << fmt::format("experiment {} ({} runs{}, seed {}, max_configs {}, wall {:.1f} s)\n",
                            j["experiment"].get<std::string>(), j["runs"].get<int>(),
+                           j["interrupted"].get<bool>()
+                               ? fmt::format(" of {}, interrupted", j["runs_requested"].get<int>())
+                               : "",
                            j["seed"].get<std::uint64_t>(), j["max_configs"].get<int>(),
                            j["wall_time_s"].get<double>());
   for (const auto& [name, a] : j["algorithms"].items()) {
@@ -109,7 +113,8 @@ void PrintSummary(const nlohmann::json& j) {
   }
 }
 
-void RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& args,
+// Returns false when interrupted (the partial results are written, without plots).
+bool RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& args,
             const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   ExperimentOptions options = args.options;
@@ -124,7 +129,9 @@ void RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& 
   const nlohmann::json summary = SummaryJson(result);
   std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
   if (!args.quiet) PrintSummary(summary);
+  if (result.interrupted) return false;
   if (!args.no_plot) Plot(dir, args.quiet);
+  return true;
 }
 
 void RunScaling(const RobotSetup& setup, const ExperimentArgs& args,
@@ -157,18 +164,27 @@ int RunExperimentCommand(ExperimentArgs& args) {
   args.options.algorithms = ParseAlgorithms(args.algorithms);
   args.options.Validate();
   args.scaling.Validate();
+  // Ctrl-C from here on stops the map build or the runs; the runs done so far are written.
+  InstallInterruptHandler();
+  args.options.interrupt = &InterruptFlag();
   const RobotFiles files = args.robot.urdf.empty() && args.robot.profile.empty()
                                ? RobotFiles{}
                                : ResolveRobotFiles(args.robot);
-  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup(files.urdf, files.profile, args.maps);
+  KinmapOptions kinmap;
+  kinmap.interrupt = &InterruptFlag();
+  const std::unique_ptr<RobotSetup> setup =
+      LoadRobotSetup(files.urdf, files.profile, args.maps, kinmap);
   const std::filesystem::path out(args.out);
   if (all) {
-    for (ExperimentKind k : kAllExperiments) RunOne(*setup, k, args, out / std::string(ToString(k)));
+    for (ExperimentKind k : kAllExperiments) {
+      if (!RunOne(*setup, k, args, out / std::string(ToString(k)))) return kExitInterrupted;
+    }
+    if (Interrupted(args.options.interrupt)) return kExitInterrupted;
     RunScaling(*setup, args, out / "filter-scaling");
   } else if (scaling) {
     RunScaling(*setup, args, out);
-  } else {
-    RunOne(*setup, *kind, args, out);
+  } else if (!RunOne(*setup, *kind, args, out)) {
+    return kExitInterrupted;
   }
   return kExitOk;
 }

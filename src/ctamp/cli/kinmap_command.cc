@@ -16,6 +16,7 @@
 #include "ctamp/cli/inputs.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 #include "ctamp/kinmap/check_maps.h"
 #include "ctamp/kinmap/kinematic_maps.h"
 #include "ctamp/kinmap/robot_maps.h"
@@ -183,6 +184,10 @@ void AddKinmapCommand(CLI::App& app) {
     sub->add_flag("--json", *json, "print the summary as JSON");
     SetAction(sub, [=] {
       options->progress = !*quiet;
+      // Ctrl-C stops the build (InterruptedError, exit 130) before anything is written; Save
+      // writes a temporary file and renames it, so no half-written map is ever left.
+      InstallInterruptHandler();
+      options->interrupt = &InterruptFlag();
       const RobotModel robot = LoadRobotFiles(*robot_files);
       const std::filesystem::path path =
           out->empty() ? MapCachePath(robot, *options) : std::filesystem::path(*out);

@@ -9,11 +9,11 @@
 
 #include "ctamp/cli/command.h"
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 
 namespace ctamp::cli {
 namespace {
 int g_exit_code = kExitOk;
-}  // namespace
 
 // CLI11's messages in the `FILE[:LINE]: WHAT` form of every other bad input (the option stands
 // for the file), on one line: "Could not convert: --runs = abc" becomes
@@ -31,6 +31,7 @@ std::string FormatParseError(const CLI::ParseError& e) {
   if (std::regex_match(what, kNamed)) return what;
   return "arguments: " + what;
 }
+}  // namespace
 
 void SetAction(CLI::App* sub, std::function<int()> action) {
   sub->callback([action = std::move(action)] { g_exit_code = action(); });
@@ -69,6 +70,9 @@ int main(int argc, char** argv) {
   } catch (const ctamp::InputError& e) {
     std::fprintf(stderr, "ctamp: error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const ctamp::InterruptedError& e) {
+    std::fprintf(stderr, "ctamp: interrupted: %s\n", e.what());
+    return kExitInterrupted;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "ctamp: internal error: out of memory\n");
     return kExitInternal;

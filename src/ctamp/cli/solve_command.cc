@@ -12,6 +12,7 @@
 #include "ctamp/cli/command.h"
 #include "ctamp/cli/inputs.h"
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 #include "ctamp/io/solution.h"
 #include "ctamp/reasoner/reasoner.h"
 
@@ -57,6 +58,9 @@ int RunSolve(SolveArgs& args) {
   args.search.algorithm = *algorithm;
   args.search.smooth = !args.no_smooth;
   args.search.Validate();
+  // Ctrl-C from here on stops the map build or the search; the summary is still printed.
+  InstallInterruptHandler();
+  args.search.interrupt = &InterruptFlag();
 
   const Scene scene = LoadSceneArg(args.scene, args.objects);
   const Sequence sequence =
@@ -64,7 +68,10 @@ int RunSolve(SolveArgs& args) {
   const RobotFiles files = args.robot.urdf.empty() && args.robot.profile.empty()
                                ? RobotFiles{}
                                : ResolveRobotFiles(args.robot);
-  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup(files.urdf, files.profile, args.maps);
+  KinmapOptions kinmap;
+  kinmap.interrupt = &InterruptFlag();
+  const std::unique_ptr<RobotSetup> setup =
+      LoadRobotSetup(files.urdf, files.profile, args.maps, kinmap);
 
   std::ofstream trace_file;
   TraceSink trace;
@@ -110,6 +117,7 @@ int RunSolve(SolveArgs& args) {
     if (!args.out.empty()) std::cout << "  solution written to " << args.out << '\n';
     if (!args.trace.empty()) std::cout << "  trace written to " << args.trace << '\n';
   }
+  if (summary.outcome == SearchOutcome::kInterrupted) return kExitInterrupted;
   return summary.outcome == SearchOutcome::kSolved ? kExitOk : kExitNegative;
 }
 
@@ -127,6 +135,7 @@ void AddSolveCommand(CLI::App& app) {
   sub->add_option("--planner", args->planner, "rrtconnect (OMPL RRTConnect) or rrt (OMPL RRT)")
       ->capture_default_str();
   sub->add_option("--seed", args->search.seed, "seed of path planning and smoothing")
+      ->check(kNonNegativeInteger)
       ->capture_default_str();
   sub->add_option("--max-configs", args->search.max_configs,
                   "cutoff on configurations explored (0: none)")
@@ -135,7 +144,6 @@ void AddSolveCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--path-time-limit", args->search.path_time_limit_s,
                   "seconds for one path-planning call")
-      ->check(kNonNegativeInteger)
       ->capture_default_str();
   sub->add_option("--pick-samples", args->search.pick_samples, "grasp angles per pick")
       ->capture_default_str();

@@ -14,6 +14,7 @@
 
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 #include "ctamp/symbolic/sequence.h"
 
 namespace ctamp {
@@ -88,6 +89,8 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
   const int num_algorithms = static_cast<int>(options.algorithms.size());
   const int total = options.runs * num_algorithms;
   result.records.resize(total);
+  // filled[i]: records[i] holds a finished solve (written by the one worker that took i).
+  std::vector<char> filled(total, 0);
   std::atomic<int> next{0};
   std::mutex progress_mutex;
   int finished = 0;
@@ -95,6 +98,7 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
 
   auto worker = [&] {
     while (true) {
+      if (Interrupted(options.interrupt)) return;
       const int index = next.fetch_add(1);
       if (index >= total) return;
       try {
@@ -109,6 +113,7 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
         solve.search.seed = seed;
         solve.search.max_configs = result.options.max_configs;
         solve.search.time_limit_s = options.time_limit_s;
+        solve.search.interrupt = options.interrupt;
         const SolveReport report = SolveSequence(setup, instance.scene, sequence, solve);
         RunRecord& r = result.records[index];
         r.run = run;
@@ -116,6 +121,7 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
         r.algorithm = algorithm;
         r.summary = report.result.summary;
         r.unreachable_object = instance.unreachable_object;
+        filled[index] = 1;
         if (r.summary.outcome == SearchOutcome::kSolved) {
           for (const PlanStep& step : report.result.steps) {
             r.instances.push_back(step.instance);
@@ -142,6 +148,27 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
     for (std::thread& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+  result.runs_done = options.runs;
+  if (Interrupted(options.interrupt)) {
+    // Keep the runs that every algorithm finished without being interrupted; a run's records
+    // sit next to each other.
+    std::vector<RunRecord> done;
+    for (int run = 0; run < options.runs; ++run) {
+      bool complete = true;
+      for (int a = 0; a < num_algorithms; ++a) {
+        const RunRecord& r = result.records[run * num_algorithms + a];
+        complete = complete && filled[run * num_algorithms + a] &&
+                   r.summary.outcome != SearchOutcome::kInterrupted;
+      }
+      if (!complete) continue;
+      for (int a = 0; a < num_algorithms; ++a) {
+        done.push_back(std::move(result.records[run * num_algorithms + a]));
+      }
+    }
+    result.runs_done = static_cast<int>(done.size()) / num_algorithms;
+    result.records = std::move(done);
+    result.interrupted = result.runs_done < options.runs;
+  }
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
@@ -180,7 +207,9 @@ void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::pa
   std::ofstream out(file);
   if (!out) throw InputError(file.string(), 0, "--out", "cannot open for writing");
   out << "run,seed,object,x,y,z,yaw,unreachable\n";
-  for (int run = 0; run < result.options.runs; ++run) {
+  std::set<int> runs;
+  for (const RunRecord& r : result.records) runs.insert(r.run);
+  for (const int run : runs) {
     const std::uint64_t seed = result.options.seed + static_cast<std::uint64_t>(run);
     const ExperimentInstance instance = GenerateInstance(result.kind, base, seed);
     for (const MovableObject& o : instance.scene.objects) {
@@ -198,7 +227,9 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["experiment"] = std::string(ToString(result.kind));
   j["paper_experiment"] = static_cast<int>(result.kind);
   j["task"] = std::string(TaskName(result.kind));
-  j["runs"] = o.runs;
+  j["runs"] = result.runs_done;
+  j["runs_requested"] = o.runs;
+  j["interrupted"] = result.interrupted;
   j["seed"] = o.seed;
   j["max_configs"] = o.max_configs;
   j["time_limit_s"] = o.time_limit_s;
@@ -216,7 +247,8 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   nlohmann::json algos = nlohmann::json::object();
   for (const Algorithm a : o.algorithms) {
     std::vector<double> configs, times, overheads, solved_times, rejected_times;
-    nlohmann::json outcomes = {{"solved", 0}, {"rejected", 0}, {"cutoff", 0}, {"timeout", 0}};
+    nlohmann::json outcomes = {
+        {"solved", 0}, {"rejected", 0}, {"cutoff", 0}, {"timeout", 0}, {"interrupted", 0}};
     int rejected_without_search = 0;
     for (const RunRecord* r : by[a]) {
       const SearchSummary& s = r->summary;

@@ -4,6 +4,7 @@
 // SAF end to end (SolveSequence), one record per run and algorithm, the paper's statistics
 // (summary.json), and runs.csv. `ctamp experiment` is the command line of this file.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -39,6 +40,10 @@ struct ExperimentOptions {
     s.smooth = false;
     return s;
   }();
+  /// Optional stop flag (InterruptFlag() in common/interrupt.h): once set, no new solve
+  /// starts and the solves under way end with outcome interrupted (search.interrupt is
+  /// overridden by this). Not owned.
+  const std::atomic<bool>* interrupt = nullptr;
   /// Called after each finished solve with (finished, total), from the worker threads but
   /// never concurrently.
   std::function<void(int, int)> progress;
@@ -67,14 +72,20 @@ struct RunRecord {
 struct ExperimentResult {
   ExperimentKind kind = ExperimentKind::kPickPlace;
   ExperimentOptions options;  ///< with max_configs resolved
-  /// Ordered by run, then by options.algorithms, whatever options.jobs was.
+  /// Ordered by run, then by options.algorithms, whatever options.jobs was. When
+  /// interrupted, only the runs that every algorithm finished (none interrupted).
   std::vector<RunRecord> records;
   double wall_time_s = 0;
+  /// The interrupt flag stopped the experiment before options.runs runs were done.
+  bool interrupted = false;
+  /// Runs in `records` (options.runs unless interrupted).
+  int runs_done = 0;
 };
 
 /// Runs `kind` on `setup`'s robot: options.runs instances from the task's shipped scene and
 /// sequence (data/scenes/<task>.yaml, data/sequences/<task>.txt), each solved by every
-/// algorithm. Deterministic in everything but the times.
+/// algorithm. Deterministic in everything but the times. When options.interrupt is set during
+/// the experiment, returns early with `interrupted` and the runs finished so far.
 /// @throws InputError for invalid options or when the shipped files are missing or bad.
 ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
                                const ExperimentOptions& options);
@@ -88,11 +99,11 @@ bool SameSolution(const RunRecord& a, const RunRecord& b);
 void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& file);
 
 /// instances.csv: `run,seed,object,x,y,z,yaw,unreachable`, the initial pose of every object of
-/// every run (regenerated from the seeds), so that a run can be replayed with
+/// every run in `result.records` (regenerated from the seeds), so that a run can be replayed with
 /// `ctamp solve --object NAME=x,y,z,yaw`.
 void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file);
 
-/// summary.json: per algorithm the mean, median and percentiles (10, 25, 75, 90) of configs
+/// summary.json: `runs` (the runs done), `runs_requested`, `interrupted`; per algorithm the mean, median and percentiles (10, 25, 75, 90) of configs
 /// and time_s, mean overhead, outcome counts, rejections without search; across algorithms
 /// (when both DFS and SAF ran) false_rejections (DFS solved, SAF rejected), saf_limit_where_dfs_solved
 /// (DFS solved, SAF hit the cutoff or timeout), same_solution_rate, saf_more_configs (instances

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 #include "ctamp/common/progress.h"
 #include "ctamp/geometry/orientation.h"
 
@@ -221,6 +222,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     Counters& count = counters[t];
     Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
     for (;;) {
+      if (Interrupted(options.interrupt)) break;
       const std::size_t first = next.fetch_add(kCellsPerItem, std::memory_order_relaxed);
       if (first >= work.size()) break;
       const std::size_t last = std::min(work.size(), first + kCellsPerItem);
@@ -263,11 +265,16 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     std::vector<std::thread> pool;
     pool.reserve(threads);
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker, t);
-    while (finished.load(std::memory_order_relaxed) < work.size()) {
+    while (finished.load(std::memory_order_relaxed) < work.size() &&
+           !Interrupted(options.interrupt)) {
       progress.Update(finished.load(std::memory_order_relaxed));
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     for (std::thread& t : pool) t.join();
+    if (Interrupted(options.interrupt)) {
+      throw InterruptedError(fmt::format("map build interrupted after {} of {} cells; nothing written",
+                                         finished.load(), work.size()));
+    }
     progress.Update(work.size());
     progress.Finish();
   }

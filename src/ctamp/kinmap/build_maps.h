@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -59,6 +60,9 @@ struct KinmapOptions {
   int threads = 0;
   /// A progress bar on stderr (only drawn when stderr is a terminal).
   bool progress = true;
+  /// Optional stop flag (InterruptFlag() in common/interrupt.h), polled per block of cells:
+  /// once set, the build stops and throws InterruptedError. Not owned.
+  const std::atomic<bool>* interrupt = nullptr;
   /// @throws InputError naming the option when a value is out of range or a pair unknown.
   void Validate() const;
 };
@@ -90,7 +94,8 @@ struct KinmapSummary {
 /// Builds the maps of both arms.
 /// @param arms     the left and the right arm.
 /// @param robot_name, robot_identity  stored in the maps (RobotModel::name(), identity()).
-/// @throws InputError when the options are invalid.
+/// @throws InputError when the options are invalid; InterruptedError when options.interrupt
+///         was set during the build (once every worker thread has stopped).
 KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::string robot_name,
                                  std::string robot_identity, const KinmapOptions& options,
                                  KinmapSummary* summary = nullptr);

@@ -18,6 +18,7 @@
 #include <mutex>
 
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 #include "ctamp/motion/ompl_space.h"
 
 namespace ctamp {
@@ -155,9 +156,10 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
     result.message = "goal in collision";
     return Finish(std::move(result), t0, *validity, full_checks);
   }
-  if (Clock::now() >= deadline) {
+  if (Clock::now() >= deadline || Interrupted(request.interrupt)) {
     result.status = PathStatus::kTimeout;
-    result.message = "deadline passed before planning";
+    result.message = Interrupted(request.interrupt) ? "interrupted before planning"
+                                                    : "deadline passed before planning";
     return Finish(std::move(result), t0, *validity, full_checks);
   }
   if (options_.try_straight_line && arm_space.si->checkMotion(start.get(), goal.get())) {
@@ -179,7 +181,7 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
       check_budget_hit = true;
       return true;
     }
-    return Clock::now() >= deadline;
+    return Interrupted(request.interrupt) || Clock::now() >= deadline;
   });
   const ob::PlannerStatus status = planner->solve(ptc);
   if (status == ob::PlannerStatus::EXACT_SOLUTION && problem->hasExactSolution()) {
@@ -194,8 +196,9 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
     result.waypoints.back() = request.q_goal;
   } else {
     result.status = PathStatus::kTimeout;
-    result.message = check_budget_hit
-                         ? fmt::format("no path within {} validity checks", max_checks)
+    result.message = check_budget_hit ? fmt::format("no path within {} validity checks", max_checks)
+                     : Interrupted(request.interrupt)
+                         ? std::string("interrupted")
                          : fmt::format("no path before the deadline ({})", status.asString());
   }
   return Finish(std::move(result), t0, *validity, full_checks);

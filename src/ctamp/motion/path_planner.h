@@ -6,6 +6,7 @@
 // joint space towards every explored configuration; smoothing comes only once a whole plan is
 // found (smoothing.h).
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -28,7 +29,8 @@ enum class PathStatus {
   kSolved,        ///< waypoints hold a valid path from start to goal
   kStartInvalid,  ///< the start is in collision or outside the joint limits
   kGoalInvalid,   ///< the goal is in collision or outside the joint limits
-  kTimeout,       ///< no path within the time budget, the deadline or the validity-check budget
+  kTimeout,       ///< no path within the time budget, the deadline or the validity-check
+                  ///< budget, or the request's interrupt flag was set
 };
 
 /// "solved", "start_invalid", "goal_invalid", "timeout".
@@ -55,6 +57,9 @@ struct PathRequest {
   /// An absolute deadline handed down by the caller (the search's remaining budget, as OMPL's
   /// PlannerTerminationCondition); the call stops at the earlier of the two.
   Clock::time_point deadline = Clock::time_point::max();
+  /// Optional stop flag (InterruptFlag() in common/interrupt.h), polled with the deadline:
+  /// once set, the call stops as at its deadline (status kTimeout).
+  const std::atomic<bool>* interrupt = nullptr;
   /// The run's seed. The planner derives this call's randomness from it and from the two
   /// configurations (PathSeed), never from earlier calls (DESIGN.md, history independence).
   std::uint64_t seed = 0;

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "ctamp/common/error.h"
+#include "ctamp/common/interrupt.h"
 #include "ctamp/geometry/hybrid_pose.h"
 #include "ctamp/search/instances.h"
 
@@ -86,6 +87,9 @@ class SearchRun {
       } else if (stop_ == Stop::kTimeout) {
         summary_.outcome = SearchOutcome::kTimeout;
         summary_.message = fmt::format("time limit of {} s reached", options_.time_limit_s);
+      } else if (stop_ == Stop::kInterrupted) {
+        summary_.outcome = SearchOutcome::kInterrupted;
+        summary_.message = fmt::format("interrupted after {} configurations", summary_.configs);
       } else {
         summary_.outcome = SearchOutcome::kRejected;
         summary_.message = "search space exhausted: no instantiation at this resolution";
@@ -99,7 +103,7 @@ class SearchRun {
   }
 
  private:
-  enum class Stop { kNone, kCutoff, kTimeout };
+  enum class Stop { kNone, kCutoff, kTimeout, kInterrupted };
 
   FilterCache* Cache() { return options_.filter_cache ? &filter_cache_ : nullptr; }
 
@@ -118,9 +122,14 @@ class SearchRun {
     }
   }
 
+  // The time limit and the interrupt flag, polled before every sample and after every path.
   bool OutOfTime() {
     if (stop_ != Stop::kNone) return true;
-    if (Clock::now() >= deadline_) stop_ = Stop::kTimeout;
+    if (Interrupted(options_.interrupt)) {
+      stop_ = Stop::kInterrupted;
+    } else if (Clock::now() >= deadline_) {
+      stop_ = Stop::kTimeout;
+    }
     return stop_ != Stop::kNone;
   }
 
@@ -241,6 +250,7 @@ class SearchRun {
                           .upper = problem_.upper[Index(arm)],
                           .time_limit_s = options_.path_time_limit_s,
                           .deadline = deadline_,
+                          .interrupt = options_.interrupt,
                           .seed = options_.seed};
       PathResult path;
       {
@@ -250,7 +260,7 @@ class SearchRun {
       if (!path.solved()) {
         ++summary_.rejected_path;
         Trace(depth, *instance, "path", path.message, path.planning_time_s);
-        if (Clock::now() >= deadline_) stop_ = Stop::kTimeout;
+        OutOfTime();
         continue;
       }
       Trace(depth, *instance, "accepted", "", path.planning_time_s);
@@ -308,6 +318,8 @@ std::string_view ToString(SearchOutcome o) {
       return "cutoff";
     case SearchOutcome::kTimeout:
       return "timeout";
+    case SearchOutcome::kInterrupted:
+      return "interrupted";
   }
   CTAMP_DEMAND(false);
 }

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -40,6 +41,7 @@ enum class SearchOutcome {
               ///< SAF, the initial filtering is inconsistent
   kCutoff,    ///< max_configs configurations explored without a solution
   kTimeout,   ///< time_limit_s spent without a solution
+  kInterrupted,  ///< the interrupt flag was set (Ctrl-C) before a solution was found
 };
 std::string_view ToString(SearchOutcome o);
 
@@ -64,6 +66,9 @@ struct SearchOptions {
   double time_limit_s = 0;
   /// Budget of one path-planning call, seconds.
   double path_time_limit_s = 1.0;
+  /// Optional stop flag (InterruptFlag() in common/interrupt.h), polled like the time limit:
+  /// once set, the search stops with outcome kInterrupted. Not owned.
+  const std::atomic<bool>* interrupt = nullptr;
   /// Seeds the instance order offset and every path-planning call (history-independent: each
   /// call's seed derives from this and the two configurations it connects).
   std::uint64_t seed = 0;
