@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -185,6 +186,27 @@ TEST(SearchTest, StopsAtTheConfigurationCutoff) {
   EXPECT_EQ(result.summary.configs, 7);
   // pick 1, its 4 places (failed), pick 2, its first place (failed): 7 configurations.
   EXPECT_EQ(result.summary.rejected_path, 5);
+}
+
+TEST(SearchTest, StopsWhenTheInterruptFlagIsSetAndPassesItToThePlanner) {
+  // Every path towards a place fails; the flag is set (as by Ctrl-C) during the third path.
+  std::atomic<bool> interrupt{false};
+  int calls = 0;
+  bool planner_saw_flag = true;
+  Fixture f(kPickPlace, {}, {}, [&](const PathRequest& r) {
+    planner_saw_flag = planner_saw_flag && r.interrupt == &interrupt;
+    if (++calls == 3) interrupt = true;
+    return r.world.held[0] == 0 ? PathStatus::kTimeout : PathStatus::kSolved;
+  });
+  SearchOptions options = DfsOptions(3, 4);
+  options.interrupt = &interrupt;
+  const SearchResult result = Search(f.problem, options);
+  EXPECT_EQ(result.summary.outcome, SearchOutcome::kInterrupted);
+  EXPECT_EQ(ToString(result.summary.outcome), "interrupted");
+  EXPECT_EQ(result.summary.configs, 3);
+  EXPECT_EQ(calls, 3);
+  EXPECT_TRUE(planner_saw_flag);
+  EXPECT_TRUE(result.steps.empty());
 }
 
 TEST(SearchTest, StacksOntoTheObjectBelowWithItsOrientation) {
