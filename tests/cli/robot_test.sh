@@ -91,7 +91,7 @@ expect_rc 2 robot info --robot "$SRC/data/robots/justin_torso.urdf" \
 echo "$ERR" | grep -q "unknown_key.profile.yaml:6: arms.left.colour: unknown key" ||
   fail "profile error message: $ERR"
 expect_rc 2 robot info --robot /nonexistent/robot.urdf --profile "$SRC/data/robots/justin_torso.profile.yaml"
-echo "$ERR" | grep -q "/nonexistent/robot.urdf: file: cannot be read" || fail "unreadable: $ERR"
+echo "$ERR" | grep -q "/nonexistent/robot.urdf: file: cannot open the URDF file: no such file" || fail "unreadable: $ERR"
 expect_rc 2 robot ik --arm left --robot "$SRC/tests/data/robots/offset_arms.urdf" \
   --pose 0.5,0.3,1.2,1,0,0,0 --all
 expect_rc 2 robot
