@@ -48,7 +48,8 @@ void RequireInputFile(const std::filesystem::path& path, std::string_view kind) 
                      "cannot open the " + std::string(kind) + " file: no such file");
   }
   if (std::filesystem::is_directory(status)) {
-    throw InputError(path.string(), 0, "file", "is a directory, not a " + std::string(kind) + " file");
+    throw InputError(path.string(), 0, "file",
+                     "is a directory, not a " + std::string(kind) + " file");
   }
 }
 

@@ -103,12 +103,12 @@ void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& f
 /// `ctamp solve --object NAME=x,y,z,yaw`.
 void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file);
 
-/// summary.json: `runs` (the runs done), `runs_requested`, `interrupted`; per algorithm the mean, median and percentiles (10, 25, 75, 90) of configs
-/// and time_s, mean overhead, outcome counts, rejections without search; across algorithms
-/// (when both DFS and SAF ran) false_rejections (DFS solved, SAF rejected), saf_limit_where_dfs_solved
-/// (DFS solved, SAF hit the cutoff or timeout), same_solution_rate, saf_more_configs (instances
-/// where SAF explored more configurations than DFS), and the DFS/SAF ratios of mean configs
-/// and mean time.
+/// summary.json: `runs` (the runs done), `runs_requested`, `interrupted`; per algorithm the
+/// mean, median and percentiles (10, 25, 75, 90) of configs and time_s, mean overhead, outcome
+/// counts, rejections without search; across algorithms (when both DFS and SAF ran)
+/// false_rejections (DFS solved, SAF rejected), saf_limit_where_dfs_solved (DFS solved, SAF hit
+/// the cutoff or timeout), same_solution_rate, saf_more_configs (instances where SAF explored
+/// more configurations than DFS), and the DFS/SAF ratios of mean configs and mean time.
 nlohmann::json SummaryJson(const ExperimentResult& result);
 
 }  // namespace ctamp

@@ -272,8 +272,9 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     }
     for (std::thread& t : pool) t.join();
     if (Interrupted(options.interrupt)) {
-      throw InterruptedError(fmt::format("map build interrupted after {} of {} cells; nothing written",
-                                         finished.load(), work.size()));
+      throw InterruptedError(
+          fmt::format("map build interrupted after {} of {} cells; nothing written",
+                      finished.load(), work.size()));
     }
     progress.Update(work.size());
     progress.Finish();

@@ -36,11 +36,11 @@ std::optional<Algorithm> ParseAlgorithm(std::string_view text);
 
 /// How a search ended. Hitting a limit is an outcome, not an error.
 enum class SearchOutcome {
-  kSolved,    ///< every action instantiated, with paths
-  kRejected,  ///< proved infeasible at this resolution: the search space is exhausted or, for
-              ///< SAF, the initial filtering is inconsistent
-  kCutoff,    ///< max_configs configurations explored without a solution
-  kTimeout,   ///< time_limit_s spent without a solution
+  kSolved,       ///< every action instantiated, with paths
+  kRejected,     ///< proved infeasible at this resolution: the search space is exhausted or,
+                 ///< for SAF, the initial filtering is inconsistent
+  kCutoff,       ///< max_configs configurations explored without a solution
+  kTimeout,      ///< time_limit_s spent without a solution
   kInterrupted,  ///< the interrupt flag was set (Ctrl-C) before a solution was found
 };
 std::string_view ToString(SearchOutcome o);

@@ -99,8 +99,8 @@ void ReplayOptions::Validate() const {
   const auto check = [](bool ok, const char* option, const char* what, double value) {
     if (!ok) throw InputError(option, 0, "", fmt::format("must be {}, got {}", what, value));
   };
-  check(max_joint_step > 0 && std::isfinite(max_joint_step), "--max-step",
-        "a finite number > 0", max_joint_step);
+  check(max_joint_step > 0 && std::isfinite(max_joint_step), "--max-step", "a finite number > 0",
+        max_joint_step);
   check(joint_speed > 0 && std::isfinite(joint_speed), "--speed", "a finite number > 0",
         joint_speed);
   check(pause_s >= 0 && std::isfinite(pause_s), "--pause", "a finite number >= 0", pause_s);
