@@ -148,7 +148,6 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
     for (std::thread& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
-  result.runs_done = options.runs;
   if (Interrupted(options.interrupt)) {
     // Keep the runs that every algorithm finished without being interrupted; a run's records
     // sit next to each other.
@@ -165,9 +164,8 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
         done.push_back(std::move(result.records[run * num_algorithms + a]));
       }
     }
-    result.runs_done = static_cast<int>(done.size()) / num_algorithms;
+    result.interrupted = static_cast<int>(done.size()) < total;
     result.records = std::move(done);
-    result.interrupted = result.runs_done < options.runs;
   }
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
@@ -227,7 +225,9 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["experiment"] = std::string(ToString(result.kind));
   j["paper_experiment"] = static_cast<int>(result.kind);
   j["task"] = std::string(TaskName(result.kind));
-  j["runs"] = result.runs_done;
+  std::set<int> runs;
+  for (const RunRecord& r : result.records) runs.insert(r.run);
+  j["runs"] = static_cast<int>(runs.size());
   j["runs_requested"] = o.runs;
   j["interrupted"] = result.interrupted;
   j["seed"] = o.seed;

@@ -78,8 +78,6 @@ struct ExperimentResult {
   double wall_time_s = 0;
   /// The interrupt flag stopped the experiment before options.runs runs were done.
   bool interrupted = false;
-  /// Runs in `records` (options.runs unless interrupted).
-  int runs_done = 0;
 };
 
 /// Runs `kind` on `setup`'s robot: options.runs instances from the task's shipped scene and
@@ -103,7 +101,7 @@ void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& f
 /// `ctamp solve --object NAME=x,y,z,yaw`.
 void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file);
 
-/// summary.json: `runs` (the runs done), `runs_requested`, `interrupted`; per algorithm the
+/// summary.json: `runs` (the runs in records), `runs_requested`, `interrupted`; per algorithm the
 /// mean, median and percentiles (10, 25, 75, 90) of configs and time_s, mean overhead, outcome
 /// counts, rejections without search; across algorithms (when both DFS and SAF ran)
 /// false_rejections (DFS solved, SAF rejected), saf_limit_where_dfs_solved (DFS solved, SAF hit

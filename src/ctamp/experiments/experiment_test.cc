@@ -53,6 +53,23 @@ TEST(ExperimentTest, SummaryCountsFalseRejectionsLimitsAndSameSolutions) {
   EXPECT_DOUBLE_EQ(j["algorithms"]["dfs"]["configs"]["median"].get<double>(), 14.5);
 }
 
+TEST(ExperimentTest, SummaryOfAnInterruptedExperimentCountsTheRunsDone) {
+  ExperimentResult result;
+  result.kind = ExperimentKind::kPickPlace;
+  result.options.runs = 50;
+  result.interrupted = true;
+  result.records = {Record(0, Algorithm::kDfs, SearchOutcome::kSolved, 6, {1, 2}),
+                    Record(0, Algorithm::kSaf, SearchOutcome::kSolved, 6, {1, 2}),
+                    Record(1, Algorithm::kDfs, SearchOutcome::kTimeout, 9),
+                    Record(1, Algorithm::kSaf, SearchOutcome::kRejected, 0)};
+  const nlohmann::json j = SummaryJson(result);
+  EXPECT_EQ(j["runs"], 2);
+  EXPECT_EQ(j["runs_requested"], 50);
+  EXPECT_EQ(j["interrupted"], true);
+  EXPECT_EQ(j["algorithms"]["dfs"]["outcomes"]["interrupted"], 0);
+  EXPECT_EQ(j["comparison"]["both_solved"], 1);
+}
+
 TEST(ExperimentTest, SameSolutionComparesInstancesAndConfigurations) {
   RunRecord a = Record(0, Algorithm::kDfs, SearchOutcome::kSolved, 2, {1, 2});
   RunRecord b = Record(0, Algorithm::kSaf, SearchOutcome::kSolved, 2, {1, 2});
