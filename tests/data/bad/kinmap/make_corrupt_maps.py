@@ -69,7 +69,7 @@ def main() -> None:
     put("flipped_checksum.ctkm", b)
 
     put("wrong_magic.ctkm", b"CTKINMAQ" + data[8:])
-    put("wrong_version.ctkm", patched(8, "<I", 2))
+    put("wrong_version.ctkm", patched(8, "<I", 99))
     put("size_too_large.ctkm", patched(12, "<Q", size + 100))
     put("size_too_small.ctkm", patched(12, "<Q", size - 100))
     put("size_zero.ctkm", patched(12, "<Q", 0))
