@@ -137,6 +137,12 @@ class KinematicMaps final : public KinematicBounds {
   static KinematicMaps Load(const std::filesystem::path& path,
                             std::string_view expected_identity = {});
 
+  /// Reads maps from the bytes of a map file, as Load does after reading it; `path` is used in
+  /// messages only.
+  /// @throws InputError as Load.
+  static KinematicMaps Parse(const std::string& data, const std::filesystem::path& path,
+                             std::string_view expected_identity = {});
+
  private:
   int PairIndexOrThrow(std::string_view name) const;
 

@@ -183,7 +183,12 @@ KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
   if (!in) throw InputError(file, 0, "", "cannot open the kinematic map file");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(file, 0, "", "read error");
+  return Parse(data, path, expected_identity);
+}
 
+KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesystem::path& path,
+                                   std::string_view expected_identity) {
+  const std::string file = path.string();
   if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     throw InputError(file, 0, "magic", "not a ctamp kinematic map file (bad magic)");
   }

@@ -429,6 +429,12 @@ RobotModel RobotModel::Load(const std::filesystem::path& urdf,
                             const std::filesystem::path& profile) {
   const std::string urdf_text = ReadFileOrThrow(urdf);
   const std::string profile_text = ReadFileOrThrow(profile);
+  return Parse(urdf_text, urdf, profile_text, profile);
+}
+
+RobotModel RobotModel::Parse(const std::string& urdf_text, const std::filesystem::path& urdf,
+                             const std::string& profile_text,
+                             const std::filesystem::path& profile) {
   const Profile parsed = ParseProfile(profile, profile_text);
   RobotModel robot = RobotModelLoader::Build(urdf, urdf_text, profile, parsed);
   std::uint64_t h = 0xcbf29ce484222325ULL;

@@ -80,6 +80,12 @@ class RobotModel {
   ///         joints, NaN, a negative size, an unknown key).
   static RobotModel Load(const std::filesystem::path& urdf, const std::filesystem::path& profile);
 
+  /// Builds the robot from the texts of a URDF and of its profile, as Load does after reading
+  /// them; the paths are used in messages only.
+  /// @throws InputError as Load.
+  static RobotModel Parse(const std::string& urdf_text, const std::filesystem::path& urdf,
+                          const std::string& profile_text, const std::filesystem::path& profile);
+
   /// The shipped default robot: data/robots/justin_torso.urdf and its profile.
   static RobotModel LoadDefault();
 
