@@ -97,6 +97,23 @@ TEST_F(MapFileTest, RoundTripKeepsEverything) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()), bytes_);
 }
 
+TEST_F(MapFileTest, ParseOfTheFileBytesEqualsLoad) {
+  const KinematicMaps parsed = KinematicMaps::Parse(bytes_, "in_memory.ctkm", "0123456789abcdef");
+  const KinematicMaps& maps = Maps();
+  EXPECT_EQ(parsed.robot_identity(), "0123456789abcdef");
+  ASSERT_EQ(parsed.pairs().size(), maps.pairs().size());
+  for (Arm a : kBothArms) {
+    EXPECT_EQ(parsed.arm(a).grid.size, maps.arm(a).grid.size);
+    EXPECT_EQ(parsed.map(a, 1).gamma_max, maps.map(a, 1).gamma_max);
+  }
+  try {
+    KinematicMaps::Parse(bytes_.substr(0, 30), "in_memory.ctkm");
+    ADD_FAILURE() << "a truncated file parsed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "in_memory.ctkm");
+  }
+}
+
 TEST_F(MapFileTest, SaveLeavesNoTemporaryFileAndReplacesAnOldOne) {
   Write("maps2.ctkm", "old contents");
   Maps().Save(dir_ / "maps2.ctkm");

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -62,6 +63,26 @@ TEST(RobotModelTest, IdentityChangesWithProfileContents) {
   { std::ofstream(copy, std::ios::app) << "# a comment\n"; }
   EXPECT_NE(RobotModel::Load(kUrdf, copy).identity(), a.identity());
   std::filesystem::remove(copy);
+}
+
+TEST(RobotModelTest, ParseOfTheFileTextsEqualsLoad) {
+  const auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const RobotModel loaded = RobotModel::Load(kUrdf, kProfile);
+  const RobotModel parsed = RobotModel::Parse(read(kUrdf), kUrdf, read(kProfile), "p.yaml");
+  EXPECT_EQ(parsed.identity(), loaded.identity());
+  EXPECT_EQ(parsed.links().size(), loaded.links().size());
+  const JointVector q = JointVector::Constant(0.3);
+  EXPECT_TRUE(parsed.TcpPose(Arm::kRight, q).isApprox(loaded.TcpPose(Arm::kRight, q)));
+  try {
+    RobotModel::Parse(read(kUrdf), kUrdf, "name: x\n", "p.yaml");
+    ADD_FAILURE() << "a profile without arms parsed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "p.yaml");
+    EXPECT_EQ(e.field(), "arms");
+  }
 }
 
 TEST(RobotModelTest, ZeroConfigurationStretchesLeftArmAlongTiltedBaseAxis) {
