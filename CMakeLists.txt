@@ -12,6 +12,20 @@ endif()
 
 option(CTAMP_BUILD_TESTS "Build the tests" ON)
 option(CTAMP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(CTAMP_SANITIZE "Build every target with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Sanitizers (docs/RELIABILITY.md): every target of this project is instrumented, the
+# third-party libraries are not. A report aborts the process (-fno-sanitize-recover=all).
+# Timeouts of the slow tests are multiplied by CTAMP_TEST_TIMEOUT_SCALE.
+set(CTAMP_TEST_TIMEOUT_SCALE 1)
+set(CTAMP_SANITIZER_LINK_FLAGS "")
+if(CTAMP_SANITIZE)
+  set(CTAMP_SANITIZER_LINK_FLAGS -fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(${CTAMP_SANITIZER_LINK_FLAGS})
+  set(CTAMP_TEST_TIMEOUT_SCALE 2)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

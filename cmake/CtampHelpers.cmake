@@ -12,6 +12,9 @@ function(ctamp_module)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${M_DEPS})
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # An instrumented library needs the sanitizer runtimes wherever it is linked, also in
+  # find_package(ctamp) users of an installed sanitized build.
+  target_link_options(${target} INTERFACE ${CTAMP_SANITIZER_LINK_FLAGS})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${M_NAME})
   install(TARGETS ${target} EXPORT ctampTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctamp/${M_NAME}

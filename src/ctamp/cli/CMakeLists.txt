@@ -9,10 +9,11 @@ install(TARGETS ctamp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CTAMP_BUILD_TESTS)
   # End-to-end tests of the command line: exit codes and messages (tests/cli/*.sh).
+  math(EXPR timeout "600 * ${CTAMP_TEST_TIMEOUT_SCALE}")
   file(GLOB cli_tests ${PROJECT_SOURCE_DIR}/tests/cli/*_test.sh)
   foreach(t IN LISTS cli_tests)
     get_filename_component(n ${t} NAME_WE)
     add_test(NAME cli.${n} COMMAND bash ${t} $<TARGET_FILE:ctamp_cli> ${PROJECT_SOURCE_DIR})
-    set_tests_properties(cli.${n} PROPERTIES LABELS "e2e;cli" TIMEOUT 600)
+    set_tests_properties(cli.${n} PROPERTIES LABELS "e2e;cli" TIMEOUT ${timeout})
   endforeach()
 endif()

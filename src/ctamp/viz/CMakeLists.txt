@@ -44,8 +44,9 @@ ctamp_test(viewer_test DEPS ctamp_viz ctamp_io)
 
 if(CTAMP_BUILD_TESTS)
   # The page in a real browser (headless Chromium): tests/viewer/viewer_test.sh.
+  math(EXPR timeout "900 * ${CTAMP_TEST_TIMEOUT_SCALE}")
   add_test(NAME viewer.browser
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/viewer/viewer_test.sh $<TARGET_FILE:ctamp_cli>
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
-  set_tests_properties(viewer.browser PROPERTIES LABELS "e2e;viewer" TIMEOUT 900)
+  set_tests_properties(viewer.browser PROPERTIES LABELS "e2e;viewer" TIMEOUT ${timeout})
 endif()
