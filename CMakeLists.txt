@@ -13,18 +13,32 @@ endif()
 option(CTAMP_BUILD_TESTS "Build the tests" ON)
 option(CTAMP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(CTAMP_SANITIZE "Build every target with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CTAMP_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
 
 # Sanitizers (docs/RELIABILITY.md): every target of this project is instrumented, the
 # third-party libraries are not. A report aborts the process (-fno-sanitize-recover=all).
 # Timeouts of the slow tests are multiplied by CTAMP_TEST_TIMEOUT_SCALE.
 set(CTAMP_TEST_TIMEOUT_SCALE 1)
 set(CTAMP_SANITIZER_LINK_FLAGS "")
+if(CTAMP_SANITIZE AND CTAMP_FUZZ)
+  message(FATAL_ERROR "ctamp: CTAMP_SANITIZE and CTAMP_FUZZ are separate builds; pick one")
+endif()
 if(CTAMP_SANITIZE)
   set(CTAMP_SANITIZER_LINK_FLAGS -fsanitize=address,undefined)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(${CTAMP_SANITIZER_LINK_FLAGS})
   set(CTAMP_TEST_TIMEOUT_SCALE 2)
+endif()
+if(CTAMP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ctamp: CTAMP_FUZZ needs clang (make fuzz sets CXX=clang++-14)")
+  endif()
+  # The libraries get the coverage hooks, only the fuzz/ executables link libFuzzer's main.
+  set(CTAMP_SANITIZER_LINK_FLAGS -fsanitize=address,undefined)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(${CTAMP_SANITIZER_LINK_FLAGS})
 endif()
 
 include(GNUInstallDirs)
@@ -47,6 +61,7 @@ set(CTAMP_SOURCE_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 set(CTAMP_INSTALL_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/ctamp)
 
 add_subdirectory(src/ctamp)
+add_subdirectory(fuzz)
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ctamp)
 install(EXPORT ctampTargets NAMESPACE ctamp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctamp)

@@ -3,10 +3,14 @@
 #   make test   set-up, build, every test (ctest)
 # and the reliability checks (docs/RELIABILITY.md):
 #   make test-sanitize   every test again, built with ASan + UBSan (in build-asan/)
+#   make fuzz            the libFuzzer targets of fuzz/, FUZZ_SECONDS each (clang, in build-fuzz/)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 SANITIZE_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS = sequence scene robot_profile kinmap
 
 # A sanitizer report ends the process that made it with exit code 86 (never mistaken for
 # ctamp's exit codes 0-3). ASan and LSan reports are also written under
@@ -22,7 +26,7 @@ export_sanitizer_env = \
          UBSAN_OPTIONS=$(SANITIZER_COMMON):suppressions=$(SANITIZER_SUPP)/ubsan.supp \
          LSAN_OPTIONS=suppressions=$(SANITIZER_SUPP)/lsan.supp
 
-.PHONY: all setup configure build demo test bench clean test-sanitize
+.PHONY: all setup configure build demo test bench clean test-sanitize fuzz
 
 all: build
 
@@ -54,5 +58,12 @@ test-sanitize: setup
 	  cat $(SANITIZER_LOGS)/*; echo "test-sanitize: sanitizer reports in $(SANITIZER_LOGS)"; exit 1; \
 	fi; echo "test-sanitize: no sanitizer report"
 
+fuzz:
+	@scripts/setup.sh fuzz
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCTAMP_FUZZ=ON -DCTAMP_BUILD_TESTS=OFF -DCTAMP_BUILD_BENCHMARKS=OFF >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(FUZZ_TARGETS:%=%_fuzzer)
+	@fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

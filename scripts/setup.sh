@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ctamp needs, and only those that are missing.
 # Idempotent; works as root or through sudo; needs no terminal and no standard input.
+# `setup.sh fuzz` also installs clang and its sanitizer runtimes, for `make fuzz` only.
 set -euo pipefail
 
 packages=(
@@ -11,6 +12,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   python3 python3-matplotlib graphviz
 )
+if [[ ${1:-} == fuzz ]]; then
+  packages+=(clang-14 libclang-rt-14-dev)
+fi
 packages+=(chromium); command -v npm >/dev/null || packages+=(nodejs npm)  # viewer: npm may come with a non-Debian nodejs
 
 missing=()

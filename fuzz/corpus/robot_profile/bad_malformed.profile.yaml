@@ -1,0 +1,3 @@
+# Robot profile of the default robot (format: docs/formats/robot_profile.md).
+name: justin_torso
+arms: [

@@ -1,0 +1,45 @@
+// Fuzz target of the kinematic-map reader (KinematicMaps::Parse, src/ctamp/kinmap). Contract:
+// any bytes load or throw InputError; anything else (a crash, another exception, a huge
+// allocation) is a bug (docs/RELIABILITY.md, "Fuzzing").
+//
+// A mutated file almost never keeps its declared size and CRC-32 right, so the body parser
+// behind them would hardly be reached: each input is also read a second time with the size
+// field and the checksum rewritten to match (docs/formats/kinmap.md).
+
+#include <zlib.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "ctamp/common/error.h"
+#include "ctamp/kinmap/kinematic_maps.h"
+
+namespace {
+
+constexpr std::size_t kSizeOffset = 12;  // after the magic (8) and the version (4)
+constexpr std::size_t kChecksumBytes = 4;
+
+void ParseOrInputError(const std::string& bytes) {
+  try {
+    (void)ctamp::KinematicMaps::Parse(bytes, "fuzz.ctkm");
+  } catch (const ctamp::InputError&) {
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  ParseOrInputError(bytes);
+  if (bytes.size() < kSizeOffset + sizeof(std::uint64_t) + kChecksumBytes) return 0;
+  const std::uint64_t total = bytes.size();
+  std::memcpy(bytes.data() + kSizeOffset, &total, sizeof(total));
+  const std::size_t body = bytes.size() - kChecksumBytes;
+  const auto crc = static_cast<std::uint32_t>(
+      crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), body));
+  std::memcpy(bytes.data() + body, &crc, sizeof(crc));
+  ParseOrInputError(bytes);
+  return 0;
+}
