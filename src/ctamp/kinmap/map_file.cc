@@ -28,6 +28,9 @@ constexpr std::size_t kChecksumBytes = 4;
 constexpr std::uint32_t kMaxStringBytes = 1 << 16;
 constexpr std::uint32_t kMaxPairs = 1024;
 constexpr int kMaxCellsPerAxis = 4096;
+// Cells of one arm's grid: far above any real map (2 m of reach at 1 cm is 8e6 cells), and
+// small enough that cell counts and indices stay ints.
+constexpr std::int64_t kMaxCellsPerGrid = std::int64_t{1} << 26;
 
 class Writer {
  public:
@@ -262,6 +265,11 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
     for (int d = 0; d < 3; ++d) {
       a.grid.size[d] = r.Get<std::int32_t>("grid.size");
       if (a.grid.size[d] < 1 || a.grid.size[d] > kMaxCellsPerAxis) r.Fail("grid.size", "out of range");
+    }
+    const std::int64_t cells = std::int64_t{a.grid.size[0]} * a.grid.size[1] * a.grid.size[2];
+    if (cells > kMaxCellsPerGrid) {
+      r.Fail("grid.size", std::to_string(cells) + " cells, more than the limit of " +
+                              std::to_string(kMaxCellsPerGrid));
     }
     for (int d = 0; d < 3; ++d) a.p_W_shoulder[d] = r.GetFinite("shoulder");
     a.reach = r.GetFinite("reach");

@@ -180,5 +180,20 @@ TEST_F(MapFileTest, RefusesTrailingBytes) {
   EXPECT_NE(error.find("header declares"), std::string::npos) << error;
 }
 
+// Inputs the fuzzer (fuzz/kinmap_fuzzer.cc) crashed on, with their size and checksum fixed
+// up so that Load reaches the header they break.
+const fs::path kFuzz = fs::path(CTAMP_TEST_DATA_DIR) / "bad" / "fuzz" / "kinmap";
+
+TEST_F(MapFileTest, RefusesAGridWhoseCellCountOverflowsAnInt) {
+  try {
+    KinematicMaps::Load(kFuzz / "cell_count_overflow.ctkm");
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "grid.size") << e.what();
+    EXPECT_NE(std::string(e.what()).find("cells, more than the limit"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ctamp
