@@ -61,10 +61,14 @@ std::optional<Arm> ParseHand(std::string_view token) {
   return std::nullopt;
 }
 
+// The characters Tokens splits on (std::isspace in the C locale), so that a line Trim leaves
+// non-empty has a token.
+constexpr std::string_view kSpace = " \t\n\v\f\r";
+
 std::string Trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
+  const auto first = s.find_first_not_of(kSpace);
   if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(" \t\r\n");
+  const auto last = s.find_last_not_of(kSpace);
   return std::string(s.substr(first, last - first + 1));
 }
 

@@ -177,5 +177,17 @@ TEST(SequenceTest, MessagesSayWhatIsWrong) {
   }
 }
 
+// A line of whitespace other than space, tab, CR and LF (the fuzzer found a form feed) is blank;
+// it used to pass the emptiness check with no token and index an empty vector.
+TEST(SequenceTest, ALineOfFormFeedsIsBlank) {
+  const Scene& scene = ShippedScene("pick_place");
+  const Sequence seq =
+      ParseSequence("\f\n\v \f\npick left_hand top Oz1 cup1\n", "ff.txt", scene);
+  ASSERT_EQ(seq.actions.size(), 1u);
+  EXPECT_EQ(seq.actions[0].line, 3);
+  const fs::path fuzz = fs::path(CTAMP_TEST_DATA_DIR) / "bad" / "fuzz" / "sequence";
+  EXPECT_THROW(LoadSequence(fuzz / "form_feed_line.txt", scene), InputError);
+}
+
 }  // namespace
 }  // namespace ctamp
