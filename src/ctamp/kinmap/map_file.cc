@@ -31,6 +31,9 @@ constexpr int kMaxCellsPerAxis = 4096;
 // Cells of one arm's grid: far above any real map (2 m of reach at 1 cm is 8e6 cells), and
 // small enough that cell counts and indices stay ints.
 constexpr std::int64_t kMaxCellsPerGrid = std::int64_t{1} << 26;
+// Below the smallest step a build writes (2π / ceil(2π / 0.001), build_maps.cc), and large
+// enough that the sample count 2π / step is an int.
+constexpr double kMinAngleStep = 1e-4;
 
 class Writer {
  public:
@@ -239,7 +242,9 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
   const double resolution = r.GetFinite("resolution");
   if (!(resolution > 0)) r.Fail("resolution", "must be positive");
   const double angle_step = r.GetFinite("angle_step");
-  if (!(angle_step > 0 && angle_step <= 2 * std::numbers::pi)) r.Fail("angle_step", "out of range");
+  if (!(angle_step >= kMinAngleStep && angle_step <= 2 * std::numbers::pi)) {
+    r.Fail("angle_step", "out of range");
+  }
   const auto samples = r.Get<std::uint32_t>("angle_samples");
   if (static_cast<int>(samples) != AngleSampleCount(angle_step)) {
     r.Fail("angle_samples", "does not match angle_step");

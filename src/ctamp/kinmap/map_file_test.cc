@@ -195,5 +195,14 @@ TEST_F(MapFileTest, RefusesAGridWhoseCellCountOverflowsAnInt) {
   }
 }
 
+TEST_F(MapFileTest, RefusesAnAngleStepWhoseSampleCountOverflowsAnInt) {
+  try {
+    KinematicMaps::Load(kFuzz / "tiny_angle_step.ctkm");
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "angle_step") << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ctamp
