@@ -28,6 +28,12 @@ constexpr std::size_t kChecksumBytes = 4;
 constexpr std::uint32_t kMaxStringBytes = 1 << 16;
 constexpr std::uint32_t kMaxPairs = 1024;
 constexpr int kMaxCellsPerAxis = 4096;
+// Cells of one arm's grid: far above any real map (2 m of reach at 1 cm is 8e6 cells), and
+// small enough that cell counts and indices stay ints.
+constexpr std::int64_t kMaxCellsPerGrid = std::int64_t{1} << 26;
+// Below the smallest step a build writes (2π / ceil(2π / 0.001), build_maps.cc), and large
+// enough that the sample count 2π / step is an int.
+constexpr double kMinAngleStep = 1e-4;
 
 class Writer {
  public:
@@ -184,7 +190,12 @@ KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
   if (!in) throw InputError(file, 0, "", "cannot open the kinematic map file");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(file, 0, "", "read error");
+  return Parse(data, path, expected_identity);
+}
 
+KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesystem::path& path,
+                                   std::string_view expected_identity) {
+  const std::string file = path.string();
   if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     throw InputError(file, 0, "magic", "not a ctamp kinematic map file (bad magic)");
   }
@@ -232,7 +243,9 @@ KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
   const double resolution = r.GetFinite("resolution");
   if (!(resolution > 0)) r.Fail("resolution", "must be positive");
   const double angle_step = r.GetFinite("angle_step");
-  if (!(angle_step > 0 && angle_step <= 2 * std::numbers::pi)) r.Fail("angle_step", "out of range");
+  if (!(angle_step >= kMinAngleStep && angle_step <= 2 * std::numbers::pi)) {
+    r.Fail("angle_step", "out of range");
+  }
   const auto samples = r.Get<std::uint32_t>("angle_samples");
   if (static_cast<int>(samples) != AngleSampleCount(angle_step)) {
     r.Fail("angle_samples", "does not match angle_step");
@@ -258,6 +271,11 @@ KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
     for (int d = 0; d < 3; ++d) {
       a.grid.size[d] = r.Get<std::int32_t>("grid.size");
       if (a.grid.size[d] < 1 || a.grid.size[d] > kMaxCellsPerAxis) r.Fail("grid.size", "out of range");
+    }
+    const std::int64_t cells = std::int64_t{a.grid.size[0]} * a.grid.size[1] * a.grid.size[2];
+    if (cells > kMaxCellsPerGrid) {
+      r.Fail("grid.size", std::to_string(cells) + " cells, more than the limit of " +
+                              std::to_string(kMaxCellsPerGrid));
     }
     for (int d = 0; d < 3; ++d) a.p_W_shoulder[d] = r.GetFinite("shoulder");
     a.reach = r.GetFinite("reach");
