@@ -91,17 +91,18 @@ Rect TableTop(const Scene& scene, double margin) {
           c.y() - 0.5 * table->size.y() + margin, c.y() + 0.5 * table->size.y() - margin};
 }
 
-// The pick-place and stacking generators: three cups in `region`, at least `gap` apart, random
-// yaw; for rejection one of them (uniformly chosen, the paper's types 1, 2, 3) anywhere on the
-// table at least `unreachable_from` from the left shoulder (out of reach of the task's grasp).
+// The pick-place and stacking generators: three cups in `region`, `clearance` apart (rim to
+// rim), random yaw; for rejection one of them (uniformly chosen, the paper's types 1, 2, 3)
+// anywhere on the table at least `unreachable_from` from the left shoulder (out of reach of
+// the task's grasp).
 ExperimentInstance Cups(const Scene& base, std::uint64_t seed, const Rect& region, bool reject,
-                        double unreachable_from, double max_reach = 1e9) {
+                        double clearance, double unreachable_from, double max_reach = 1e9) {
   Uniform uniform(seed);
   ExperimentInstance out{.scene = base, .unreachable_object = {}};
   const std::array<std::string, 3> cups{"cup1", "cup2", "cup3"};
   double radius = 0;
   for (const std::string& c : cups) radius = std::max(radius, Require(base, c).radius);
-  const double gap = 2 * radius + 0.06;
+  const double gap = 2 * radius + clearance;
   const int unreachable = reject ? uniform.Index(3) : -1;
   std::vector<Eigen::Vector2d> placed;
   const Rect table = TableTop(base, radius + 0.01);
@@ -195,13 +196,14 @@ ExperimentInstance GenerateInstance(ExperimentKind kind, const Scene& base, std:
     case ExperimentKind::kRejectPickPlace:
       // In front of the left shoulder, right of the rack (the rack is kept clear by
       // ClearOfBodies), as in Fig. 12.
-      return Cups(base, seed, Rect{0.48, 0.74, -0.20, 0.30}, IsRejection(kind),
+      return Cups(base, seed, Rect{0.48, 0.74, -0.20, 0.30}, IsRejection(kind), 0.06,
                   kTopGraspUnreachable);
     case ExperimentKind::kStacking:
     case ExperimentKind::kRejectStacking:
-      // Side grasps (the cups are stacked from the side, as Justin does in Fig. 1) towards the
-      // far left of the table, where the left arm approaches a cup only from few directions.
-      return Cups(base, seed, Rect{0.60, 0.86, 0.0, 0.42}, IsRejection(kind),
+      // Side grasps (the cups are stacked from the side, as Justin does in Fig. 1) on the left
+      // of the table, where the left arm approaches a cup only from few directions; 14 cm
+      // between the cups, for the 16 cm wide hand coming from the side.
+      return Cups(base, seed, Rect{0.50, 0.86, -0.15, 0.45}, IsRejection(kind), 0.14,
                   kSideGraspUnreachable, kStackingMaxReach);
     case ExperimentKind::kFillGlass:
     case ExperimentKind::kRejectFillGlass:

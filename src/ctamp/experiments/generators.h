@@ -59,7 +59,7 @@ ExperimentInstance GenerateInstance(ExperimentKind kind, const Scene& base, std:
 inline constexpr double kTopGraspUnreachable = 0.75;
 inline constexpr double kSideGraspUnreachable = 0.90;
 /// Stacking cups are drawn at most this far (horizontally) from the left shoulder.
-inline constexpr double kStackingMaxReach = 0.58;
+inline constexpr double kStackingMaxReach = 0.60;
 /// The default robot's shoulder centres (x, y) in the world: left at +y, right at -y.
 inline constexpr std::array<double, 2> kLeftShoulderXy{0.35, 0.256};
 inline constexpr std::array<double, 2> kRightShoulderXy{0.35, -0.256};
