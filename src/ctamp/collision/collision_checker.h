@@ -3,6 +3,8 @@
 // The collision backend interface (STYLE.md): one method to implement, so that search tests can
 // use a scripted fake. The FCL implementation is FclCollisionWorld in fcl_world.h.
 
+#include <string>
+
 #include "ctamp/collision/world_state.h"
 
 namespace ctamp {
@@ -23,6 +25,13 @@ class CollisionChecker {
   virtual bool ArmInCollision(const WorldState& state, Arm arm) const {
     (void)arm;
     return InCollision(state);
+  }
+
+  /// For reports (search traces): the colliding bodies in words, e.g. "bottle / glass"; empty
+  /// when the implementation cannot tell. Slower than InCollision.
+  virtual std::string DescribeCollisions(const WorldState& state) const {
+    (void)state;
+    return {};
   }
 };
 

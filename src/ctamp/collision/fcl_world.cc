@@ -527,6 +527,14 @@ bool FclCollisionWorld::ArmInCollision(const WorldState& state, Arm arm) const {
   return false;
 }
 
+std::string FclCollisionWorld::DescribeCollisions(const WorldState& state) const {
+  std::string out;
+  for (const auto& [a, b] : CollidingPairs(state)) {
+    out += (out.empty() ? "" : ", ") + a + " / " + b;
+  }
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingPairs(
     const WorldState& state) const {
   Lease s(*this);

@@ -94,6 +94,8 @@ class FclCollisionWorld : public CollisionChecker {
   /// Every colliding pair (names as in ShapePose), sorted, each pair once with the names in
   /// order. Slower than InCollision (no early exit); for reports.
   std::vector<std::pair<std::string, std::string>> CollidingPairs(const WorldState& state) const;
+  /// The colliding pairs as "a / b, c / d".
+  std::string DescribeCollisions(const WorldState& state) const override;
 
   /// The world pose of every shape (robot links, hands, fixed bodies, objects) in `state`.
   std::vector<ShapePose> ShapePoses(const WorldState& state) const;

@@ -126,9 +126,13 @@ TEST(FclWorldTest, BoxAndCylinderTouchWhenOverlappingOnly) {
   // Beside the block: separated by 1 cm, then overlapping it by 1 cm.
   state.X_WO[0].translation() = Eigen::Vector3d(2.0, 0.1 + 0.04 + 0.01, 0.05);
   EXPECT_FALSE(world.InCollision(state));
+  EXPECT_EQ(world.DescribeCollisions(state), "");
   state.X_WO[0].translation() = Eigen::Vector3d(2.0, 0.1 + 0.04 - 0.01, 0.05);
   EXPECT_TRUE(world.InCollision(state));
   EXPECT_TRUE(HasPair(world.CollidingPairs(state), "cup", "block"));
+  // The same pairs in words, for search traces; nothing when there is no collision.
+  const std::string words = world.DescribeCollisions(state);
+  EXPECT_TRUE(words == "block / cup" || words == "cup / block") << words;
 
   // Standing on the block's top (resting contact), then sunk 5 mm into it.
   state.X_WO[0].translation() = Eigen::Vector3d(2.0, 0.0, 0.2);

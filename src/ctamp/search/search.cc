@@ -233,7 +233,11 @@ class SearchRun {
       }
       if (collides) {
         ++summary_.rejected_collision;
-        Trace(depth, *instance, "collision", "the configuration is in collision");
+        if (trace_) {
+          const std::string pairs = problem_.collision->DescribeCollisions(transition.at_goal);
+          Trace(depth, *instance, "collision",
+                "the configuration is in collision" + (pairs.empty() ? "" : ": " + pairs));
+        }
         continue;
       }
 
