@@ -24,7 +24,7 @@ SANITIZER_COMMON = halt_on_error=1:exitcode=86:print_stacktrace=1:log_path=$(SAN
 export_sanitizer_env = \
   export ASAN_OPTIONS=$(SANITIZER_COMMON):detect_leaks=1:strict_init_order=1:suppressions=$(SANITIZER_SUPP)/asan.supp \
          UBSAN_OPTIONS=$(SANITIZER_COMMON):suppressions=$(SANITIZER_SUPP)/ubsan.supp \
-         LSAN_OPTIONS=suppressions=$(SANITIZER_SUPP)/lsan.supp
+         LSAN_OPTIONS=suppressions=$(SANITIZER_SUPP)/lsan.supp:print_suppressions=0
 
 .PHONY: all setup configure build demo test bench clean test-sanitize fuzz
 
