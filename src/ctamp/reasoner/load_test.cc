@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "ctamp/common/data_dir.h"
 #include "ctamp/filter/filter.h"
 #include "ctamp/reasoner/reasoner.h"
+#include "ctamp/reasoner/test_tasks.h"
 
 namespace ctamp {
 namespace {
@@ -47,29 +47,9 @@ long ResidentBytes() {
   return resident_pages * sysconf(_SC_PAGESIZE);
 }
 
-const RobotSetup& SharedSetup() {
-  static const std::unique_ptr<RobotSetup> setup = [] {
-    RobotModel robot = RobotModel::LoadDefault();
-    KinematicMaps maps = BuildKinematicMaps(
-        robot, KinmapOptions{.resolution = 0.1, .angle_step = 0.2, .progress = false});
-    auto s = std::make_unique<RobotSetup>(
-        RobotSetup{.robot = std::move(robot), .maps = std::move(maps), .ik = {}});
-    for (Arm arm : kBothArms) s->ik[Index(arm)] = MakeIkSolver(s->robot, arm);
-    return s;
-  }();
-  return *setup;
-}
-
-struct Task {
-  Scene scene;
-  Sequence sequence;
-};
-
-Task LoadTask(const std::string& name) {
-  Task task{.scene = LoadScene(DataDir() / "scenes" / (name + ".yaml")), .sequence = {}};
-  task.sequence = LoadSequence(DataDir() / "sequences" / (name + ".txt"), task.scene);
-  return task;
-}
+using e2e::LoadTask;
+using e2e::SharedSetup;
+using e2e::Task;
 
 // The whole load in one test, so that the memory figures cover both kinds of call.
 TEST(LoadTest, ThousandFilteringsAndHundredSolvesKeepMemoryFlatAndObeyTheTimeLimit) {

@@ -8,35 +8,15 @@
 #include <filesystem>
 #include <string>
 
-#include "ctamp/common/data_dir.h"
 #include "ctamp/motion/smoothing.h"
+#include "ctamp/reasoner/test_tasks.h"
 
 namespace ctamp {
 namespace {
 
-const RobotSetup& SharedSetup() {
-  static const std::unique_ptr<RobotSetup> setup = [] {
-    RobotModel robot = RobotModel::LoadDefault();
-    KinematicMaps maps = BuildKinematicMaps(
-        robot, KinmapOptions{.resolution = 0.1, .angle_step = 0.2, .progress = false});
-    auto s = std::make_unique<RobotSetup>(
-        RobotSetup{.robot = std::move(robot), .maps = std::move(maps), .ik = {}});
-    for (Arm arm : kBothArms) s->ik[Index(arm)] = MakeIkSolver(s->robot, arm);
-    return s;
-  }();
-  return *setup;
-}
-
-struct Task {
-  Scene scene;
-  Sequence sequence;
-};
-
-Task LoadTask(const std::string& name) {
-  Task task{.scene = LoadScene(DataDir() / "scenes" / (name + ".yaml")), .sequence = {}};
-  task.sequence = LoadSequence(DataDir() / "sequences" / (name + ".txt"), task.scene);
-  return task;
-}
+using e2e::LoadTask;
+using e2e::SharedSetup;
+using e2e::Task;
 
 SolveOptions Options(Algorithm algorithm) {
   SolveOptions options;
