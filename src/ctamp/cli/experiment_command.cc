@@ -227,6 +227,13 @@ void AddExperimentCommand(CLI::App& app) {
   sub->add_option("--pour-samples", args->options.search.pour_samples,
                   "TCP positions per pour_prepare")
       ->capture_default_str();
+  sub->add_option("--ik-alternatives", args->options.search.ik_alternatives,
+                  "further IK solutions (other arm angles) tried when the closest collides "
+                  "(0: the paper's greedy choice)")
+      ->capture_default_str();
+  sub->add_flag("--fixed-order{false}", args->options.shuffle_instances,
+                "every run draws the instances in the same order (the unshifted Halton "
+                "sequences) instead of one seeded by its seed");
   sub->add_option("--repeats", args->scaling.repeats, "filter-scaling: timed repeats (median)")
       ->capture_default_str();
   sub->add_option("--max-actions", args->scaling.max_actions,

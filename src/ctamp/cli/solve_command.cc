@@ -152,6 +152,14 @@ void AddSolveCommand(CLI::App& app) {
   sub->add_option("--regrasp-samples", args->search.regrasp_samples,
                   "(x, y, z, θ) per place_regrasp")
       ->capture_default_str();
+  sub->add_option("--instance-seed", args->search.instance_seed,
+                  "seeds the order of every action's instances (0: the unshifted order; an "
+                  "experiment's run uses its seed)")
+      ->capture_default_str();
+  sub->add_option("--ik-alternatives", args->search.ik_alternatives,
+                  "further IK solutions (other arm angles) tried when the closest collides "
+                  "(0: the paper's greedy choice)")
+      ->capture_default_str();
   sub->add_option("--object", args->objects,
                   "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
   sub->add_option("--maps", args->maps, "kinematic map file (default: the cache, built if missing)");

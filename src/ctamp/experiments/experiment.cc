@@ -115,6 +115,7 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
         solve.search = options.search;
         solve.search.algorithm = algorithm;
         solve.search.seed = seed;
+        if (options.shuffle_instances) solve.search.instance_seed = seed;
         solve.search.max_configs = result.options.max_configs;
         solve.search.time_limit_s = options.time_limit_s;
         solve.planner.max_validity_checks = options.path_checks;
@@ -241,6 +242,8 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["jobs"] = o.jobs;
   j["path_checks"] = o.path_checks;
   j["path_time_limit_s"] = o.search.path_time_limit_s;
+  j["ik_alternatives"] = o.search.ik_alternatives;
+  j["shuffle_instances"] = o.shuffle_instances;
   j["wall_time_s"] = result.wall_time_s;
   j["samples_per_action"] = {{"pick", o.search.pick_samples},
                              {"stack", o.search.stack_samples},

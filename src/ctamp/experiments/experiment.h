@@ -37,6 +37,10 @@ struct ExperimentOptions {
   /// machine's speed or load, so the same seed gives the same runs anywhere. 0: time only.
   /// >= 0. The time limit search.path_time_limit_s still applies as a safety net.
   std::int64_t path_checks = 200000;
+  /// Run r also seeds the order of the instances of every action with seed + r
+  /// (SearchOptions::instance_seed), as the paper's random sampling: otherwise every run
+  /// would try the same placements first, the centre of each region. The same for DFS and SAF.
+  bool shuffle_instances = true;
   /// Search options other than algorithm, seed, max_configs and time_limit_s (sample counts of
   /// Table I, path budget, filter). Smoothing is off by default: the paper's times exclude it
   /// and the experiment compares searches.

@@ -4,4 +4,5 @@ ctamp_module(NAME robot
 ctamp_test(robot_model_test DEPS ctamp_robot)
 ctamp_test(srs_ik_test DEPS ctamp_robot)
 ctamp_test(numeric_ik_test DEPS ctamp_robot)
+ctamp_test(ik_test DEPS ctamp_robot)
 ctamp_benchmark(ik_benchmark DEPS ctamp_robot)

@@ -26,9 +26,27 @@ class IkSolver {
   virtual std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                                   const JointVector& q_near) const = 0;
 
+  /// Up to `count` further solutions within limits, spread over the self-motion (each at
+  /// least kDistinctSolutions from `closest` and from one another, in joint space), nearest to
+  /// q_near first. The search tries them when SolveClosest's solution collides
+  /// (SearchOptions::ik_alternatives). The default has none, as a solver that knows only one.
+  virtual std::vector<JointVector> AlternativeSolutions(const Eigen::Isometry3d& X_WT,
+                                                        const JointVector& q_near,
+                                                        const JointVector& closest,
+                                                        int count) const;
+
   /// True for the exact analytic solver.
   virtual bool IsAnalytic() const = 0;
 };
+
+/// Joint-space distance (radians, Euclidean) below which two IK solutions count as one.
+inline constexpr double kDistinctSolutions = 0.3;
+
+/// Keeps, in order, the candidates at least kDistinctSolutions from `closest` and from every
+/// candidate kept before, sorted by distance to q_near, at most `count`.
+std::vector<JointVector> PickDistinctSolutions(std::vector<JointVector> candidates,
+                                               const JointVector& q_near,
+                                               const JointVector& closest, int count);
 
 /// The IK for arm `a` of `robot`: analytic when the chain's geometry is SRS (detected from the
 /// joint axes and origins, not from a flag), numeric otherwise. `robot` must outlive it.

@@ -101,4 +101,15 @@ std::optional<JointVector> NumericIk::SolveClosest(const Eigen::Isometry3d& X_WT
   return Solve(X_WT, q_near, options_.max_solutions);
 }
 
+std::vector<JointVector> NumericIk::AlternativeSolutions(const Eigen::Isometry3d& X_WT,
+                                                        const JointVector& q_near,
+                                                        const JointVector& closest,
+                                                        int count) const {
+  std::vector<JointVector> found;
+  for (const JointVector& s : starts_) {
+    if (std::optional<JointVector> q = Descend(X_WT, s)) found.push_back(*q);
+  }
+  return PickDistinctSolutions(std::move(found), q_near, closest, count);
+}
+
 }  // namespace ctamp

@@ -42,6 +42,11 @@ class NumericIk final : public IkSolver {
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override;
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                           const JointVector& q_near) const override;
+  /// The distinct solutions the restarts converge to.
+  std::vector<JointVector> AlternativeSolutions(const Eigen::Isometry3d& X_WT,
+                                                const JointVector& q_near,
+                                                const JointVector& closest,
+                                                int count) const override;
   bool IsAnalytic() const override { return false; }
 
   /// One DLS descent from q_start (clamped into the limits); the converged configuration or

@@ -852,4 +852,13 @@ std::vector<ArmAngleSolution> AnalyticSrsIk::SampledSolutions(const Eigen::Isome
   return out;
 }
 
+std::vector<JointVector> AnalyticSrsIk::AlternativeSolutions(const Eigen::Isometry3d& X_WT,
+                                                            const JointVector& q_near,
+                                                            const JointVector& closest,
+                                                            int count) const {
+  std::vector<JointVector> candidates;
+  for (const ArmAngleSolution& s : SampledSolutions(X_WT, 24)) candidates.push_back(s.q);
+  return PickDistinctSolutions(std::move(candidates), q_near, closest, count);
+}
+
 }  // namespace ctamp

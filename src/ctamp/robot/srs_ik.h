@@ -76,6 +76,12 @@ class AnalyticSrsIk final : public IkSolver {
   /// it succeeds whenever HasSolution does).
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                           const JointVector& q_near) const override;
+  /// Solutions on a 24-point arm-angle grid of every branch (SampledSolutions), distinct
+  /// from `closest` and one another, nearest first.
+  std::vector<JointVector> AlternativeSolutions(const Eigen::Isometry3d& X_WT,
+                                                const JointVector& q_near,
+                                                const JointVector& closest,
+                                                int count) const override;
   bool IsAnalytic() const override { return true; }
 
   /// The feasible arm-angle arcs of every branch, merged per branch, sorted by branch then lo.

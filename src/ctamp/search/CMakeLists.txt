@@ -3,4 +3,5 @@ ctamp_module(NAME search
   DEPS ctamp_common ctamp_geometry ctamp_scene ctamp_symbolic ctamp_constraints ctamp_filter
        ctamp_motion ctamp_robot Eigen3::Eigen fmt::fmt)
 ctamp_test(sampling_test DEPS ctamp_search)
+ctamp_test(instances_test DEPS ctamp_search)
 ctamp_test(search_test DEPS ctamp_search)

@@ -36,13 +36,24 @@ bool IsPlaceLike(ActionKind kind) {
 // Coordinate d of instance k's Halton point, the same points as sampling.h's sequences
 // (index k + 1: index 0 is the origin in every base), computed one at a time because the
 // search draws instances lazily and usually needs only the first few.
-double HaltonCoordinate(int k, int d) {
+double HaltonCoordinate(int k, int d, const InstanceShift& shift) {
   constexpr int kPrimes[] = {2, 3, 5, 7};
-  return RadicalInverse(static_cast<std::uint64_t>(k) + 1, kPrimes[d]);
+  const double u = RadicalInverse(static_cast<std::uint64_t>(k) + 1, kPrimes[d]) + shift[d];
+  return u < 1.0 ? u : u - 1.0;
 }
 
 // Angle k spread over [-π, π) in Van der Corput order (as SampleAngles).
-double SampleAngle(int k) { return -kPi + kTwoPi * HaltonCoordinate(k, 0); }
+double SampleAngle(int k, const InstanceShift& shift) {
+  return -kPi + kTwoPi * HaltonCoordinate(k, 0, shift);
+}
+
+// SplitMix64 (Steele et al. 2014): a fixed, portable mix of the seed into offsets.
+std::uint64_t SplitMix64(std::uint64_t* state) {
+  std::uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
 
 Eigen::Isometry3d ObjectPose(Orientation o, double angle, const Eigen::Vector3d& p) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -136,8 +147,17 @@ int InstanceCount(const Scene& scene, const SymbolicGeometricState& state, const
   CTAMP_DEMAND(false);
 }
 
+InstanceShift MakeInstanceShift(std::uint64_t seed, int action_index) {
+  InstanceShift shift{0, 0, 0, 0};
+  if (seed == 0) return shift;
+  std::uint64_t state = seed ^ (0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(action_index + 1));
+  for (double& d : shift) d = static_cast<double>(SplitMix64(&state) >> 11) * 0x1.0p-53;
+  return shift;
+}
+
 std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometricState& state,
-                                     const Action& action, int k, const SearchOptions& options) {
+                                     const Action& action, int k, const SearchOptions& options,
+                                     const InstanceShift& shift) {
   Instance instance;
   instance.kind = action.kind;
   instance.index = k;
@@ -152,7 +172,7 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
   switch (action.kind) {
     case ActionKind::kPick:
     case ActionKind::kPickRegrasp: {
-      const double theta = SampleAngle(k);
+      const double theta = SampleAngle(k, shift);
       instance.sampled = {theta};
       instance.grasp_angle = theta;
       instance.X_WT = state.world.X_WO[i] * GraspTransform(object, action.grasp, theta);
@@ -164,9 +184,9 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
       // The same region as the placement constraint C_P, so that DFS and SAF sample alike.
       const PlacementRegion region = PlacementRegionFor(*location, object, action.orientation);
       if (!region.Fits()) return std::nullopt;
-      const double u = region.x_lo + HaltonCoordinate(k, 0) * (region.x_hi - region.x_lo);
-      const double v = region.y_lo + HaltonCoordinate(k, 1) * (region.y_hi - region.y_lo);
-      const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 2);
+      const double u = region.x_lo + HaltonCoordinate(k, 0, shift) * (region.x_hi - region.x_lo);
+      const double v = region.y_lo + HaltonCoordinate(k, 1, shift) * (region.y_hi - region.y_lo);
+      const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 2, shift);
       instance.sampled = {u, v, theta};
       instance.X_WO = ObjectPose(action.orientation, theta,
                                  region.X_WL * Eigen::Vector3d(u, v, region.z_L));
@@ -175,7 +195,7 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
     case ActionKind::kStack: {
       const int b = ObjectIndex(scene, action.below);
       const MovableObject& below = scene.objects[b];
-      const double theta = below.stack_same_orientation ? state.angle[b] : SampleAngle(k);
+      const double theta = below.stack_same_orientation ? state.angle[b] : SampleAngle(k, shift);
       instance.sampled = {theta};
       const Eigen::Vector3d p =
           state.world.X_WO[b].translation() + Eigen::Vector3d(0, 0, below.stack_height);
@@ -184,10 +204,10 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
     }
     case ActionKind::kPlaceRegrasp: {
       const Box3& box = options.regrasp_region;
-      const Eigen::Vector3d p(box.lo.x() + HaltonCoordinate(k, 0) * (box.hi.x() - box.lo.x()),
-                              box.lo.y() + HaltonCoordinate(k, 1) * (box.hi.y() - box.lo.y()),
-                              box.lo.z() + HaltonCoordinate(k, 2) * (box.hi.z() - box.lo.z()));
-      const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 3);
+      const Eigen::Vector3d p(box.lo.x() + HaltonCoordinate(k, 0, shift) * (box.hi.x() - box.lo.x()),
+                              box.lo.y() + HaltonCoordinate(k, 1, shift) * (box.hi.y() - box.lo.y()),
+                              box.lo.z() + HaltonCoordinate(k, 2, shift) * (box.hi.z() - box.lo.z()));
+      const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 3, shift);
       instance.sampled = {p.x(), p.y(), p.z(), theta};
       instance.X_WO = ObjectPose(action.orientation, theta, p);
       break;
@@ -196,9 +216,9 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
       CTAMP_DEMAND(object.pour.has_value());
       const Box3& box = object.pour->tcp_offset;
       const int t = ObjectIndex(scene, action.target);
-      const Eigen::Vector3d offset(box.lo.x() + HaltonCoordinate(k, 0) * (box.hi.x() - box.lo.x()),
-                                   box.lo.y() + HaltonCoordinate(k, 1) * (box.hi.y() - box.lo.y()),
-                                   box.lo.z() + HaltonCoordinate(k, 2) * (box.hi.z() - box.lo.z()));
+      const Eigen::Vector3d offset(box.lo.x() + HaltonCoordinate(k, 0, shift) * (box.hi.x() - box.lo.x()),
+                                   box.lo.y() + HaltonCoordinate(k, 1, shift) * (box.hi.y() - box.lo.y()),
+                                   box.lo.z() + HaltonCoordinate(k, 2, shift) * (box.hi.z() - box.lo.z()));
       instance.sampled = {offset.x(), offset.y(), offset.z()};
       instance.X_WT = PourTemplate();
       instance.X_WT.translation() = state.world.X_WO[t].translation() + offset;

@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -72,10 +73,19 @@ struct Instance {
 int InstanceCount(const Scene& scene, const SymbolicGeometricState& state, const Action& action,
                   const SearchOptions& options);
 
-/// Instance k of the action, deterministic (low-discrepancy sampling); nullopt when instance k
-/// does not exist geometrically (it then counts as no sample).
+/// The Cranley–Patterson shift of one action's instance sequence: each of the (up to four)
+/// Halton coordinates is moved by this offset modulo 1, which keeps the points' low
+/// discrepancy but changes which come first. Derived from `seed` and the action's position in
+/// the sequence only, so DFS and SAF draw the same instances; seed 0 gives no shift (the
+/// unshifted sequences start at the centre of every range).
+using InstanceShift = std::array<double, 4>;
+InstanceShift MakeInstanceShift(std::uint64_t seed, int action_index);
+
+/// Instance k of the action, deterministic (low-discrepancy sampling, shifted by `shift`);
+/// nullopt when instance k does not exist geometrically (it then counts as no sample).
 std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometricState& state,
-                                     const Action& action, int k, const SearchOptions& options);
+                                     const Action& action, int k, const SearchOptions& options,
+                                     const InstanceShift& shift = {});
 
 /// The worlds of one step: during the motion towards the instance, at its goal configuration
 /// (what the collision test checks) and once the action is done.

@@ -144,6 +144,13 @@ class SearchRun {
                       .path_time_s = path_time_s});
   }
 
+  // The collision test of a step's goal configuration.
+  bool InCollision(const Transition& transition) {
+    ScopedTimer timer(&summary_.collision_time_s);
+    ++summary_.collision_checks;
+    return problem_.collision->InCollision(transition.at_goal);
+  }
+
   // Lines 6-9 of Algorithm 2: the domain check of the instance's values and FilterDomainList
   // after assigning them. Returns false when the instance is pruned.
   bool CheckAndFilter(int depth, const Node& node, const Instance& instance, DomainList* next) {
@@ -198,10 +205,11 @@ class SearchRun {
     const Action& action = sequence.actions[depth];
     const Arm arm = action.arm;
     const int count = InstanceCount(*problem_.scene, node.state, action, options_);
+    const InstanceShift shift = MakeInstanceShift(options_.instance_seed, depth);
     for (int k = 0; k < count; ++k) {
       if (OutOfTime()) return false;
       const std::optional<Instance> instance =
-          MakeInstance(*problem_.scene, node.state, action, k, options_);
+          MakeInstance(*problem_.scene, node.state, action, k, options_, shift);
       if (!instance) continue;
       ++summary_.samples;
 
@@ -224,12 +232,24 @@ class SearchRun {
         q_goal = *q;
       }
 
-      const Transition transition = Apply(*problem_.scene, node.state, action, *instance, q_goal);
-      bool collides = false;
-      {
-        ScopedTimer timer(&summary_.collision_time_s);
-        ++summary_.collision_checks;
-        collides = problem_.collision->InCollision(transition.at_goal);
+      Transition transition = Apply(*problem_.scene, node.state, action, *instance, q_goal);
+      bool collides = InCollision(transition);
+      if (collides && !instance->to_home && options_.ik_alternatives > 0) {
+        // Other arm angles for the same TCP pose, nearest first, before giving the sample up.
+        std::vector<JointVector> others;
+        {
+          ScopedTimer timer(&summary_.ik_time_s);
+          others = problem_.ik[Index(arm)]->AlternativeSolutions(
+              instance->X_WT, node.state.world.q[Index(arm)], q_goal, options_.ik_alternatives);
+        }
+        for (const JointVector& q : others) {
+          Transition other = Apply(*problem_.scene, node.state, action, *instance, q);
+          if (InCollision(other)) continue;
+          q_goal = q;
+          transition = std::move(other);
+          collides = false;
+          break;
+        }
       }
       if (collides) {
         ++summary_.rejected_collision;
@@ -337,6 +357,9 @@ void SearchOptions::Validate() const {
   positive(place_samples, "place-samples");
   positive(regrasp_samples, "regrasp-samples");
   positive(pour_samples, "pour-samples");
+  if (ik_alternatives < 0) {
+    throw InputError("--ik-alternatives", 0, "", fmt::format("must be >= 0, got {}", ik_alternatives));
+  }
   if (max_configs < 0) {
     throw InputError("--max-configs", 0, "", fmt::format("must be >= 0 (0: no cutoff), got {}", max_configs));
   }

@@ -60,6 +60,11 @@ struct SearchOptions {
   int regrasp_samples = 2000;
   /// Instances of pour_prepare: TCP positions (x, y, z) in the bottle's pouring box.
   int pour_samples = 500;
+  /// Further IK solutions (other arm angles and branches, IkSolver::AlternativeSolutions)
+  /// tried when the one closest to the current configuration is in collision, before the
+  /// sample is rejected. 0 is the paper's greedy choice (§VI-B: "we do not backtrack on this
+  /// choice"); DFS and SAF treat it alike, so comparisons stay about filtering alone.
+  int ik_alternatives = 0;
   /// The paper's cutoff: stop after this many configurations explored; 0 for none.
   int max_configs = 0;
   /// Wall-clock limit of the whole search, seconds; 0 for none.
@@ -69,9 +74,14 @@ struct SearchOptions {
   /// Optional stop flag (InterruptFlag() in common/interrupt.h), polled like the time limit:
   /// once set, the search stops with outcome kInterrupted. Not owned.
   const std::atomic<bool>* interrupt = nullptr;
-  /// Seeds the instance order offset and every path-planning call (history-independent: each
-  /// call's seed derives from this and the two configurations it connects).
+  /// Seeds every path-planning call (history-independent: each call's seed derives from this
+  /// and the two configurations it connects) and the smoothing.
   std::uint64_t seed = 0;
+  /// Seeds the order of every action's instances (MakeInstanceShift: a Cranley–Patterson
+  /// shift of the Halton points), so that randomised runs differ in which grasps and
+  /// placements come first, as with the paper's random sampling. 0: the unshifted sequences,
+  /// whose first instance is the centre of every range.
+  std::uint64_t instance_seed = 0;
   /// Where hand-overs (place_regrasp) may happen, world frame.
   Box3 regrasp_region{Eigen::Vector3d(0.35, -0.25, 0.95), Eigen::Vector3d(0.7, 0.25, 1.3)};
   /// Slack of the domain check of a sampled value (line 6 of Alg. 2).

@@ -7,6 +7,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <set>
 
 #include "ctamp/constraints/build_network.h"
 #include "ctamp/motion/fake_path_planner.h"
@@ -32,6 +33,17 @@ class FakeIk final : public IkSolver {
     q.head<3>() = X_WT.translation();
     q[3] = Eigen::AngleAxisd(X_WT.linear()).angle();
     return q;
+  }
+  // Two more solutions of every pose: the closest with joint 7 turned by 1 and by 2 rad.
+  std::vector<JointVector> AlternativeSolutions(const Eigen::Isometry3d&, const JointVector&,
+                                                const JointVector& closest,
+                                                int count) const override {
+    std::vector<JointVector> out;
+    for (int k = 1; k <= std::min(count, 2); ++k) {
+      out.push_back(closest);
+      out.back()[6] += k;
+    }
+    return out;
   }
   bool IsAnalytic() const override { return true; }
 
@@ -160,6 +172,55 @@ TEST(SearchTest, CountsIkRejectionsAndTriesTheNextGraspAngle) {
   EXPECT_EQ(result.summary.rejected_ik, 2);
   EXPECT_EQ(result.summary.samples, 4);
   EXPECT_EQ(result.steps[0].instance, 2);
+}
+
+TEST(SearchTest, TriesOtherIkSolutionsBeforeRejectingACollidingSample) {
+  // Every closest solution collides (joint 7 at 0); the first alternative (joint 7 at 1) does
+  // too on the place (the cup moved off x = 0.6), the second (at 2) is free everywhere.
+  Fixture f(kPickPlace, {}, [](const WorldState& w) {
+    const double q7 = w.q[Index(Arm::kLeft)][6];
+    return q7 == 0.0 || (q7 == 1.0 && w.X_WO[0].translation().x() != 0.6);
+  });
+  const SearchResult greedy = Search(f.problem, DfsOptions(3, 4));
+  EXPECT_EQ(greedy.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(greedy.summary.rejected_collision, 3);
+
+  SearchOptions options = DfsOptions(3, 4);
+  options.ik_alternatives = 1;
+  const SearchResult one = Search(f.problem, options);
+  EXPECT_EQ(one.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(one.summary.rejected_collision, 3 * 4);  // each pick works, no place does
+
+  options.ik_alternatives = 2;
+  const SearchResult two = Search(f.problem, options);
+  ASSERT_EQ(two.summary.outcome, SearchOutcome::kSolved);
+  EXPECT_EQ(two.summary.rejected_collision, 0);
+  EXPECT_EQ(two.summary.configs, 2);
+  EXPECT_EQ(two.steps[0].q[6], 1.0);  // the nearest free alternative
+  EXPECT_EQ(two.steps[1].q[6], 2.0);
+  // Each sample: the closest, then its alternatives in order.
+  EXPECT_EQ(two.summary.collision_checks, 2 + 3);
+}
+
+TEST(SearchTest, TheInstanceSeedReordersTheInstancesOfEveryAction) {
+  // Only places with y > 0.2 are reachable: the unshifted order finds one at instance 2.
+  Fixture f(kPickPlace, [](const Eigen::Isometry3d& X) { return X.translation().y() > 0.2 || X.translation().x() == 0.6; });
+  const SearchResult plain = Search(f.problem, DfsOptions(3, 50));
+  ASSERT_EQ(plain.summary.outcome, SearchOutcome::kSolved);
+  SearchOptions options = DfsOptions(3, 50);
+  std::set<int> first_places, grasps;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    options.instance_seed = seed;
+    const SearchResult a = Search(f.problem, options);
+    const SearchResult b = Search(f.problem, options);
+    ASSERT_EQ(a.summary.outcome, SearchOutcome::kSolved);
+    ASSERT_EQ(a.steps[1].sampled, b.steps[1].sampled);  // deterministic
+    grasps.insert(static_cast<int>(std::lround(1000 * a.steps[0].sampled[0])));
+    first_places.insert(a.summary.samples);
+  }
+  // The seeds change the grasp angle tried first and how many places come before a good one.
+  EXPECT_GE(grasps.size(), 6u);
+  EXPECT_GE(first_places.size(), 3u);
 }
 
 TEST(SearchTest, ExhaustsTheSearchSpaceChronologically) {
