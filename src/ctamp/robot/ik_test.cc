@@ -26,11 +26,9 @@ TEST(PickDistinctSolutionsTest, KeepsTheNearestThatAreApartFromTheClosestAndOneA
   const JointVector near = Filled(0.0);
   const JointVector closest = Filled(0.0);
   // Distances from near: 0.05 (same as closest), 0.5, 0.52 (same as 0.5), 1.0, 2.0.
-  const std::vector<JointVector> candidates{Filled(2.0 / std::sqrt(7.0)),
-                                            Filled(0.52 / std::sqrt(7.0)),
-                                            Filled(0.05 / std::sqrt(7.0)),
-                                            Filled(1.0 / std::sqrt(7.0)),
-                                            Filled(0.5 / std::sqrt(7.0))};
+  const std::vector<JointVector> candidates{
+      Filled(2.0 / std::sqrt(7.0)), Filled(0.52 / std::sqrt(7.0)), Filled(0.05 / std::sqrt(7.0)),
+      Filled(1.0 / std::sqrt(7.0)), Filled(0.5 / std::sqrt(7.0))};
   const std::vector<JointVector> picked = PickDistinctSolutions(candidates, near, closest, 2);
   ASSERT_EQ(picked.size(), 2u);
   EXPECT_NEAR(picked[0].norm(), 0.5, 1e-12);
@@ -81,8 +79,8 @@ TEST(IkSolverTest, AnalyticAlternativesLieOnTheSelfMotion) {
 }
 
 TEST(IkSolverTest, NumericAlternativesComeFromTheRestarts) {
-  const RobotModel robot = RobotModel::Load(kTestRobots / "offset_arms.urdf",
-                                            kTestRobots / "offset_arms.profile.yaml");
+  const RobotModel robot =
+      RobotModel::Load(kTestRobots / "offset_arms.urdf", kTestRobots / "offset_arms.profile.yaml");
   const NumericIk ik(robot, Arm::kLeft);
   ExpectValidAlternatives(robot, Arm::kLeft, ik, 9, 20);
 }

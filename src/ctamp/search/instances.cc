@@ -150,7 +150,8 @@ int InstanceCount(const Scene& scene, const SymbolicGeometricState& state, const
 InstanceShift MakeInstanceShift(std::uint64_t seed, int action_index) {
   InstanceShift shift{0, 0, 0, 0};
   if (seed == 0) return shift;
-  std::uint64_t state = seed ^ (0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(action_index + 1));
+  std::uint64_t state =
+      seed ^ (0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(action_index + 1));
   for (double& d : shift) d = static_cast<double>(SplitMix64(&state) >> 11) * 0x1.0p-53;
   return shift;
 }
@@ -188,8 +189,8 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
       const double v = region.y_lo + HaltonCoordinate(k, 1, shift) * (region.y_hi - region.y_lo);
       const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 2, shift);
       instance.sampled = {u, v, theta};
-      instance.X_WO = ObjectPose(action.orientation, theta,
-                                 region.X_WL * Eigen::Vector3d(u, v, region.z_L));
+      instance.X_WO =
+          ObjectPose(action.orientation, theta, region.X_WL * Eigen::Vector3d(u, v, region.z_L));
       break;
     }
     case ActionKind::kStack: {
@@ -204,9 +205,10 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
     }
     case ActionKind::kPlaceRegrasp: {
       const Box3& box = options.regrasp_region;
-      const Eigen::Vector3d p(box.lo.x() + HaltonCoordinate(k, 0, shift) * (box.hi.x() - box.lo.x()),
-                              box.lo.y() + HaltonCoordinate(k, 1, shift) * (box.hi.y() - box.lo.y()),
-                              box.lo.z() + HaltonCoordinate(k, 2, shift) * (box.hi.z() - box.lo.z()));
+      const Eigen::Vector3d p(
+          box.lo.x() + HaltonCoordinate(k, 0, shift) * (box.hi.x() - box.lo.x()),
+          box.lo.y() + HaltonCoordinate(k, 1, shift) * (box.hi.y() - box.lo.y()),
+          box.lo.z() + HaltonCoordinate(k, 2, shift) * (box.hi.z() - box.lo.z()));
       const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 3, shift);
       instance.sampled = {p.x(), p.y(), p.z(), theta};
       instance.X_WO = ObjectPose(action.orientation, theta, p);
@@ -216,9 +218,10 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
       CTAMP_DEMAND(object.pour.has_value());
       const Box3& box = object.pour->tcp_offset;
       const int t = ObjectIndex(scene, action.target);
-      const Eigen::Vector3d offset(box.lo.x() + HaltonCoordinate(k, 0, shift) * (box.hi.x() - box.lo.x()),
-                                   box.lo.y() + HaltonCoordinate(k, 1, shift) * (box.hi.y() - box.lo.y()),
-                                   box.lo.z() + HaltonCoordinate(k, 2, shift) * (box.hi.z() - box.lo.z()));
+      const Eigen::Vector3d offset(
+          box.lo.x() + HaltonCoordinate(k, 0, shift) * (box.hi.x() - box.lo.x()),
+          box.lo.y() + HaltonCoordinate(k, 1, shift) * (box.hi.y() - box.lo.y()),
+          box.lo.z() + HaltonCoordinate(k, 2, shift) * (box.hi.z() - box.lo.z()));
       instance.sampled = {offset.x(), offset.y(), offset.z()};
       instance.X_WT = PourTemplate();
       instance.X_WT.translation() = state.world.X_WO[t].translation() + offset;

@@ -62,7 +62,8 @@ TEST(InstanceShiftTest, AShiftedPlaceSequenceStaysInTheRegionAndSpreadsOverIt) {
   // The placement region of a cup of radius 0.04 on the 0.6 x 1.0 top: centre +- (0.26, 0.46).
   int quadrant[4] = {0, 0, 0, 0};
   for (int k = 0; k < 64; ++k) {
-    const std::optional<Instance> plain = MakeInstance(scene, state, sequence.actions[1], k, options);
+    const std::optional<Instance> plain =
+        MakeInstance(scene, state, sequence.actions[1], k, options);
     const std::optional<Instance> shifted =
         MakeInstance(scene, state, sequence.actions[1], k, options, shift);
     ASSERT_TRUE(plain && shifted);

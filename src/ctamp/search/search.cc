@@ -1,8 +1,9 @@
 #include "ctamp/search/search.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 #include <utility>
 
@@ -115,9 +116,9 @@ class SearchRun {
       if (step.path.size() < 3) continue;
       SmoothingOptions smoothing = options_.smoothing;
       smoothing.seed = PathSeed(options_.seed, step.arm, step.path.front(), step.path.back());
-      const SmoothingSummary smoothed = SmoothPath(
-          step.path, MakeArmValidity(*problem_.collision, during_[i], step.arm),
-          problem_.lower[Index(step.arm)], problem_.upper[Index(step.arm)], smoothing);
+      const SmoothingSummary smoothed =
+          SmoothPath(step.path, MakeArmValidity(*problem_.collision, during_[i], step.arm),
+                     problem_.lower[Index(step.arm)], problem_.upper[Index(step.arm)], smoothing);
       step.path = smoothed.waypoints;
     }
   }
@@ -350,7 +351,9 @@ std::string_view ToString(SearchOutcome o) {
 
 void SearchOptions::Validate() const {
   const auto positive = [](int value, const char* name) {
-    if (value < 1) throw InputError(std::string("--") + name, 0, "", fmt::format("must be at least 1, got {}", value));
+    if (value < 1)
+      throw InputError(std::string("--") + name, 0, "",
+                       fmt::format("must be at least 1, got {}", value));
   };
   positive(pick_samples, "pick-samples");
   positive(stack_samples, "stack-samples");
@@ -358,16 +361,20 @@ void SearchOptions::Validate() const {
   positive(regrasp_samples, "regrasp-samples");
   positive(pour_samples, "pour-samples");
   if (ik_alternatives < 0) {
-    throw InputError("--ik-alternatives", 0, "", fmt::format("must be >= 0, got {}", ik_alternatives));
+    throw InputError("--ik-alternatives", 0, "",
+                     fmt::format("must be >= 0, got {}", ik_alternatives));
   }
   if (max_configs < 0) {
-    throw InputError("--max-configs", 0, "", fmt::format("must be >= 0 (0: no cutoff), got {}", max_configs));
+    throw InputError("--max-configs", 0, "",
+                     fmt::format("must be >= 0 (0: no cutoff), got {}", max_configs));
   }
   if (!(time_limit_s >= 0) || !std::isfinite(time_limit_s)) {
-    throw InputError("--time-limit", 0, "", fmt::format("must be a finite number >= 0 (0: none), got {}", time_limit_s));
+    throw InputError("--time-limit", 0, "",
+                     fmt::format("must be a finite number >= 0 (0: none), got {}", time_limit_s));
   }
   if (!(path_time_limit_s > 0) || !std::isfinite(path_time_limit_s)) {
-    throw InputError("--path-time-limit", 0, "", fmt::format("must be a finite number > 0, got {}", path_time_limit_s));
+    throw InputError("--path-time-limit", 0, "",
+                     fmt::format("must be a finite number > 0, got {}", path_time_limit_s));
   }
   if (!(domain_tolerance >= 0)) {
     throw InputError("domain_tolerance", 0, "", "must be >= 0");
