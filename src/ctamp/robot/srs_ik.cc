@@ -475,92 +475,118 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   return false;
 }
 
+int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
+                           const JointVector& q_near, double (*q)[3], double (*dq)[3]) const {
+  const ArmChain& chain = robot_.arm(arm_);
+  const int j1 = grp == 0 ? 0 : 4;
+  const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
+  const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
+  const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
+  // Only five entries of R(psi) = A sin + B cos + C decide the angles (two more in the
+  // singular case, where the whole matrix is formed).
+  const auto at = [&](int r, int k) { return A(r, k) * s + B(r, k) * c + C(r, k); };
+  const double r02 = at(0, 2), r12 = at(1, 2), r20 = at(2, 0), r21 = at(2, 1), r22 = at(2, 2);
+  const double sin2 = r02 * r02 + r12 * r12;
+  const bool singular = sin2 < 1e-14;
+  double plus[3] = {0, 0, 0}, slope[3] = {0, 0, 0};
+  if (!singular) {  // the - branch is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
+    plus[1] = std::acos(Clamp1(r22));
+    plus[0] = std::atan2(r12, r02);
+    plus[2] = std::atan2(r21, -r20);
+    if (dq != nullptr) {  // d/dpsi of atan2 and acos, with R' = A cos - B sin
+      const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
+      slope[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
+      slope[1] = -diff(2, 2) / std::sqrt(sin2);
+      slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
+    }
+  }
+  int valid = 0;
+  for (int k = 0; k < 2; ++k) {
+    double a[3];
+    if (singular) {  // the outer joints are not functions of psi here: no derivative
+      const Eigen::Matrix3d R = A * s + B * c + C;
+      if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], g_.sign[j1] * q_near[j1],
+                       g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
+        continue;
+      }
+    } else if (k == 0) {
+      a[0] = plus[0];
+      a[1] = plus[1];
+      a[2] = plus[2];
+    } else {
+      a[0] = plus[0] + kPi;
+      a[1] = -plus[1];
+      a[2] = plus[2] + kPi;
+    }
+    bool ok = true;
+    for (int t = 0; t < 3 && ok; ++t) {
+      const int i = j1 + t;
+      ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper, q_near[i],
+                    &q[k][t]);
+      if (dq != nullptr) dq[k][t] = g_.sign[i] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
+    }
+    if (ok) valid |= 1 << k;
+  }
+  return valid;
+}
+
 int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                               std::array<JointVector, 4>* q,
-                               std::array<JointVector, 4>* dq) const {
+                               std::array<JointVector, 4>* q) const {
   const double s = std::sin(psi), c = std::cos(psi);
   const ArmChain& chain = robot_.arm(arm_);
-  // qs[grp][k]: URDF angles of group grp (shoulder 0, wrist 1) for sign index k (+ 0, - 1),
-  // ds[grp][k] their derivatives by psi.
-  std::array<std::array<std::array<double, 3>, 2>, 2> qs, ds;
-  int valid[2] = {0, 0};
-  for (int grp = 0; grp < 2; ++grp) {
-    const int j1 = grp == 0 ? 0 : 4;
-    const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
-    const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
-    const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
-    // Only five entries of R(psi) = A sin + B cos + C decide the angles (two more in the
-    // singular case, where the whole matrix is formed).
-    const auto at = [&](int r, int k) { return A(r, k) * s + B(r, k) * c + C(r, k); };
-    const double r02 = at(0, 2), r12 = at(1, 2), r20 = at(2, 0), r21 = at(2, 1), r22 = at(2, 2);
-    const double sin2 = r02 * r02 + r12 * r12;
-    const bool singular = sin2 < 1e-14;
-    double plus[3] = {0, 0, 0}, slope[3] = {0, 0, 0};
-    if (!singular) {  // the - branch is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
-      plus[1] = std::acos(Clamp1(r22));
-      plus[0] = std::atan2(r12, r02);
-      plus[2] = std::atan2(r21, -r20);
-      if (dq != nullptr) {  // d/dpsi of atan2 and acos, with R' = A cos - B sin
-        const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
-        slope[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
-        slope[1] = -diff(2, 2) / std::sqrt(sin2);
-        slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
-      }
-    }
-    for (int k = 0; k < 2; ++k) {
-      double a[3];
-      if (singular) {  // the outer joints are not functions of psi here: no derivative
-        const Eigen::Matrix3d R = A * s + B * c + C;
-        if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], g_.sign[j1] * q_near[j1],
-                         g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
-          continue;
-        }
-      } else if (k == 0) {
-        a[0] = plus[0];
-        a[1] = plus[1];
-        a[2] = plus[2];
-      } else {
-        a[0] = plus[0] + kPi;
-        a[1] = -plus[1];
-        a[2] = plus[2] + kPi;
-      }
-      bool ok = true;
-      for (int t = 0; t < 3 && ok; ++t) {
-        const int i = j1 + t;
-        ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper,
-                      q_near[i], &qs[grp][k][t]);
-        ds[grp][k][t] = g_.sign[i] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
-      }
-      if (ok) valid[grp] |= 1 << k;
-    }
-    if (valid[grp] == 0) return 0;
-  }
   double q4 = 0;
   if (!WrapNear(g_.sign[3] * b.q4, chain.joints[3].lower, chain.joints[3].upper, q_near[3], &q4)) {
     return 0;
   }
+  double qs[2][2][3];  // [group][sign][joint]
+  int valid[2];
+  for (int grp = 0; grp < 2; ++grp) {
+    valid[grp] = GroupAt(b, grp, s, c, q_near, qs[grp], nullptr);
+    if (valid[grp] == 0) return 0;
+  }
   int mask = 0;
-  for (int si = 0; si < 2; ++si) {
-    if (!(valid[0] & (1 << si))) continue;
-    for (int wi = 0; wi < 2; ++wi) {
-      if (!(valid[1] & (1 << wi))) continue;
-      const int combo = si * 2 + wi;
-      JointVector& v = (*q)[combo];
-      for (int t = 0; t < 3; ++t) {
-        v[t] = qs[0][si][t];
-        v[4 + t] = qs[1][wi][t];
-      }
-      v[3] = q4;
-      if (dq != nullptr) {
-        JointVector& d = (*dq)[combo];
-        for (int t = 0; t < 3; ++t) {
-          d[t] = ds[0][si][t];
-          d[4 + t] = ds[1][wi][t];
-        }
-        d[3] = 0.0;
-      }
-      mask |= 1 << combo;
+  for (int combo = 0; combo < 4; ++combo) {
+    const int si = combo / 2, wi = combo % 2;
+    if (!(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
+    JointVector& v = (*q)[combo];
+    for (int t = 0; t < 3; ++t) {
+      v[t] = qs[0][si][t];
+      v[4 + t] = qs[1][wi][t];
     }
+    v[3] = q4;
+    mask |= 1 << combo;
+  }
+  return mask;
+}
+
+int AnalyticSrsIk::CostsAt(const Branch& b, double psi, const JointVector& q_near,
+                           double* cost, double* slope) const {
+  const double s = std::sin(psi), c = std::cos(psi);
+  // Per group and sign: the cost of its three joints and its slope; the combinations add up.
+  double gc[2][2], gs[2][2];
+  int valid[2];
+  for (int grp = 0; grp < 2; ++grp) {
+    double q[2][3], dq[2][3];
+    valid[grp] = GroupAt(b, grp, s, c, q_near, q, dq);
+    if (valid[grp] == 0) return 0;
+    const int j1 = grp == 0 ? 0 : 4;
+    for (int k = 0; k < 2; ++k) {
+      if (!(valid[grp] & (1 << k))) continue;
+      gc[grp][k] = gs[grp][k] = 0;
+      for (int t = 0; t < 3; ++t) {
+        const double e = q[k][t] - q_near[j1 + t];
+        gc[grp][k] += e * e;
+        gs[grp][k] += 2.0 * e * dq[k][t];
+      }
+    }
+  }
+  int mask = 0;
+  for (int combo = 0; combo < 4; ++combo) {
+    const int si = combo / 2, wi = combo % 2;
+    if (!(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
+    cost[combo] = gc[0][si] + gc[1][wi];
+    slope[combo] = gs[0][si] + gs[1][wi];
+    mask |= 1 << combo;
   }
   return mask;
 }
@@ -576,115 +602,204 @@ struct CostPoint {
   double slope = 0;
 };
 
+// The cubic Hermite interpolant of the cost between two feasible points a and b, in
+// t = (psi - a.psi) / (b.psi - a.psi): p(t) = J(a) + m0 t + c2 t^2 + c3 t^3. Costs and slopes
+// at both ends see a basin between samples whose slopes have the same sign, and estimate
+// its depth, so that a coarse grid finds what a sign test needs a fine one for.
+struct Hermite {
+  double j0, m0, c2, c3;
+  Hermite(const CostPoint& a, const CostPoint& b) {
+    const double h = b.psi - a.psi, m1 = h * b.slope, d = b.cost - a.cost;
+    j0 = a.cost;
+    m0 = h * a.slope;
+    c2 = 3.0 * d - 2.0 * m0 - m1;
+    c3 = m0 + m1 - 2.0 * d;
+  }
+  double operator()(double t) const { return j0 + t * (m0 + t * (c2 + t * c3)); }
+  // The local minimum of p in (0, 1), if any: the root of p' = m0 + 2 c2 t + 3 c3 t^2 where
+  // p'' = 2 sqrt(c2^2 - 3 c3 m0) > 0, in the form that is stable for small c3.
+  bool Minimum(double* t) const {
+    const double disc = c2 * c2 - 3.0 * c3 * m0;
+    if (disc < 0) return false;
+    const double den = c2 + std::sqrt(disc);
+    if (den > 0) {
+      *t = -m0 / den;
+    } else if (c3 != 0) {
+      *t = (std::sqrt(disc) - c2) / (3.0 * c3);
+    } else {
+      return false;
+    }
+    return *t > 0 && *t < 1;
+  }
+};
+
 }  // namespace
 
 std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& X_WT,
                                                        const JointVector& q_near) const {
   // The cost is smooth in psi on each feasible arc (away from the singular points of a middle
-  // joint), and SolutionsAt gives its exact slope. Per elbow branch: a 12-point grid started at
-  // the psi whose shoulder rotation is nearest q_near's finds the basins (a slope sign change
-  // between neighbours, or a descent into an infeasible neighbour: a minimum on a limit);
-  // each promising basin is then solved by regula falsi on the slope (Illinois), or by
-  // bisection for the limit. Near a singular point of a middle joint the grid is too coarse:
+  // joint), and CostsAt gives its exact slope. Per elbow branch: a coarse grid started at the
+  // psi whose shoulder rotation is nearest q_near's finds the basins from the cubic Hermite
+  // interpolant between neighbours (or a descent into an infeasible neighbour: a minimum on
+  // a limit); the most promising basins are then solved by safeguarded cubic interpolation on
+  // the bracket, and a minimum on a limit is placed on the exact limit crossing (a root of
+  // the interval analysis). Near a singular point of a middle joint the grid is too coarse:
   // extra samples at the scale of the singularity find the basins there. The second elbow
-  // branch is skipped when its fixed elbow term alone costs more than the best solution found
-  // (q4 does not depend on psi).
+  // branch is skipped when a lower bound of its cost exceeds the best cost found.
   Eigen::Matrix3d R07;
   Eigen::Vector3d p_CW;
   if (!WristTarget(X_WT, &R07, &p_CW)) return std::nullopt;
-  const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
-                                   Rz(g_.sign[2] * q_near[2]);
+  const auto zyz = [&](int j) -> Eigen::Matrix3d {
+    return Rz(g_.sign[j] * q_near[j]) * Ry(g_.sign[j + 1] * q_near[j + 1]) *
+           Rz(g_.sign[j + 2] * q_near[j + 2]);
+  };
+  const Eigen::Matrix3d R03_near = zyz(0), R47_near = zyz(4);
   const ArmChain& chain = robot_.arm(arm_);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   std::array<Branch, 2> branches;
-  std::array<double, 2> bound{std::numeric_limits<double>::infinity(),
-                              std::numeric_limits<double>::infinity()};
+  std::array<double, 2> elbow_cost{kInf, kInf}, bound{kInf, kInf}, psi_star{0, 0};
   for (int bi = 0; bi < 2; ++bi) {
-    if (!MakeBranch(R07, p_CW, bi == 0 ? 1 : -1, &branches[bi])) continue;
-    if (bi == 1 && branches[1].q4 == 0.0) break;  // both elbow signs are one configuration
+    Branch& b = branches[bi];
+    if (!MakeBranch(R07, p_CW, bi == 0 ? 1 : -1, &b)) continue;
+    if (bi == 1 && b.q4 == 0.0) break;  // both elbow signs are one configuration
     double q4 = 0;
-    if (WrapNear(g_.sign[3] * branches[bi].q4, chain.joints[3].lower, chain.joints[3].upper,
-                 q_near[3], &q4)) {
-      bound[bi] = (q4 - q_near[3]) * (q4 - q_near[3]);
+    if (!WrapNear(g_.sign[3] * b.q4, chain.joints[3].lower, chain.joints[3].upper, q_near[3],
+                  &q4)) {
+      continue;
     }
+    elbow_cost[bi] = (q4 - q_near[3]) * (q4 - q_near[3]);
+    // A lower bound of the group costs: the angular velocity of a z-y-z group is at most
+    // sqrt(2) |dq| (the middle axis is perpendicular to both outer ones), so |dq|^2 >= theta^2
+    // / 2 for the rotation angle theta between its rotations at q_near and at q. Over psi,
+    // trace(R_near^T R(psi)) = a sin + b cos + c is at most c + hypot(a, b) = 1 + 2 cos theta.
+    const auto min_angle = [](const Eigen::Matrix3d& R_near, const Eigen::Matrix3d& A,
+                              const Eigen::Matrix3d& B, const Eigen::Matrix3d& C, double* a,
+                              double* bb) {
+      *a = R_near.cwiseProduct(A).sum();
+      *bb = R_near.cwiseProduct(B).sum();
+      const double t = R_near.cwiseProduct(C).sum() + std::hypot(*a, *bb);
+      return std::acos(Clamp1(0.5 * (t - 1.0)));
+    };
+    double a = 0, c = 0, aw = 0, cw = 0;
+    const double theta_s = min_angle(R03_near, b.As, b.Bs, b.Cs, &a, &c);
+    const double theta_w = min_angle(R47_near, b.Aw, b.Bw, b.Cw, &aw, &cw);
+    psi_star[bi] = std::atan2(a, c);
+    bound[bi] = elbow_cost[bi] + 0.5 * (theta_s * theta_s + theta_w * theta_w);
   }
   const int first = bound[1] < bound[0] ? 1 : 0;
 
-  double best_cost = std::numeric_limits<double>::infinity();
-  JointVector best_q = q_near;
-  std::array<JointVector, 4> q, dq;
-  // The cost point of a combination from the last SolutionsAt (mask, q, dq), keeping the best.
-  const auto point = [&](int mask, int combo, double psi) {
+  double best_cost = kInf, best_psi = 0;
+  int best_bi = 0, best_combo = 0;
+  double cost[4], slope[4];
+  // The cost point of a combination from the last CostsAt (mask), keeping the best.
+  const auto point = [&](int bi, int mask, int combo, double psi) {
     CostPoint p;
     p.psi = psi;
     if (!(mask & (1 << combo))) return p;
-    const JointVector e = q[combo] - q_near;
     p.feasible = true;
-    p.cost = e.squaredNorm();
-    p.slope = 2.0 * e.dot(dq[combo]);
+    p.cost = cost[combo] + elbow_cost[bi];
+    p.slope = slope[combo];
     if (p.cost < best_cost) {
       best_cost = p.cost;
-      best_q = q[combo];
+      best_psi = psi;
+      best_bi = bi;
+      best_combo = combo;
     }
     return p;
   };
-  const auto eval = [&](const Branch& b, int combo, double psi) {
-    return point(SolutionsAt(b, psi, q_near, &q, &dq), combo, psi);
+  const auto eval = [&](int bi, int combo, double psi) {
+    return point(bi, CostsAt(branches[bi], psi, q_near, cost, slope), combo, psi);
   };
-  // Regula falsi (Illinois) on the slope between lo (descending) and hi (ascending), or
-  // bisection towards the limit when one end is infeasible; a feasible point whose slope
-  // points away from the infeasible end turns the bracket into an interior one.
-  const auto refine = [&](const Branch& b, int combo, CostPoint lo, CostPoint hi) {
-    // Towards a limit: bisection, until the bracket is tiny or a minimum shows before it.
-    while (!(lo.feasible && hi.feasible)) {
-      if (hi.psi - lo.psi < 1e-4) return;
-      const CostPoint m = eval(b, combo, 0.5 * (lo.psi + hi.psi));
-      const bool towards_hi = lo.feasible;  // the feasible end descends towards the other
-      if (!m.feasible || (towards_hi ? m.slope < 0 : m.slope > 0)) {
-        (m.feasible == towards_hi ? lo : hi) = m;
-      } else {
-        (towards_hi ? hi : lo) = m;  // the slope turned: an interior minimum in between
+  // The sorted critical angles of each branch (limit crossings), computed when first needed.
+  double crit[2][32];
+  int n_crit[2] = {-1, -1};
+  // The arm angle where combination `combo`, feasible at `from`, first leaves its limits on
+  // the way to `to`: the nearest critical angle beyond which the exact test fails.
+  const auto limit_crossing = [&](int bi, int combo, double from, double to, double* out) {
+    if (n_crit[bi] < 0) n_crit[bi] = CriticalAngles(branches[bi], crit[bi]);
+    const int need = (1 << (combo / 2)) | (4 << (combo % 2));
+    const double dir = to > from ? 1.0 : -1.0;
+    double at = from;
+    for (;;) {
+      double next = to;
+      for (int i = 0; i < n_crit[bi]; ++i) {
+        for (int k = -1; k <= 2; ++k) {
+          const double r = crit[bi][i] + kTwoPi * k;
+          if ((r - at) * dir > 0 && (next - r) * dir > 0) next = r;
+        }
       }
+      if (next == to) return false;
+      if ((Feasibility(branches[bi], next + 1e-9 * dir) & need) != need) {
+        *out = next;
+        return true;
+      }
+      at = next;
     }
-    // Interior: slope(lo) < 0 < slope(hi). Illinois halves the slope of an end kept twice.
-    double gl = lo.slope, gh = hi.slope;
-    int kept = 0;  // -1: hi moved last (lo kept), +1: lo moved last
-    double last = std::numeric_limits<double>::quiet_NaN();
-    for (int it = 0; it < 12 && hi.psi - lo.psi > 1e-9; ++it) {
-      double x = lo.psi - gl * (hi.psi - lo.psi) / (gh - gl);
-      if (!(x > lo.psi && x < hi.psi)) x = 0.5 * (lo.psi + hi.psi);
-      // Converged: a step of 1e-7 rad changes the cost by less than ~1e-13 near the minimum.
-      if (std::abs(x - last) < 1e-7) return;
-      last = x;
-      const CostPoint m = eval(b, combo, x);
-      if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
-      if (m.slope < 0) {
-        lo = m;
-        gl = m.slope;
-        if (kept == 1) gh *= 0.5;
-        kept = 1;
-      } else {
+  };
+  // Refines a basin of one combination between lo and hi (lo.psi < hi.psi).
+  const auto refine = [&](int bi, int combo, CostPoint lo, CostPoint hi, double t_min) {
+    if (lo.feasible && hi.feasible && !(lo.slope < 0 && hi.slope > 0)) {
+      // A dip the interpolant predicts between slopes of one sign: split it at its minimum.
+      const CostPoint m = eval(bi, combo, lo.psi + t_min * (hi.psi - lo.psi));
+      if (!m.feasible) return;
+      if (lo.slope < 0 && m.slope > 0) {
         hi = m;
-        gh = m.slope;
-        if (kept == -1) gl *= 0.5;
-        kept = -1;
+      } else if (m.slope < 0 && hi.slope > 0) {
+        lo = m;
+      } else {
+        return;
       }
     }
+    if (!lo.feasible || !hi.feasible) {
+      // Descending into a limit: the cost on the limit, or an interior minimum before it.
+      const bool up = lo.feasible;  // the feasible end descends towards the other
+      const CostPoint& f = up ? lo : hi;
+      double r = 0;
+      if (!limit_crossing(bi, combo, f.psi, up ? hi.psi : lo.psi, &r)) return;
+      CostPoint m = eval(bi, combo, r);
+      if (!m.feasible) m = eval(bi, combo, r + (up ? -1e-7 : 1e-7));  // rounding of the root
+      if (!m.feasible || (up ? m.slope <= 0 : m.slope >= 0)) return;
+      (up ? hi : lo) = m;  // the slope turned before the limit
+    }
+    // Interior: slope(lo) < 0 < slope(hi). Each step goes to the minimum of the cubic
+    // interpolant (order about 2; bisection when it falls outside), until Newton's estimate
+    // of the remaining decrease, slope^2 / (2 curvature), is negligible.
+    for (int it = 0; it < 12; ++it) {
+      const double h = hi.psi - lo.psi;
+      if (!(h > 1e-12)) return;
+      double t = 0.5;
+      if (!Hermite(lo, hi).Minimum(&t)) t = 0.5;
+      const CostPoint m = eval(bi, combo, lo.psi + t * h);
+      if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
+      (m.slope < 0 ? lo : hi) = m;
+      const double curvature = (hi.slope - lo.slope) / (hi.psi - lo.psi);
+      if (m.slope * m.slope < 2.0 * curvature * (1e-16 + 1e-12 * m.cost)) return;
+    }
   };
-  // A basin between two neighbouring samples of one combination: a slope sign change (an
-  // interior minimum) or a descent into an infeasible neighbour (a minimum on a limit).
+  // The three most promising basins between neighbouring samples: an interior minimum of
+  // the interpolant, or a descent into an infeasible neighbour (a minimum on a limit).
   struct Candidate {
     double estimate;
     int combo;
     CostPoint lo, hi;
+    double t_min;  // the interpolant's minimum, in (0, 1) from lo to hi
   };
-  std::vector<Candidate> candidates;
+  std::array<Candidate, 3> candidates;
+  int n_candidates = 0;
+  const auto add = [&](const Candidate& c) {
+    int i = std::min(n_candidates, 2);
+    if (n_candidates == 3 && !(c.estimate < candidates[2].estimate)) return;
+    for (; i > 0 && c.estimate < candidates[i - 1].estimate; --i) candidates[i] = candidates[i - 1];
+    candidates[i] = c;
+    n_candidates = std::min(n_candidates + 1, 3);
+  };
   // Evaluates the arm angles psi[0..n) (increasing; with `circular`, psi[n-1] neighbours
   // psi[0] + 2 pi) and collects the basins between neighbours.
-  const auto sample = [&](const Branch& b, const double* psi, int n, bool circular) {
-    std::array<std::array<CostPoint, 4>, 13> run;
+  const auto sample = [&](int bi, const double* psi, int n, bool circular) {
+    std::array<std::array<CostPoint, 4>, 12> run;
     for (int k = 0; k < n; ++k) {
-      const int mask = SolutionsAt(b, psi[k], q_near, &q, &dq);
-      for (int combo = 0; combo < 4; ++combo) run[k][combo] = point(mask, combo, psi[k]);
+      const int mask = CostsAt(branches[bi], psi[k], q_near, cost, slope);
+      for (int combo = 0; combo < 4; ++combo) run[k][combo] = point(bi, mask, combo, psi[k]);
     }
     for (int k = 0; k + 1 < n || (circular && k < n); ++k) {
       for (int combo = 0; combo < 4; ++combo) {
@@ -692,26 +807,28 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
         CostPoint y = run[(k + 1) % n][combo];
         if (k + 1 == n) y.psi += kTwoPi;
         if (x.feasible && y.feasible) {
-          if (x.slope < 0 && y.slope > 0) {
-            candidates.push_back({std::min(x.cost, y.cost), combo, x, y});
+          const Hermite p(x, y);
+          double t = 0.5;
+          if (p.Minimum(&t)) {
+            add({p(t), combo, x, y, t});
+          } else if (x.slope < 0 && y.slope > 0) {  // rounding: the sign test still holds
+            add({std::min(x.cost, y.cost), combo, x, y, 0.5});
           }
         } else if (x.feasible && x.slope < 0) {
-          candidates.push_back({x.cost, combo, x, y});
+          add({x.cost, combo, x, y, 0.5});
         } else if (y.feasible && y.slope > 0) {
-          candidates.push_back({y.cost, combo, x, y});
+          add({y.cost, combo, x, y, 0.5});
         }
       }
     }
   };
   // Refines the best basins: those that may beat the best sample by more than a little.
-  const auto refine_best = [&](const Branch& b) {
-    std::sort(candidates.begin(), candidates.end(),
-              [](const Candidate& x, const Candidate& y) { return x.estimate < y.estimate; });
-    for (std::size_t i = 0; i < candidates.size() && i < 3; ++i) {
+  const auto refine_best = [&](int bi) {
+    for (int i = 0; i < n_candidates; ++i) {
       if (candidates[i].estimate > 1.5 * best_cost + 1e-3) break;
-      refine(b, candidates[i].combo, candidates[i].lo, candidates[i].hi);
+      refine(bi, candidates[i].combo, candidates[i].lo, candidates[i].hi, candidates[i].t_min);
     }
-    candidates.clear();
+    n_candidates = 0;
   };
 
   constexpr int kGrid = 12;  // samples per full turn
@@ -721,11 +838,9 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     if (!(bound[bi] < best_cost)) continue;
     const Branch& b = branches[bi];
     searched = true;
-    const double psi_star = std::atan2((R03_near.cwiseProduct(b.As)).sum(),
-                                       (R03_near.cwiseProduct(b.Bs)).sum());
     double psi[kGrid];
-    for (int k = 0; k < kGrid; ++k) psi[k] = psi_star + k * (kTwoPi / kGrid);
-    sample(b, psi, kGrid, true);
+    for (int k = 0; k < kGrid; ++k) psi[k] = psi_star[bi] + k * (kTwoPi / kGrid);
+    sample(bi, psi, kGrid, true);
     // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
     // range of the order of its sine there: the grid cannot see that, so sample the
     // neighbourhood of each such extremum of R22(psi) at that scale.
@@ -741,30 +856,35 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
         if (sine > 0.2) continue;
         const double w = std::max(sine, 1e-9);
         const double near[] = {e - 3 * w, e - w, e - 0.3 * w, e, e + 0.3 * w, e + w, e + 3 * w};
-        sample(b, near, 7, false);
+        sample(bi, near, 7, false);
       }
     }
-    refine_best(b);
+    refine_best(bi);
   }
   if (!searched) return std::nullopt;
-  if (best_cost < std::numeric_limits<double>::infinity()) return best_q;
-  // The samples missed every feasible arc (they are thin): sample inside the arcs found by
-  // the exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
-  double crit[32];
-  for (int bi = 0; bi < 2; ++bi) {
-    if (!(bound[bi] < std::numeric_limits<double>::infinity())) continue;
-    const int n = CriticalAngles(branches[bi], crit);
-    for (int i = 0; i < n; ++i) {
-      const double lo = crit[i], hi = (i + 1 < n) ? crit[i + 1] : crit[0] + kTwoPi;
-      if (!(hi > lo)) continue;
-      double inside[5];
-      for (int k = 0; k < 5; ++k) inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
-      sample(branches[bi], inside, 5, false);
+  if (best_cost == kInf) {
+    // The samples missed every feasible arc (they are thin): sample inside the arcs found by
+    // the exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
+    for (int bi = 0; bi < 2; ++bi) {
+      if (elbow_cost[bi] == kInf) continue;
+      if (n_crit[bi] < 0) n_crit[bi] = CriticalAngles(branches[bi], crit[bi]);
+      const int n = n_crit[bi];
+      for (int i = 0; i < n; ++i) {
+        const double lo = crit[bi][i], hi = (i + 1 < n) ? crit[bi][i + 1] : crit[bi][0] + kTwoPi;
+        if (!(hi > lo)) continue;
+        double inside[5];
+        for (int k = 0; k < 5; ++k) inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
+        sample(bi, inside, 5, false);
+      }
+      refine_best(bi);
     }
-    refine_best(branches[bi]);
   }
-  if (best_cost < std::numeric_limits<double>::infinity()) return best_q;
-  return std::nullopt;
+  if (best_cost == kInf) return std::nullopt;
+  std::array<JointVector, 4> q;
+  const int mask = SolutionsAt(branches[best_bi], best_psi, q_near, &q);
+  // The same angles as the search's evaluation, so the combination is within the limits.
+  CTAMP_DEMAND(mask & (1 << best_combo));
+  return q[best_combo];
 }
 
 std::vector<ArmAngleInterval> AnalyticSrsIk::FeasibleIntervals(

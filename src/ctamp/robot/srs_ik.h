@@ -106,9 +106,18 @@ class AnalyticSrsIk final : public IkSolver {
   // URDF joint angles of the four (shoulder, wrist) sign combinations at psi, index
   // 2 * (shoulder < 0) + (wrist < 0), wrapped into the limits nearest q_near. Returns the bit
   // mask of the combinations within the limits.
-  // With dq, also the derivatives of the angles by psi (zero at a singular point).
   int SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                  std::array<JointVector, 4>* q, std::array<JointVector, 4>* dq = nullptr) const;
+                  std::array<JointVector, 4>* q) const;
+  // The search's evaluation: per combination (index as SolutionsAt) the cost
+  // |q - q_near|^2 of the shoulder and wrist joints and its derivative by psi, without
+  // forming the joint vectors. Returns the bit mask of the combinations within the limits.
+  int CostsAt(const Branch& b, double psi, const JointVector& q_near, double* cost,
+              double* slope) const;
+  // URDF angles q[k] of one group (0 shoulder, 1 wrist) for its signs k (0 +, 1 -) at the arm
+  // angle with sine s and cosine c, wrapped near q_near; with dq their derivatives by psi
+  // (zero at a singular point). Returns the bit mask of the signs within the limits.
+  int GroupAt(const Branch& b, int grp, double s, double c, const JointVector& q_near,
+              double (*q)[3], double (*dq)[3]) const;
 
   // The limits of the outer (z) joints of a z-y-z group, tested on the vector whose atan2 is
   // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
