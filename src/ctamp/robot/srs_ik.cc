@@ -489,7 +489,7 @@ int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
   const double sin2 = r02 * r02 + r12 * r12;
   const bool singular = sin2 < 1e-14;
   double plus[3] = {0, 0, 0}, slope[3] = {0, 0, 0};
-  if (!singular) {  // the - branch is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
+  if (!singular) {  // the - sign is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
     plus[1] = std::acos(Clamp1(r22));
     plus[0] = std::atan2(r12, r02);
     plus[2] = std::atan2(r21, -r20);
@@ -500,60 +500,70 @@ int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
       slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
     }
   }
+  // The elbow twin turns joint 3 (shoulder) or joint 5 (wrist) by pi.
+  const int twin_joint = grp == 0 ? 2 : 0;
   int valid = 0;
-  for (int k = 0; k < 2; ++k) {
+  for (int v = 0; v < 4; ++v) {
+    const int k = v % 2;
+    const bool twin = v >= 2;
     double a[3];
     if (singular) {  // the outer joints are not functions of psi here: no derivative
-      const Eigen::Matrix3d R = A * s + B * c + C;
+      Eigen::Matrix3d R = A * s + B * c + C;
+      if (twin) {  // R Rz(pi) for the shoulder, Rz(pi) R for the wrist
+        if (grp == 0) {
+          R.leftCols<2>() *= -1.0;
+        } else {
+          R.topRows<2>() *= -1.0;
+        }
+      }
       if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], g_.sign[j1] * q_near[j1],
                        g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
         continue;
       }
-    } else if (k == 0) {
-      a[0] = plus[0];
-      a[1] = plus[1];
-      a[2] = plus[2];
     } else {
-      a[0] = plus[0] + kPi;
-      a[1] = -plus[1];
-      a[2] = plus[2] + kPi;
+      a[0] = k == 0 ? plus[0] : plus[0] + kPi;
+      a[1] = k == 0 ? plus[1] : -plus[1];
+      a[2] = k == 0 ? plus[2] : plus[2] + kPi;
+      if (twin) a[twin_joint] += kPi;
     }
     bool ok = true;
     for (int t = 0; t < 3 && ok; ++t) {
       const int i = j1 + t;
       ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper, q_near[i],
-                    &q[k][t]);
-      if (dq != nullptr) dq[k][t] = g_.sign[i] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
+                    &q[v][t]);
+      if (dq != nullptr) dq[v][t] = g_.sign[i] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
     }
-    if (ok) valid |= 1 << k;
+    if (ok) valid |= 1 << v;
   }
   return valid;
 }
 
 int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                               std::array<JointVector, 4>* q) const {
+                               std::array<JointVector, 8>* q) const {
   const double s = std::sin(psi), c = std::cos(psi);
   const ArmChain& chain = robot_.arm(arm_);
-  double q4 = 0;
-  if (!WrapNear(g_.sign[3] * b.q4, chain.joints[3].lower, chain.joints[3].upper, q_near[3], &q4)) {
-    return 0;
+  double q4[2];
+  bool q4_ok[2];
+  for (int e = 0; e < 2; ++e) {
+    q4_ok[e] = WrapNear(g_.sign[3] * (e == 0 ? b.q4 : -b.q4), chain.joints[3].lower,
+                        chain.joints[3].upper, q_near[3], &q4[e]);
   }
-  double qs[2][2][3];  // [group][sign][joint]
+  double qs[2][4][3];  // [group][variant][joint]
   int valid[2];
   for (int grp = 0; grp < 2; ++grp) {
     valid[grp] = GroupAt(b, grp, s, c, q_near, qs[grp], nullptr);
     if (valid[grp] == 0) return 0;
   }
   int mask = 0;
-  for (int combo = 0; combo < 4; ++combo) {
-    const int si = combo / 2, wi = combo % 2;
-    if (!(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
+  for (int combo = 0; combo < 8; ++combo) {
+    const int e = combo / 4, si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;
+    if (!q4_ok[e] || !(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
     JointVector& v = (*q)[combo];
     for (int t = 0; t < 3; ++t) {
       v[t] = qs[0][si][t];
       v[4 + t] = qs[1][wi][t];
     }
-    v[3] = q4;
+    v[3] = q4[e];
     mask |= 1 << combo;
   }
   return mask;
@@ -562,27 +572,28 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
 int AnalyticSrsIk::CostsAt(const Branch& b, double psi, const JointVector& q_near,
                            double* cost, double* slope) const {
   const double s = std::sin(psi), c = std::cos(psi);
-  // Per group and sign: the cost of its three joints and its slope; the combinations add up.
-  double gc[2][2], gs[2][2];
+  // Per group and variant: the cost of its three joints and its slope; the combinations add
+  // up.
+  double gc[2][4], gs[2][4];
   int valid[2];
   for (int grp = 0; grp < 2; ++grp) {
-    double q[2][3], dq[2][3];
+    double q[4][3], dq[4][3];
     valid[grp] = GroupAt(b, grp, s, c, q_near, q, dq);
     if (valid[grp] == 0) return 0;
     const int j1 = grp == 0 ? 0 : 4;
-    for (int k = 0; k < 2; ++k) {
-      if (!(valid[grp] & (1 << k))) continue;
-      gc[grp][k] = gs[grp][k] = 0;
+    for (int v = 0; v < 4; ++v) {
+      if (!(valid[grp] & (1 << v))) continue;
+      gc[grp][v] = gs[grp][v] = 0;
       for (int t = 0; t < 3; ++t) {
-        const double e = q[k][t] - q_near[j1 + t];
-        gc[grp][k] += e * e;
-        gs[grp][k] += 2.0 * e * dq[k][t];
+        const double e = q[v][t] - q_near[j1 + t];
+        gc[grp][v] += e * e;
+        gs[grp][v] += 2.0 * e * dq[v][t];
       }
     }
   }
   int mask = 0;
-  for (int combo = 0; combo < 4; ++combo) {
-    const int si = combo / 2, wi = combo % 2;
+  for (int combo = 0; combo < 8; ++combo) {
+    const int e = combo / 4, si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;
     if (!(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
     cost[combo] = gc[0][si] + gc[1][wi];
     slope[combo] = gs[0][si] + gs[1][wi];
@@ -637,99 +648,90 @@ struct Hermite {
 
 std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& X_WT,
                                                        const JointVector& q_near) const {
-  // The cost is smooth in psi on each feasible arc (away from the singular points of a middle
-  // joint), and CostsAt gives its exact slope. Per elbow branch: a coarse grid started at the
-  // psi whose shoulder rotation is nearest q_near's finds the basins from the cubic Hermite
-  // interpolant between neighbours (or a descent into an infeasible neighbour: a minimum on
-  // a limit); the most promising basins are then solved by safeguarded cubic interpolation on
-  // the bracket, and a minimum on a limit is placed on the exact limit crossing (a root of
-  // the interval analysis). Near a singular point of a middle joint the grid is too coarse:
-  // extra samples at the scale of the singularity find the basins there. The second elbow
-  // branch is skipped when a lower bound of its cost exceeds the best cost found.
+  // One arm-angle family serves both elbow signs: (q1, q2, q3 + pi, -q4, q5 - pi, q6, q7)
+  // reaches the same pose as q (Rz(pi) Ry(-q4) Rz(-pi) = Ry(q4)), so every evaluation gives
+  // the eight (elbow, shoulder, wrist) combinations from one set of atan2/acos. The cost is
+  // smooth in psi on each feasible arc (away from the singular points of a middle joint), and
+  // CostsAt gives its exact slope. A 12-point grid started at the psi whose shoulder rotation
+  // is nearest q_near's finds the basins from the cubic Hermite interpolant between
+  // neighbours (or a descent into an infeasible neighbour: a minimum on a limit); the most
+  // promising basins are then solved by safeguarded cubic interpolation on the bracket, and a
+  // minimum on a limit is placed on the exact limit crossing (a root of the interval
+  // analysis). Near a singular point of a middle joint the grid is too coarse: extra samples
+  // at the scale of the singularity find the basins there.
   Eigen::Matrix3d R07;
   Eigen::Vector3d p_CW;
   if (!WristTarget(X_WT, &R07, &p_CW)) return std::nullopt;
-  const auto zyz = [&](int j) -> Eigen::Matrix3d {
-    return Rz(g_.sign[j] * q_near[j]) * Ry(g_.sign[j + 1] * q_near[j + 1]) *
-           Rz(g_.sign[j + 2] * q_near[j + 2]);
-  };
-  const Eigen::Matrix3d R03_near = zyz(0), R47_near = zyz(4);
+  Branch b;
+  if (!MakeBranch(R07, p_CW, 1, &b) && !MakeBranch(R07, p_CW, -1, &b)) return std::nullopt;
   const ArmChain& chain = robot_.arm(arm_);
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::array<Branch, 2> branches;
-  std::array<double, 2> elbow_cost{kInf, kInf}, bound{kInf, kInf}, psi_star{0, 0};
-  for (int bi = 0; bi < 2; ++bi) {
-    Branch& b = branches[bi];
-    if (!MakeBranch(R07, p_CW, bi == 0 ? 1 : -1, &b)) continue;
-    if (bi == 1 && b.q4 == 0.0) break;  // both elbow signs are one configuration
+  // The elbow term of the branch (0) and of its twins (1): q4 does not depend on psi.
+  double elbow_cost[2] = {kInf, kInf};
+  for (int e = 0; e < 2; ++e) {
+    if (e == 1 && b.q4 == 0.0) break;  // the twins are the branch itself at psi + pi
     double q4 = 0;
-    if (!WrapNear(g_.sign[3] * b.q4, chain.joints[3].lower, chain.joints[3].upper, q_near[3],
-                  &q4)) {
-      continue;
+    if (WrapNear(g_.sign[3] * (e == 0 ? b.q4 : -b.q4), chain.joints[3].lower,
+                 chain.joints[3].upper, q_near[3], &q4)) {
+      elbow_cost[e] = (q4 - q_near[3]) * (q4 - q_near[3]);
     }
-    elbow_cost[bi] = (q4 - q_near[3]) * (q4 - q_near[3]);
-    // A lower bound of the group costs: the angular velocity of a z-y-z group is at most
-    // sqrt(2) |dq| (the middle axis is perpendicular to both outer ones), so |dq|^2 >= theta^2
-    // / 2 for the rotation angle theta between its rotations at q_near and at q. Over psi,
-    // trace(R_near^T R(psi)) = a sin + b cos + c is at most c + hypot(a, b) = 1 + 2 cos theta.
-    const auto min_angle = [](const Eigen::Matrix3d& R_near, const Eigen::Matrix3d& A,
-                              const Eigen::Matrix3d& B, const Eigen::Matrix3d& C, double* a,
-                              double* bb) {
-      *a = R_near.cwiseProduct(A).sum();
-      *bb = R_near.cwiseProduct(B).sum();
-      const double t = R_near.cwiseProduct(C).sum() + std::hypot(*a, *bb);
-      return std::acos(Clamp1(0.5 * (t - 1.0)));
-    };
-    double a = 0, c = 0, aw = 0, cw = 0;
-    const double theta_s = min_angle(R03_near, b.As, b.Bs, b.Cs, &a, &c);
-    const double theta_w = min_angle(R47_near, b.Aw, b.Bw, b.Cw, &aw, &cw);
-    psi_star[bi] = std::atan2(a, c);
-    bound[bi] = elbow_cost[bi] + 0.5 * (theta_s * theta_s + theta_w * theta_w);
   }
-  const int first = bound[1] < bound[0] ? 1 : 0;
+  const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
+                                   Rz(g_.sign[2] * q_near[2]);
 
   double best_cost = kInf, best_psi = 0;
-  int best_bi = 0, best_combo = 0;
-  double cost[4], slope[4];
+  int best_combo = 0;
+  double cost[8], slope[8];
   // The cost point of a combination from the last CostsAt (mask), keeping the best.
-  const auto point = [&](int bi, int mask, int combo, double psi) {
+  const auto point = [&](int mask, int combo, double psi) {
     CostPoint p;
     p.psi = psi;
-    if (!(mask & (1 << combo))) return p;
+    const double elbow = elbow_cost[combo / 4];
+    if (!(mask & (1 << combo)) || elbow == kInf) return p;
     p.feasible = true;
-    p.cost = cost[combo] + elbow_cost[bi];
+    p.cost = cost[combo] + elbow;
     p.slope = slope[combo];
     if (p.cost < best_cost) {
       best_cost = p.cost;
       best_psi = psi;
-      best_bi = bi;
       best_combo = combo;
     }
     return p;
   };
-  const auto eval = [&](int bi, int combo, double psi) {
-    return point(bi, CostsAt(branches[bi], psi, q_near, cost, slope), combo, psi);
+  const auto eval = [&](int combo, double psi) {
+    return point(CostsAt(b, psi, q_near, cost, slope), combo, psi);
   };
-  // The sorted critical angles of each branch (limit crossings), computed when first needed.
-  double crit[2][32];
-  int n_crit[2] = {-1, -1};
-  // The arm angle where combination `combo`, feasible at `from`, first leaves its limits on
-  // the way to `to`: the nearest critical angle beyond which the exact test fails.
-  const auto limit_crossing = [&](int bi, int combo, double from, double to, double* out) {
-    if (n_crit[bi] < 0) n_crit[bi] = CriticalAngles(branches[bi], crit[bi]);
-    const int need = (1 << (combo / 2)) | (4 << (combo % 2));
+  // The sorted critical angles (limit crossings; those of the twins are among them, as the
+  // roots of an outer joint's limit come with the opposite angle), computed when first needed.
+  double crit[32];
+  int n_crit = -1;
+  // True when the combination is within the limits at psi, by the exact test; the twins'
+  // group rotations are R03 Rz(pi) and Rz(pi) R47.
+  const auto within_limits = [&](int combo, double psi) {
+    const double s = std::sin(psi), c = std::cos(psi);
+    Eigen::Matrix3d Rs = b.As * s + b.Bs * c + b.Cs, Rw = b.Aw * s + b.Bw * c + b.Cw;
+    if (combo >= 4) {
+      Rs.leftCols<2>() *= -1.0;
+      Rw.topRows<2>() *= -1.0;
+    }
+    return (GroupBits(Rs, 0) & (1 << (combo / 2) % 2)) && (GroupBits(Rw, 4) & (1 << combo % 2));
+  };
+  // The arm angle where a combination, feasible at `from`, first leaves its limits on the way
+  // to `to`: the nearest critical angle beyond which the exact test fails.
+  const auto limit_crossing = [&](int combo, double from, double to, double* out) {
+    if (n_crit < 0) n_crit = CriticalAngles(b, crit);
     const double dir = to > from ? 1.0 : -1.0;
     double at = from;
     for (;;) {
       double next = to;
-      for (int i = 0; i < n_crit[bi]; ++i) {
+      for (int i = 0; i < n_crit; ++i) {
         for (int k = -1; k <= 2; ++k) {
-          const double r = crit[bi][i] + kTwoPi * k;
+          const double r = crit[i] + kTwoPi * k;
           if ((r - at) * dir > 0 && (next - r) * dir > 0) next = r;
         }
       }
       if (next == to) return false;
-      if ((Feasibility(branches[bi], next + 1e-9 * dir) & need) != need) {
+      if (!within_limits(combo, next + 1e-9 * dir)) {
         *out = next;
         return true;
       }
@@ -737,10 +739,10 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     }
   };
   // Refines a basin of one combination between lo and hi (lo.psi < hi.psi).
-  const auto refine = [&](int bi, int combo, CostPoint lo, CostPoint hi, double t_min) {
+  const auto refine = [&](int combo, CostPoint lo, CostPoint hi, double t_min) {
     if (lo.feasible && hi.feasible && !(lo.slope < 0 && hi.slope > 0)) {
       // A dip the interpolant predicts between slopes of one sign: split it at its minimum.
-      const CostPoint m = eval(bi, combo, lo.psi + t_min * (hi.psi - lo.psi));
+      const CostPoint m = eval(combo, lo.psi + t_min * (hi.psi - lo.psi));
       if (!m.feasible) return;
       if (lo.slope < 0 && m.slope > 0) {
         hi = m;
@@ -753,11 +755,10 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     if (!lo.feasible || !hi.feasible) {
       // Descending into a limit: the cost on the limit, or an interior minimum before it.
       const bool up = lo.feasible;  // the feasible end descends towards the other
-      const CostPoint& f = up ? lo : hi;
       double r = 0;
-      if (!limit_crossing(bi, combo, f.psi, up ? hi.psi : lo.psi, &r)) return;
-      CostPoint m = eval(bi, combo, r);
-      if (!m.feasible) m = eval(bi, combo, r + (up ? -1e-7 : 1e-7));  // rounding of the root
+      if (!limit_crossing(combo, up ? lo.psi : hi.psi, up ? hi.psi : lo.psi, &r)) return;
+      CostPoint m = eval(combo, r);
+      if (!m.feasible) m = eval(combo, r + (up ? -1e-7 : 1e-7));  // rounding of the root
       if (!m.feasible || (up ? m.slope <= 0 : m.slope >= 0)) return;
       (up ? hi : lo) = m;  // the slope turned before the limit
     }
@@ -769,40 +770,41 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       if (!(h > 1e-12)) return;
       double t = 0.5;
       if (!Hermite(lo, hi).Minimum(&t)) t = 0.5;
-      const CostPoint m = eval(bi, combo, lo.psi + t * h);
+      const CostPoint m = eval(combo, lo.psi + t * h);
       if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
       (m.slope < 0 ? lo : hi) = m;
       const double curvature = (hi.slope - lo.slope) / (hi.psi - lo.psi);
       if (m.slope * m.slope < 2.0 * curvature * (1e-16 + 1e-12 * m.cost)) return;
     }
   };
-  // The three most promising basins between neighbouring samples: an interior minimum of
-  // the interpolant, or a descent into an infeasible neighbour (a minimum on a limit).
+  // The most promising basins between neighbouring samples: an interior minimum of the
+  // interpolant, or a descent into an infeasible neighbour (a minimum on a limit).
   struct Candidate {
     double estimate;
     int combo;
     CostPoint lo, hi;
     double t_min;  // the interpolant's minimum, in (0, 1) from lo to hi
   };
-  std::array<Candidate, 3> candidates;
+  constexpr int kCandidates = 4;
+  std::array<Candidate, kCandidates> candidates;
   int n_candidates = 0;
   const auto add = [&](const Candidate& c) {
-    int i = std::min(n_candidates, 2);
-    if (n_candidates == 3 && !(c.estimate < candidates[2].estimate)) return;
+    if (n_candidates == kCandidates && !(c.estimate < candidates.back().estimate)) return;
+    int i = std::min(n_candidates, kCandidates - 1);
     for (; i > 0 && c.estimate < candidates[i - 1].estimate; --i) candidates[i] = candidates[i - 1];
     candidates[i] = c;
-    n_candidates = std::min(n_candidates + 1, 3);
+    n_candidates = std::min(n_candidates + 1, kCandidates);
   };
   // Evaluates the arm angles psi[0..n) (increasing; with `circular`, psi[n-1] neighbours
   // psi[0] + 2 pi) and collects the basins between neighbours.
-  const auto sample = [&](int bi, const double* psi, int n, bool circular) {
-    std::array<std::array<CostPoint, 4>, 12> run;
+  const auto sample = [&](const double* psi, int n, bool circular) {
+    std::array<std::array<CostPoint, 8>, 12> run;
     for (int k = 0; k < n; ++k) {
-      const int mask = CostsAt(branches[bi], psi[k], q_near, cost, slope);
-      for (int combo = 0; combo < 4; ++combo) run[k][combo] = point(bi, mask, combo, psi[k]);
+      const int mask = CostsAt(b, psi[k], q_near, cost, slope);
+      for (int combo = 0; combo < 8; ++combo) run[k][combo] = point(mask, combo, psi[k]);
     }
     for (int k = 0; k + 1 < n || (circular && k < n); ++k) {
-      for (int combo = 0; combo < 4; ++combo) {
+      for (int combo = 0; combo < 8; ++combo) {
         const CostPoint& x = run[k][combo];
         CostPoint y = run[(k + 1) % n][combo];
         if (k + 1 == n) y.psi += kTwoPi;
@@ -823,65 +825,57 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     }
   };
   // Refines the best basins: those that may beat the best sample by more than a little.
-  const auto refine_best = [&](int bi) {
+  const auto refine_best = [&] {
     for (int i = 0; i < n_candidates; ++i) {
       if (candidates[i].estimate > 1.5 * best_cost + 1e-3) break;
-      refine(bi, candidates[i].combo, candidates[i].lo, candidates[i].hi, candidates[i].t_min);
+      refine(candidates[i].combo, candidates[i].lo, candidates[i].hi, candidates[i].t_min);
     }
     n_candidates = 0;
   };
 
   constexpr int kGrid = 12;  // samples per full turn
-  bool searched = false;
-  for (int order = 0; order < 2; ++order) {
-    const int bi = order == 0 ? first : 1 - first;
-    if (!(bound[bi] < best_cost)) continue;
-    const Branch& b = branches[bi];
-    searched = true;
-    double psi[kGrid];
-    for (int k = 0; k < kGrid; ++k) psi[k] = psi_star[bi] + k * (kTwoPi / kGrid);
-    sample(bi, psi, kGrid, true);
-    // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
-    // range of the order of its sine there: the grid cannot see that, so sample the
-    // neighbourhood of each such extremum of R22(psi) at that scale.
-    for (int grp = 0; grp < 2; ++grp) {
-      const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
-      const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
-      const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
-      if (std::hypot(A(2, 2), B(2, 2)) < 1e-15) continue;
-      const double phi = std::atan2(A(2, 2), B(2, 2));
-      for (double e : {phi, phi + kPi}) {
-        const double r22 = A(2, 2) * std::sin(e) + B(2, 2) * std::cos(e) + C(2, 2);
-        const double sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
-        if (sine > 0.2) continue;
-        const double w = std::max(sine, 1e-9);
-        const double near[] = {e - 3 * w, e - w, e - 0.3 * w, e, e + 0.3 * w, e + w, e + 3 * w};
-        sample(bi, near, 7, false);
-      }
+  const double psi_star = std::atan2(R03_near.cwiseProduct(b.As).sum(),
+                                     R03_near.cwiseProduct(b.Bs).sum());
+  double psi[kGrid];
+  for (int k = 0; k < kGrid; ++k) psi[k] = psi_star + k * (kTwoPi / kGrid);
+  sample(psi, kGrid, true);
+  // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
+  // range of the order of its sine there: the grid cannot see that, so sample the
+  // neighbourhood of each such extremum of R22(psi) = a sin + b cos + c (c +- hypot(a, b))
+  // at that scale.
+  for (int grp = 0; grp < 2; ++grp) {
+    const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
+    const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
+    const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
+    const double amplitude = std::hypot(A(2, 2), B(2, 2));
+    if (amplitude < 1e-15) continue;
+    for (int side = 0; side < 2; ++side) {
+      const double r22 = side == 0 ? C(2, 2) + amplitude : C(2, 2) - amplitude;
+      const double sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
+      if (sine > 0.2) continue;
+      const double e = std::atan2(A(2, 2), B(2, 2)) + side * kPi;
+      const double w = std::max(sine, 1e-9);
+      const double near[] = {e - 3 * w, e - w, e - 0.3 * w, e, e + 0.3 * w, e + w, e + 3 * w};
+      sample(near, 7, false);
     }
-    refine_best(bi);
   }
-  if (!searched) return std::nullopt;
+  refine_best();
   if (best_cost == kInf) {
     // The samples missed every feasible arc (they are thin): sample inside the arcs found by
     // the exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
-    for (int bi = 0; bi < 2; ++bi) {
-      if (elbow_cost[bi] == kInf) continue;
-      if (n_crit[bi] < 0) n_crit[bi] = CriticalAngles(branches[bi], crit[bi]);
-      const int n = n_crit[bi];
-      for (int i = 0; i < n; ++i) {
-        const double lo = crit[bi][i], hi = (i + 1 < n) ? crit[bi][i + 1] : crit[bi][0] + kTwoPi;
-        if (!(hi > lo)) continue;
-        double inside[5];
-        for (int k = 0; k < 5; ++k) inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
-        sample(bi, inside, 5, false);
-      }
-      refine_best(bi);
+    if (n_crit < 0) n_crit = CriticalAngles(b, crit);
+    for (int i = 0; i < n_crit; ++i) {
+      const double lo = crit[i], hi = (i + 1 < n_crit) ? crit[i + 1] : crit[0] + kTwoPi;
+      if (!(hi > lo)) continue;
+      double inside[5];
+      for (int k = 0; k < 5; ++k) inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
+      sample(inside, 5, false);
     }
+    refine_best();
   }
   if (best_cost == kInf) return std::nullopt;
-  std::array<JointVector, 4> q;
-  const int mask = SolutionsAt(branches[best_bi], best_psi, q_near, &q);
+  std::array<JointVector, 8> q;
+  const int mask = SolutionsAt(b, best_psi, q_near, &q);
   // The same angles as the search's evaluation, so the combination is within the limits.
   CTAMP_DEMAND(mask & (1 << best_combo));
   return q[best_combo];
@@ -955,7 +949,7 @@ std::vector<ArmAngleSolution> AnalyticSrsIk::SampledSolutions(const Eigen::Isome
   if (!WristTarget(X_WT, &R07, &p_CW)) return out;
   const ArmChain& chain = robot_.arm(arm_);
   const JointVector mid = 0.5 * (chain.LowerLimits() + chain.UpperLimits());
-  std::array<JointVector, 4> q;
+  std::array<JointVector, 8> q;
   Branch b;
   for (int elbow : {1, -1}) {
     if (!MakeBranch(R07, p_CW, elbow, &b)) continue;

@@ -103,19 +103,21 @@ class AnalyticSrsIk final : public IkSolver {
   int CriticalAngles(const Branch& b, double* out, int groups = 3) const;
   // Canonical wrist target; false when the wrist is out of reach for both elbow signs.
   bool WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* R07, Eigen::Vector3d* p_CW) const;
-  // URDF joint angles of the four (shoulder, wrist) sign combinations at psi, index
-  // 2 * (shoulder < 0) + (wrist < 0), wrapped into the limits nearest q_near. Returns the bit
-  // mask of the combinations within the limits.
+  // URDF joint angles at psi of the eight combinations 4 * (elbow twin) + 2 * (shoulder < 0) +
+  // (wrist < 0), wrapped into the limits nearest q_near: 0-3 on the branch, 4-7 their elbow
+  // twins (q3 + pi, -q4, q5 - pi: the same pose on the other elbow sign). Returns the bit mask
+  // of the combinations within the limits.
   int SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                  std::array<JointVector, 4>* q) const;
+                  std::array<JointVector, 8>* q) const;
   // The search's evaluation: per combination (index as SolutionsAt) the cost
   // |q - q_near|^2 of the shoulder and wrist joints and its derivative by psi, without
   // forming the joint vectors. Returns the bit mask of the combinations within the limits.
   int CostsAt(const Branch& b, double psi, const JointVector& q_near, double* cost,
               double* slope) const;
-  // URDF angles q[k] of one group (0 shoulder, 1 wrist) for its signs k (0 +, 1 -) at the arm
-  // angle with sine s and cosine c, wrapped near q_near; with dq their derivatives by psi
-  // (zero at a singular point). Returns the bit mask of the signs within the limits.
+  // URDF angles q[v] of one group (0 shoulder, 1 wrist) at the arm angle with sine s and
+  // cosine c, for the variants v = 2 * twin + k of sign k (0 +, 1 -) and the elbow twin
+  // (joint 3 or 5 turned by pi), wrapped near q_near; with dq their derivatives by psi (zero
+  // at a singular point). Returns the bit mask of the variants within the limits.
   int GroupAt(const Branch& b, int grp, double s, double c, const JointVector& q_near,
               double (*q)[3], double (*dq)[3]) const;
 
