@@ -487,53 +487,67 @@ int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
   const auto at = [&](int r, int k) { return A(r, k) * s + B(r, k) * c + C(r, k); };
   const double r02 = at(0, 2), r12 = at(1, 2), r20 = at(2, 0), r21 = at(2, 1), r22 = at(2, 2);
   const double sin2 = r02 * r02 + r12 * r12;
-  const bool singular = sin2 < 1e-14;
-  double plus[3] = {0, 0, 0}, slope[3] = {0, 0, 0};
-  if (!singular) {  // the - sign is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
-    plus[1] = std::acos(Clamp1(r22));
-    plus[0] = std::atan2(r12, r02);
-    plus[2] = std::atan2(r21, -r20);
-    if (dq != nullptr) {  // d/dpsi of atan2 and acos, with R' = A cos - B sin
-      const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
-      slope[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
-      slope[1] = -diff(2, 2) / std::sqrt(sin2);
-      slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
-    }
-  }
-  // The elbow twin turns joint 3 (shoulder) or joint 5 (wrist) by pi.
-  const int twin_joint = grp == 0 ? 2 : 0;
-  int valid = 0;
-  for (int v = 0; v < 4; ++v) {
-    const int k = v % 2;
-    const bool twin = v >= 2;
-    double a[3];
-    if (singular) {  // the outer joints are not functions of psi here: no derivative
+  if (sin2 < 1e-14) {  // singular: atan2 of the outer joints is dominated by rounding
+    int valid = 0;
+    for (int v = 0; v < 4; ++v) {  // the outer joints are not functions of psi: no derivative
       Eigen::Matrix3d R = A * s + B * c + C;
-      if (twin) {  // R Rz(pi) for the shoulder, Rz(pi) R for the wrist
+      if (v >= 2) {  // the elbow twin: R Rz(pi) for the shoulder, Rz(pi) R for the wrist
         if (grp == 0) {
           R.leftCols<2>() *= -1.0;
         } else {
           R.topRows<2>() *= -1.0;
         }
       }
-      if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], g_.sign[j1] * q_near[j1],
-                       g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
+      double a[3];
+      if (!GroupAngles(R, v % 2 == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1],
+                       g_.sign[j1] * q_near[j1], g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
         continue;
       }
-    } else {
-      a[0] = k == 0 ? plus[0] : plus[0] + kPi;
-      a[1] = k == 0 ? plus[1] : -plus[1];
-      a[2] = k == 0 ? plus[2] : plus[2] + kPi;
-      if (twin) a[twin_joint] += kPi;
+      bool ok = true;
+      for (int t = 0; t < 3 && ok; ++t) {
+        const int i = j1 + t;
+        ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper,
+                      q_near[i], &q[v][t]);
+        if (dq != nullptr) dq[v][t] = 0.0;
+      }
+      if (ok) valid |= 1 << v;
     }
-    bool ok = true;
-    for (int t = 0; t < 3 && ok; ++t) {
-      const int i = j1 + t;
-      ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper, q_near[i],
-                    &q[v][t]);
-      if (dq != nullptr) dq[v][t] = g_.sign[i] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
+    return valid;
+  }
+  // One set of atan2/acos serves every variant.
+  const double plus[3] = {std::atan2(r12, r02), std::acos(Clamp1(r22)), std::atan2(r21, -r20)};
+  double slope[3] = {0, 0, 0};
+  if (dq != nullptr) {  // d/dpsi of atan2 and acos, with R' = A cos - B sin
+    const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
+    slope[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
+    slope[1] = -diff(2, 2) / std::sqrt(sin2);
+    slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
+  }
+  // Each joint takes one of two angles modulo 2 pi in the variants: the outer ones a or
+  // a + pi, the middle one +-a2. The - sign is (a1 + pi, -a2, a3 + pi); the elbow twin turns
+  // joint 3 (shoulder) or joint 5 (wrist) by pi. wrapped[t][h], ok[t][h]: joint t's angle h.
+  double wrapped[3][2];
+  bool ok[3][2];
+  for (int t = 0; t < 3; ++t) {
+    const int i = j1 + t;
+    for (int h = 0; h < 2; ++h) {
+      const double a = t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi;
+      ok[t][h] = WrapNear(g_.sign[i] * a, chain.joints[i].lower, chain.joints[i].upper,
+                          q_near[i], &wrapped[t][h]);
     }
-    if (ok) valid |= 1 << v;
+  }
+  const int twin_joint = grp == 0 ? 2 : 0;
+  int valid = 0;
+  for (int v = 0; v < 4; ++v) {
+    const int k = v % 2;
+    bool within = true;
+    for (int t = 0; t < 3; ++t) {
+      const int h = (t == twin_joint && v >= 2) ? 1 - k : k;
+      within = within && ok[t][h];
+      q[v][t] = wrapped[t][h];
+      if (dq != nullptr) dq[v][t] = g_.sign[j1 + t] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
+    }
+    if (within) valid |= 1 << v;
   }
   return valid;
 }
@@ -607,10 +621,10 @@ namespace {
 // One evaluation of the cost J(psi) = |q(psi) - q_near|^2 of one (branch, combination), with
 // its slope J'(psi); infeasible arm angles have no cost.
 struct CostPoint {
-  double psi = 0;
-  bool feasible = false;
-  double cost = std::numeric_limits<double>::infinity();
-  double slope = 0;
+  double psi;
+  bool feasible;
+  double cost;  // infinite where infeasible
+  double slope;
 };
 
 // The cubic Hermite interpolant of the cost between two feasible points a and b, in
@@ -684,13 +698,9 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   double cost[8], slope[8];
   // The cost point of a combination from the last CostsAt (mask), keeping the best.
   const auto point = [&](int mask, int combo, double psi) {
-    CostPoint p;
-    p.psi = psi;
     const double elbow = elbow_cost[combo / 4];
-    if (!(mask & (1 << combo)) || elbow == kInf) return p;
-    p.feasible = true;
-    p.cost = cost[combo] + elbow;
-    p.slope = slope[combo];
+    if (!(mask & (1 << combo)) || elbow == kInf) return CostPoint{psi, false, kInf, 0.0};
+    const CostPoint p{psi, true, cost[combo] + elbow, slope[combo]};
     if (p.cost < best_cost) {
       best_cost = p.cost;
       best_psi = psi;
