@@ -749,6 +749,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     }
   };
   // Refines a basin of one combination between lo and hi (lo.psi < hi.psi).
+  constexpr double kDecreaseMargin = 3.0;
   const auto refine = [&](int combo, CostPoint lo, CostPoint hi, double t_min) {
     if (lo.feasible && hi.feasible && !(lo.slope < 0 && hi.slope > 0)) {
       // A dip the interpolant predicts between slopes of one sign: split it at its minimum.
@@ -774,7 +775,8 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     }
     // Interior: slope(lo) < 0 < slope(hi). Each step goes to the minimum of the cubic
     // interpolant (order about 2; bisection when it falls outside), until Newton's estimate
-    // of the remaining decrease, slope^2 / (2 curvature), is negligible.
+    // of the remaining decrease, slope^2 / (2 curvature), is negligible, or shows that the
+    // basin cannot beat the best cost found (by a margin for the estimate's error).
     for (int it = 0; it < 12; ++it) {
       const double h = hi.psi - lo.psi;
       if (!(h > 1e-12)) return;
@@ -783,8 +785,9 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       const CostPoint m = eval(combo, lo.psi + t * h);
       if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
       (m.slope < 0 ? lo : hi) = m;
-      const double curvature = (hi.slope - lo.slope) / (hi.psi - lo.psi);
-      if (m.slope * m.slope < 2.0 * curvature * (1e-16 + 1e-12 * m.cost)) return;
+      const double decrease = m.slope * m.slope / (2.0 * (hi.slope - lo.slope) / (hi.psi - lo.psi));
+      if (decrease < 1e-16 + 1e-12 * m.cost) return;
+      if (m.cost - kDecreaseMargin * decrease > best_cost) return;
     }
   };
   // The most promising basins between neighbouring samples: an interior minimum of the
