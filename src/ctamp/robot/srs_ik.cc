@@ -584,22 +584,22 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
 }
 
 int AnalyticSrsIk::CostsAt(const Branch& b, double psi, const JointVector& q_near,
-                           double* cost, double* slope) const {
+                           double* cost, double* slope, double (*q)[4][3]) const {
   const double s = std::sin(psi), c = std::cos(psi);
   // Per group and variant: the cost of its three joints and its slope; the combinations add
   // up.
   double gc[2][4], gs[2][4];
   int valid[2];
   for (int grp = 0; grp < 2; ++grp) {
-    double q[4][3], dq[4][3];
-    valid[grp] = GroupAt(b, grp, s, c, q_near, q, dq);
+    double dq[4][3];
+    valid[grp] = GroupAt(b, grp, s, c, q_near, q[grp], dq);
     if (valid[grp] == 0) return 0;
     const int j1 = grp == 0 ? 0 : 4;
     for (int v = 0; v < 4; ++v) {
       if (!(valid[grp] & (1 << v))) continue;
       gc[grp][v] = gs[grp][v] = 0;
       for (int t = 0; t < 3; ++t) {
-        const double e = q[v][t] - q_near[j1 + t];
+        const double e = q[grp][v][t] - q_near[j1 + t];
         gc[grp][v] += e * e;
         gs[grp][v] += 2.0 * e * dq[v][t];
       }
@@ -628,9 +628,8 @@ struct CostPoint {
 };
 
 // The cubic Hermite interpolant of the cost between two feasible points a and b, in
-// t = (psi - a.psi) / (b.psi - a.psi): p(t) = J(a) + m0 t + c2 t^2 + c3 t^3. Costs and slopes
-// at both ends see a basin between samples whose slopes have the same sign, and estimate
-// its depth, so that a coarse grid finds what a sign test needs a fine one for.
+// t = (psi - a.psi) / (b.psi - a.psi): p(t) = J(a) + m0 t + c2 t^2 + c3 t^3. It estimates the
+// depth of a basin between grid samples (to rank the basins) and steps the refinement.
 struct Hermite {
   double j0, m0, c2, c3;
   Hermite(const CostPoint& a, const CostPoint& b) {
@@ -680,36 +679,40 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   if (!MakeBranch(R07, p_CW, 1, &b) && !MakeBranch(R07, p_CW, -1, &b)) return std::nullopt;
   const ArmChain& chain = robot_.arm(arm_);
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  // The elbow term of the branch (0) and of its twins (1): q4 does not depend on psi.
-  double elbow_cost[2] = {kInf, kInf};
+  // The elbow angle and term of the branch (0) and of its twins (1): q4 does not depend on
+  // psi.
+  double elbow_q4[2] = {0, 0}, elbow_cost[2] = {kInf, kInf};
   for (int e = 0; e < 2; ++e) {
     if (e == 1 && b.q4 == 0.0) break;  // the twins are the branch itself at psi + pi
-    double q4 = 0;
     if (WrapNear(g_.sign[3] * (e == 0 ? b.q4 : -b.q4), chain.joints[3].lower,
-                 chain.joints[3].upper, q_near[3], &q4)) {
-      elbow_cost[e] = (q4 - q_near[3]) * (q4 - q_near[3]);
+                 chain.joints[3].upper, q_near[3], &elbow_q4[e])) {
+      elbow_cost[e] = (elbow_q4[e] - q_near[3]) * (elbow_q4[e] - q_near[3]);
     }
   }
   const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
                                    Rz(g_.sign[2] * q_near[2]);
 
-  double best_cost = kInf, best_psi = 0;
-  int best_combo = 0;
-  double cost[8], slope[8];
-  // The cost point of a combination from the last CostsAt (mask), keeping the best.
+  double best_cost = kInf;
+  JointVector best_q = q_near;
+  double cost[8], slope[8], angles[2][4][3];
+  // The cost point of a combination from the last CostsAt (mask, angles), keeping the best.
   const auto point = [&](int mask, int combo, double psi) {
-    const double elbow = elbow_cost[combo / 4];
-    if (!(mask & (1 << combo)) || elbow == kInf) return CostPoint{psi, false, kInf, 0.0};
-    const CostPoint p{psi, true, cost[combo] + elbow, slope[combo]};
+    const int e = combo / 4;
+    if (!(mask & (1 << combo)) || elbow_cost[e] == kInf) return CostPoint{psi, false, kInf, 0.0};
+    const CostPoint p{psi, true, cost[combo] + elbow_cost[e], slope[combo]};
     if (p.cost < best_cost) {
       best_cost = p.cost;
-      best_psi = psi;
-      best_combo = combo;
+      const int si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;  // as in CostsAt
+      for (int t = 0; t < 3; ++t) {
+        best_q[t] = angles[0][si][t];
+        best_q[4 + t] = angles[1][wi][t];
+      }
+      best_q[3] = elbow_q4[e];
     }
     return p;
   };
   const auto eval = [&](int combo, double psi) {
-    return point(CostsAt(b, psi, q_near, cost, slope), combo, psi);
+    return point(CostsAt(b, psi, q_near, cost, slope, angles), combo, psi);
   };
   // The sorted critical angles (limit crossings; those of the twins are among them, as the
   // roots of an outer joint's limit come with the opposite angle), computed when first needed.
@@ -750,19 +753,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   };
   // Refines a basin of one combination between lo and hi (lo.psi < hi.psi).
   constexpr double kDecreaseMargin = 3.0;
-  const auto refine = [&](int combo, CostPoint lo, CostPoint hi, double t_min) {
-    if (lo.feasible && hi.feasible && !(lo.slope < 0 && hi.slope > 0)) {
-      // A dip the interpolant predicts between slopes of one sign: split it at its minimum.
-      const CostPoint m = eval(combo, lo.psi + t_min * (hi.psi - lo.psi));
-      if (!m.feasible) return;
-      if (lo.slope < 0 && m.slope > 0) {
-        hi = m;
-      } else if (m.slope < 0 && hi.slope > 0) {
-        lo = m;
-      } else {
-        return;
-      }
-    }
+  const auto refine = [&](int combo, CostPoint lo, CostPoint hi) {
     if (!lo.feasible || !hi.feasible) {
       // Descending into a limit: the cost on the limit, or an interior minimum before it.
       const bool up = lo.feasible;  // the feasible end descends towards the other
@@ -790,13 +781,14 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       if (m.cost - kDecreaseMargin * decrease > best_cost) return;
     }
   };
-  // The most promising basins between neighbouring samples: an interior minimum of the
-  // interpolant, or a descent into an infeasible neighbour (a minimum on a limit).
+  // The most promising basins between neighbouring samples: a slope sign change (an interior
+  // minimum, ranked by the interpolant's depth), or a descent into an infeasible neighbour (a
+  // minimum on a limit). Basins between samples whose slopes have one sign, which the
+  // interpolant could find, made no measurable difference on the 12-point grid.
   struct Candidate {
     double estimate;
     int combo;
     CostPoint lo, hi;
-    double t_min;  // the interpolant's minimum, in (0, 1) from lo to hi
   };
   constexpr int kCandidates = 4;
   std::array<Candidate, kCandidates> candidates;
@@ -813,7 +805,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   const auto sample = [&](const double* psi, int n, bool circular) {
     std::array<std::array<CostPoint, 8>, 12> run;
     for (int k = 0; k < n; ++k) {
-      const int mask = CostsAt(b, psi[k], q_near, cost, slope);
+      const int mask = CostsAt(b, psi[k], q_near, cost, slope, angles);
       for (int combo = 0; combo < 8; ++combo) run[k][combo] = point(mask, combo, psi[k]);
     }
     for (int k = 0; k + 1 < n || (circular && k < n); ++k) {
@@ -822,17 +814,16 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
         CostPoint y = run[(k + 1) % n][combo];
         if (k + 1 == n) y.psi += kTwoPi;
         if (x.feasible && y.feasible) {
+          if (!(x.slope < 0 && y.slope > 0)) continue;
+          // The depth of the interpolant's minimum (the minimum of the samples if rounding
+          // hides it).
           const Hermite p(x, y);
           double t = 0.5;
-          if (p.Minimum(&t)) {
-            add({p(t), combo, x, y, t});
-          } else if (x.slope < 0 && y.slope > 0) {  // rounding: the sign test still holds
-            add({std::min(x.cost, y.cost), combo, x, y, 0.5});
-          }
+          add({p.Minimum(&t) ? p(t) : std::min(x.cost, y.cost), combo, x, y});
         } else if (x.feasible && x.slope < 0) {
-          add({x.cost, combo, x, y, 0.5});
+          add({x.cost, combo, x, y});
         } else if (y.feasible && y.slope > 0) {
-          add({y.cost, combo, x, y, 0.5});
+          add({y.cost, combo, x, y});
         }
       }
     }
@@ -841,7 +832,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   const auto refine_best = [&] {
     for (int i = 0; i < n_candidates; ++i) {
       if (candidates[i].estimate > 1.5 * best_cost + 1e-3) break;
-      refine(candidates[i].combo, candidates[i].lo, candidates[i].hi, candidates[i].t_min);
+      refine(candidates[i].combo, candidates[i].lo, candidates[i].hi);
     }
     n_candidates = 0;
   };
@@ -887,11 +878,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     refine_best();
   }
   if (best_cost == kInf) return std::nullopt;
-  std::array<JointVector, 8> q;
-  const int mask = SolutionsAt(b, best_psi, q_near, &q);
-  // The same angles as the search's evaluation, so the combination is within the limits.
-  CTAMP_DEMAND(mask & (1 << best_combo));
-  return q[best_combo];
+  return best_q;
 }
 
 std::vector<ArmAngleInterval> AnalyticSrsIk::FeasibleIntervals(

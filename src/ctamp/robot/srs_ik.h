@@ -111,9 +111,10 @@ class AnalyticSrsIk final : public IkSolver {
                   std::array<JointVector, 8>* q) const;
   // The search's evaluation: per combination (index as SolutionsAt) the cost
   // |q - q_near|^2 of the shoulder and wrist joints and its derivative by psi, without
-  // forming the joint vectors. Returns the bit mask of the combinations within the limits.
+  // forming the joint vectors; q[group] as GroupAt. Returns the bit mask of the combinations
+  // within the limits.
   int CostsAt(const Branch& b, double psi, const JointVector& q_near, double* cost,
-              double* slope) const;
+              double* slope, double (*q)[4][3]) const;
   // URDF angles q[v] of one group (0 shoulder, 1 wrist) at the arm angle with sine s and
   // cosine c, for the variants v = 2 * twin + k of sign k (0 +, 1 -) and the elbow twin
   // (joint 3 or 5 turned by pi), wrapped near q_near; with dq their derivatives by psi (zero
