@@ -687,17 +687,18 @@ struct Hermite {
 
 std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& X_WT,
                                                        const JointVector& q_near) const {
-  // One arm-angle family serves both elbow signs: (q1, q2, q3 + pi, -q4, q5 - pi, q6, q7)
-  // reaches the same pose as q (Rz(pi) Ry(-q4) Rz(-pi) = Ry(q4)), so every evaluation gives
-  // the eight (elbow, shoulder, wrist) combinations from one set of atan2/acos. The cost is
-  // smooth in psi on each feasible arc (away from the singular points of a middle joint), and
-  // CostsAt gives its exact slope. A 12-point grid started at the psi whose shoulder rotation
-  // is nearest q_near's finds the basins from the cubic Hermite interpolant between
-  // neighbours (or a descent into an infeasible neighbour: a minimum on a limit); the most
-  // promising basins are then solved by safeguarded cubic interpolation on the bracket, and a
-  // minimum on a limit is placed on the exact limit crossing (a root of the interval
-  // analysis). Near a singular point of a middle joint the grid is too coarse: extra samples
-  // at the scale of the singularity find the basins there.
+  // One arm-angle family serves both elbow signs: in canonical angles (q1, q2, q3 + pi, -q4,
+  // q5 - pi, q6, q7) reaches the same pose as q (Rz(pi) Ry(-q4) Rz(-pi) = Ry(q4)), so every
+  // evaluation gives the eight (elbow, shoulder, wrist) combinations from one set of
+  // atan2/acos. The cost is smooth in psi on each feasible arc (away from the singular points
+  // of a middle joint), and CostsAt gives its exact slope. A 10-point grid started at the psi
+  // whose shoulder rotation is nearest q_near's finds the basins: a slope sign change between
+  // neighbours (ranked by the depth of their cubic Hermite interpolant) or a descent into an
+  // infeasible neighbour (a minimum on a limit). The most promising basins are solved by
+  // safeguarded cubic interpolation on the bracket, dropped as soon as Newton's estimate
+  // shows they cannot beat the best cost; a minimum on a limit is placed on the exact limit
+  // crossing (a root of the interval analysis). Near a singular point of a middle joint the
+  // grid is too coarse: extra samples at the scale of the singularity find the basins there.
   Eigen::Matrix3d R07;
   Eigen::Vector3d p_CW;
   if (!WristTarget(X_WT, &R07, &p_CW)) return std::nullopt;
@@ -810,7 +811,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   // The most promising basins between neighbouring samples: a slope sign change (an interior
   // minimum, ranked by the interpolant's depth), or a descent into an infeasible neighbour (a
   // minimum on a limit). Basins between samples whose slopes have one sign, which the
-  // interpolant could find, made no measurable difference on the 12-point grid.
+  // interpolant could find, made no measurable difference on this grid.
   struct Candidate {
     double estimate;
     int combo;
@@ -863,7 +864,9 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     n_candidates = 0;
   };
 
-  constexpr int kGrid = 12;  // samples per full turn
+  // Samples per full turn, for all eight combinations at once: 10 are as close to the dense
+  // reference as the former 12 per elbow sign; 8 miss clearly more minima.
+  constexpr int kGrid = 10;
   const double psi_star = std::atan2(R03_near.cwiseProduct(b.As).sum(),
                                      R03_near.cwiseProduct(b.Bs).sum());
   double psi[kGrid];

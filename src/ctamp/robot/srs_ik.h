@@ -66,14 +66,15 @@ class AnalyticSrsIk final : public IkSolver {
   /// measure zero, i.e. tangential contact with a limit). Rejects on the wrist distance first.
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override;
   /// A solution within limits close to q_near (a local minimum of |q - q_near| over the arm
-  /// angle, usually the global one): per elbow branch a 12-point arm-angle grid started at the
-  /// psi whose shoulder rotation is nearest q_near's, extra samples where a middle joint passes
-  /// near its singularity, then the best basins refined with the exact slope of the cost
-  /// (regula falsi) or, for a minimum on a joint limit, by bisection. The other elbow branch is
-  /// skipped when its elbow term alone exceeds the best cost. Exact whenever q_near is itself a
-  /// solution; thin arcs between grid points can be missed for *closeness* (never for
-  /// existence: when the samples find nothing, the arcs of the exact analysis are sampled, so
-  /// it succeeds whenever HasSolution does).
+  /// angle, usually the global one). Both elbow signs share one arm-angle family (the elbow
+  /// twin q3 + pi, -q4, q5 - pi), so each evaluation yields all eight branch combinations: a
+  /// 10-point grid started at the psi whose shoulder rotation is nearest q_near's, extra
+  /// samples where a middle joint passes near its singularity, then the best basins refined
+  /// by cubic interpolation on the exact slope of the cost (dropped once Newton's estimate
+  /// shows they cannot beat the best), or, for a minimum on a joint limit, placed on the exact
+  /// limit crossing. Exact whenever q_near is itself a solution; thin arcs between grid points
+  /// can be missed for *closeness* (never for existence: when the samples find nothing, the
+  /// arcs of the exact analysis are sampled, so it succeeds whenever HasSolution does).
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                           const JointVector& q_near) const override;
   bool IsAnalytic() const override { return true; }
