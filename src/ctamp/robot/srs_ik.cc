@@ -104,13 +104,12 @@ inline bool WrapNear(double angle, double lo, double hi, double near, double* ou
   constexpr double kSlack = 1e-9;
   if (hi - lo < kTwoPi - 2 * kSlack) {
     // The common case: at most one representative lies in the limits, so `near` is moot.
+    // Whole turns by steps, not by ceil: the angles are atan2/acos plus at most 2 pi, so the
+    // loops run once or twice, and this is the evaluation's hot spot.
     double a = angle;
-    if (a < lo - kSlack) {
-      a += kTwoPi * std::ceil((lo - kSlack - a) / kTwoPi);
-    } else if (a > hi + kSlack) {
-      a -= kTwoPi * std::ceil((a - hi - kSlack) / kTwoPi);
-    }
-    if (a < lo - kSlack || a > hi + kSlack) return false;
+    while (a > hi + kSlack) a -= kTwoPi;
+    while (a < lo - kSlack) a += kTwoPi;
+    if (a > hi + kSlack) return false;
     *out = a < lo ? lo : (a > hi ? hi : a);
     return true;
   }
