@@ -803,7 +803,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
       (m.slope < 0 ? lo : hi) = m;
       const double decrease = m.slope * m.slope / (2.0 * (hi.slope - lo.slope) / (hi.psi - lo.psi));
-      if (decrease < 1e-16 + 1e-12 * m.cost) return;
+      if (decrease < 1e-16 + 1e-10 * m.cost) return;
       if (m.cost - kDecreaseMargin * decrease > best_cost) return;
     }
   };
