@@ -753,7 +753,8 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       Rs.leftCols<2>() *= -1.0;
       Rw.topRows<2>() *= -1.0;
     }
-    return (GroupBits(Rs, 0) & (1 << (combo / 2) % 2)) && (GroupBits(Rw, 4) & (1 << combo % 2));
+    return (GroupBits(Rs, 0) & (1 << ((combo / 2) % 2))) != 0 &&
+           (GroupBits(Rw, 4) & (1 << (combo % 2))) != 0;
   };
   // The arm angle where a combination, feasible at `from`, first leaves its limits on the way
   // to `to`: the nearest critical angle beyond which the exact test fails.
@@ -802,7 +803,8 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       const CostPoint m = eval(combo, lo.psi + t * h);
       if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
       (m.slope < 0 ? lo : hi) = m;
-      const double decrease = m.slope * m.slope / (2.0 * (hi.slope - lo.slope) / (hi.psi - lo.psi));
+      const double curvature = (hi.slope - lo.slope) / (hi.psi - lo.psi);
+      const double decrease = m.slope * m.slope / (2.0 * curvature);
       if (decrease < 1e-16 + 1e-10 * m.cost) return;
       if (m.cost - kDecreaseMargin * decrease > best_cost) return;
     }
@@ -822,7 +824,9 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   const auto add = [&](const Candidate& c) {
     if (n_candidates == kCandidates && !(c.estimate < candidates.back().estimate)) return;
     int i = std::min(n_candidates, kCandidates - 1);
-    for (; i > 0 && c.estimate < candidates[i - 1].estimate; --i) candidates[i] = candidates[i - 1];
+    for (; i > 0 && c.estimate < candidates[i - 1].estimate; --i) {
+      candidates[i] = candidates[i - 1];
+    }
     candidates[i] = c;
     n_candidates = std::min(n_candidates + 1, kCandidates);
   };
