@@ -501,7 +501,8 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
 }
 
 int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
-                           const JointVector& q_near, double (*q)[3], double (*dq)[3]) const {
+                           const JointVector& q_near, double (*q)[3], double* cost,
+                           double* slope) const {
   const ArmChain& chain = robot_.arm(arm_);
   const int j1 = grp == 0 ? 0 : 4;
   const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
@@ -533,25 +534,33 @@ int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
         const int i = j1 + t;
         ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper,
                       q_near[i], &q[v][t]);
-        if (dq != nullptr) dq[v][t] = 0.0;
       }
-      if (ok) valid |= 1 << v;
+      if (!ok) continue;
+      valid |= 1 << v;
+      if (cost != nullptr) {
+        cost[v] = slope[v] = 0.0;
+        for (int t = 0; t < 3; ++t) {
+          const double e = q[v][t] - q_near[j1 + t];
+          cost[v] += e * e;
+        }
+      }
     }
     return valid;
   }
   // One set of atan2/acos serves every variant.
   const double plus[3] = {FastAtan2(r12, r02), std::acos(Clamp1(r22)), FastAtan2(r21, -r20)};
-  double slope[3] = {0, 0, 0};
-  if (dq != nullptr) {  // d/dpsi of atan2 and acos, with R' = A cos - B sin
+  double rate[3] = {0, 0, 0};  // d/dpsi of the + angles, with R' = A cos - B sin
+  if (cost != nullptr) {
     const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
-    slope[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
-    slope[1] = -diff(2, 2) / std::sqrt(sin2);
-    slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
+    rate[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
+    rate[1] = -diff(2, 2) / std::sqrt(sin2);
+    rate[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
   }
   // Each joint takes one of two angles modulo 2 pi in the variants: the outer ones a or
   // a + pi, the middle one +-a2. The - sign is (a1 + pi, -a2, a3 + pi); the elbow twin turns
-  // joint 3 (shoulder) or joint 5 (wrist) by pi. wrapped[t][h], ok[t][h]: joint t's angle h.
-  double wrapped[3][2];
+  // joint 3 (shoulder) or joint 5 (wrist) by pi. wrapped[t][h], ok[t][h]: joint t's angle h;
+  // e2[t][h], de2[t][h]: its squared distance to q_near and the derivative by psi.
+  double wrapped[3][2] = {}, e2[3][2], de2[3][2];
   bool ok[3][2];
   for (int t = 0; t < 3; ++t) {
     const int i = j1 + t;
@@ -559,6 +568,9 @@ int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
       const double a = t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi;
       ok[t][h] = WrapNear(g_.sign[i] * a, chain.joints[i].lower, chain.joints[i].upper,
                           q_near[i], &wrapped[t][h]);
+      const double e = wrapped[t][h] - q_near[i];
+      e2[t][h] = e * e;
+      de2[t][h] = 2.0 * e * g_.sign[i] * (t == 1 && h == 1 ? -rate[t] : rate[t]);
     }
   }
   const int twin_joint = grp == 0 ? 2 : 0;
@@ -566,13 +578,20 @@ int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
   for (int v = 0; v < 4; ++v) {
     const int k = v % 2;
     bool within = true;
+    double sum = 0, sum_slope = 0;
     for (int t = 0; t < 3; ++t) {
       const int h = (t == twin_joint && v >= 2) ? 1 - k : k;
       within = within && ok[t][h];
       q[v][t] = wrapped[t][h];
-      if (dq != nullptr) dq[v][t] = g_.sign[j1 + t] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
+      sum += e2[t][h];
+      sum_slope += de2[t][h];
     }
-    if (within) valid |= 1 << v;
+    if (!within) continue;
+    valid |= 1 << v;
+    if (cost != nullptr) {
+      cost[v] = sum;
+      slope[v] = sum_slope;
+    }
   }
   return valid;
 }
@@ -590,7 +609,7 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
   double qs[2][4][3];  // [group][variant][joint]
   int valid[2];
   for (int grp = 0; grp < 2; ++grp) {
-    valid[grp] = GroupAt(b, grp, s, c, q_near, qs[grp], nullptr);
+    valid[grp] = GroupAt(b, grp, s, c, q_near, qs[grp], nullptr, nullptr);
     if (valid[grp] == 0) return 0;
   }
   int mask = 0;
@@ -616,19 +635,8 @@ int AnalyticSrsIk::CostsAt(const Branch& b, double psi, const JointVector& q_nea
   double gc[2][4], gs[2][4];
   int valid[2];
   for (int grp = 0; grp < 2; ++grp) {
-    double dq[4][3];
-    valid[grp] = GroupAt(b, grp, s, c, q_near, q[grp], dq);
+    valid[grp] = GroupAt(b, grp, s, c, q_near, q[grp], gc[grp], gs[grp]);
     if (valid[grp] == 0) return 0;
-    const int j1 = grp == 0 ? 0 : 4;
-    for (int v = 0; v < 4; ++v) {
-      if (!(valid[grp] & (1 << v))) continue;
-      gc[grp][v] = gs[grp][v] = 0;
-      for (int t = 0; t < 3; ++t) {
-        const double e = q[grp][v][t] - q_near[j1 + t];
-        gc[grp][v] += e * e;
-        gs[grp][v] += 2.0 * e * dq[v][t];
-      }
-    }
   }
   int mask = 0;
   for (int combo = 0; combo < 8; ++combo) {

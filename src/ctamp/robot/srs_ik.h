@@ -118,10 +118,11 @@ class AnalyticSrsIk final : public IkSolver {
               double* slope, double (*q)[4][3]) const;
   // URDF angles q[v] of one group (0 shoulder, 1 wrist) at the arm angle with sine s and
   // cosine c, for the variants v = 2 * twin + k of sign k (0 +, 1 -) and the elbow twin
-  // (joint 3 or 5 turned by pi), wrapped near q_near; with dq their derivatives by psi (zero
-  // at a singular point). Returns the bit mask of the variants within the limits.
+  // (joint 3 or 5 turned by pi), wrapped near q_near; with cost and slope, also the cost
+  // |q[v] - q_near|^2 of the group's joints and its derivative by psi (zero at a singular
+  // point). Returns the bit mask of the variants within the limits.
   int GroupAt(const Branch& b, int grp, double s, double c, const JointVector& q_near,
-              double (*q)[3], double (*dq)[3]) const;
+              double (*q)[3], double* cost, double* slope) const;
 
   // The limits of the outer (z) joints of a z-y-z group, tested on the vector whose atan2 is
   // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
