@@ -842,26 +842,37 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   // psi[0] + 2 pi) and collects the basins between neighbours.
   const auto sample = [&](const double* psi, int n, bool circular) {
     std::array<std::array<CostPoint, 8>, 12> run;
+    // Per sample, bit masks over the combinations: feasible, descending, ascending. The basins
+    // between neighbours follow from them without a branch per combination.
+    int feasible[12], down[12], up[12];
     for (int k = 0; k < n; ++k) {
       const int mask = CostsAt(b, psi[k], q_near, cost, slope, angles);
-      for (int combo = 0; combo < 8; ++combo) run[k][combo] = point(mask, combo, psi[k]);
+      feasible[k] = down[k] = up[k] = 0;
+      for (int combo = 0; combo < 8; ++combo) {
+        const CostPoint& p = run[k][combo] = point(mask, combo, psi[k]);
+        feasible[k] |= p.feasible << combo;
+        down[k] |= (p.feasible && p.slope < 0) << combo;
+        up[k] |= (p.feasible && p.slope > 0) << combo;
+      }
     }
     for (int k = 0; k + 1 < n || (circular && k < n); ++k) {
+      const int l = k + 1 < n ? k + 1 : 0;
+      // A slope sign change, or a descent into an infeasible neighbour.
+      const int interior = down[k] & up[l];
+      const int basins = interior | (down[k] & ~feasible[l]) | (~feasible[k] & up[l]);
       for (int combo = 0; combo < 8; ++combo) {
+        if (!(basins & (1 << combo))) continue;
         const CostPoint& x = run[k][combo];
-        CostPoint y = run[(k + 1) % n][combo];
-        if (k + 1 == n) y.psi += kTwoPi;
-        if (x.feasible && y.feasible) {
-          if (!(x.slope < 0 && y.slope > 0)) continue;
+        CostPoint y = run[l][combo];
+        if (l == 0) y.psi += kTwoPi;
+        if (interior & (1 << combo)) {
           // The depth of the interpolant's minimum (the minimum of the samples if rounding
           // hides it).
           const Hermite p(x, y);
           double t = 0.5;
           add({p.Minimum(&t) ? p(t) : std::min(x.cost, y.cost), combo, x, y});
-        } else if (x.feasible && x.slope < 0) {
-          add({x.cost, combo, x, y});
-        } else if (y.feasible && y.slope > 0) {
-          add({y.cost, combo, x, y});
+        } else {
+          add({x.feasible ? x.cost : y.cost, combo, x, y});
         }
       }
     }
