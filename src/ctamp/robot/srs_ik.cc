@@ -20,6 +20,32 @@ inline double Wrap(double a) {
   return a - kPi;  // [-pi, pi)
 }
 
+// atan2 by the rational approximation of Cephes' atan (S. L. Moshier): within 5e-16 of
+// std::atan2, and faster, in the evaluation that the search runs a few dozen times per call.
+inline double FastAtan2(double y, double x) {
+  constexpr double P0 = -8.750608600031904122785e-1, P1 = -1.615753718733365076637e1,
+                   P2 = -7.500855792314704667340e1, P3 = -1.228866684490136173410e2,
+                   P4 = -6.485021904942025371773e1;
+  constexpr double Q0 = 2.485846490142306297962e1, Q1 = 1.650270098316988542046e2,
+                   Q2 = 4.328810604912902668951e2, Q3 = 4.853903996359136964868e2,
+                   Q4 = 1.945506571482613964425e2;
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double big = std::max(ax, ay);
+  if (!(big > 0)) return std::atan2(y, x);  // zeros (and NaN) as the library does
+  double t = std::min(ax, ay) / big, base = 0;  // atan(t), t in [0, 1]
+  if (t > 0.66) {  // atan(t) = pi/4 + atan((t - 1) / (t + 1))
+    t = (t - 1) / (t + 1);
+    base = 0.25 * kPi;
+  }
+  const double z = t * t;
+  const double p = (((P0 * z + P1) * z + P2) * z + P3) * z + P4;
+  const double q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
+  double r = base + (t + t * (z * p / q));
+  if (ay > ax) r = 0.5 * kPi - r;
+  if (x < 0) r = kPi - r;
+  return std::copysign(r, y);
+}
+
 inline double Clamp1(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
 
 // True when some representative angle + 2 pi k lies in [lo, hi].
@@ -78,13 +104,12 @@ inline bool WrapNear(double angle, double lo, double hi, double near, double* ou
   constexpr double kSlack = 1e-9;
   if (hi - lo < kTwoPi - 2 * kSlack) {
     // The common case: at most one representative lies in the limits, so `near` is moot.
+    // Whole turns by steps, not by ceil: the angles are atan2/acos plus at most 2 pi, so the
+    // loops run once or twice, and this is the evaluation's hot spot.
     double a = angle;
-    if (a < lo - kSlack) {
-      a += kTwoPi * std::ceil((lo - kSlack - a) / kTwoPi);
-    } else if (a > hi + kSlack) {
-      a -= kTwoPi * std::ceil((a - hi - kSlack) / kTwoPi);
-    }
-    if (a < lo - kSlack || a > hi + kSlack) return false;
+    while (a > hi + kSlack) a -= kTwoPi;
+    while (a < lo - kSlack) a += kTwoPi;
+    if (a > hi + kSlack) return false;
     *out = a < lo ? lo : (a > hi ? hi : a);
     return true;
   }
@@ -475,92 +500,151 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   return false;
 }
 
-int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                               std::array<JointVector, 4>* q,
-                               std::array<JointVector, 4>* dq) const {
-  const double s = std::sin(psi), c = std::cos(psi);
+int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
+                           const JointVector& q_near, double (*q)[3], double* cost,
+                           double* slope) const {
   const ArmChain& chain = robot_.arm(arm_);
-  // qs[grp][k]: URDF angles of group grp (shoulder 0, wrist 1) for sign index k (+ 0, - 1),
-  // ds[grp][k] their derivatives by psi.
-  std::array<std::array<std::array<double, 3>, 2>, 2> qs, ds;
-  int valid[2] = {0, 0};
-  for (int grp = 0; grp < 2; ++grp) {
-    const int j1 = grp == 0 ? 0 : 4;
-    const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
-    const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
-    const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
-    // Only five entries of R(psi) = A sin + B cos + C decide the angles (two more in the
-    // singular case, where the whole matrix is formed).
-    const auto at = [&](int r, int k) { return A(r, k) * s + B(r, k) * c + C(r, k); };
-    const double r02 = at(0, 2), r12 = at(1, 2), r20 = at(2, 0), r21 = at(2, 1), r22 = at(2, 2);
-    const double sin2 = r02 * r02 + r12 * r12;
-    const bool singular = sin2 < 1e-14;
-    double plus[3] = {0, 0, 0}, slope[3] = {0, 0, 0};
-    if (!singular) {  // the - branch is (a1 + pi, -a2, a3 + pi): one set of atan2/acos
-      plus[1] = std::acos(Clamp1(r22));
-      plus[0] = std::atan2(r12, r02);
-      plus[2] = std::atan2(r21, -r20);
-      if (dq != nullptr) {  // d/dpsi of atan2 and acos, with R' = A cos - B sin
-        const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
-        slope[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
-        slope[1] = -diff(2, 2) / std::sqrt(sin2);
-        slope[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
-      }
-    }
-    for (int k = 0; k < 2; ++k) {
-      double a[3];
-      if (singular) {  // the outer joints are not functions of psi here: no derivative
-        const Eigen::Matrix3d R = A * s + B * c + C;
-        if (!GroupAngles(R, k == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], g_.sign[j1] * q_near[j1],
-                         g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
-          continue;
+  const int j1 = grp == 0 ? 0 : 4;
+  const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
+  const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
+  const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
+  // Only five entries of R(psi) = A sin + B cos + C decide the angles (two more in the
+  // singular case, where the whole matrix is formed).
+  const auto at = [&](int r, int k) { return A(r, k) * s + B(r, k) * c + C(r, k); };
+  const double r02 = at(0, 2), r12 = at(1, 2), r20 = at(2, 0), r21 = at(2, 1), r22 = at(2, 2);
+  const double sin2 = r02 * r02 + r12 * r12;
+  if (sin2 < 1e-14) {  // singular: atan2 of the outer joints is dominated by rounding
+    int valid = 0;
+    for (int v = 0; v < 4; ++v) {  // the outer joints are not functions of psi: no derivative
+      Eigen::Matrix3d R = A * s + B * c + C;
+      if (v >= 2) {  // the elbow twin: R Rz(pi) for the shoulder, Rz(pi) R for the wrist
+        if (grp == 0) {
+          R.leftCols<2>() *= -1.0;
+        } else {
+          R.topRows<2>() *= -1.0;
         }
-      } else if (k == 0) {
-        a[0] = plus[0];
-        a[1] = plus[1];
-        a[2] = plus[2];
-      } else {
-        a[0] = plus[0] + kPi;
-        a[1] = -plus[1];
-        a[2] = plus[2] + kPi;
+      }
+      double a[3];
+      if (!GroupAngles(R, v % 2 == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1],
+                       g_.sign[j1] * q_near[j1], g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
+        continue;
       }
       bool ok = true;
       for (int t = 0; t < 3 && ok; ++t) {
         const int i = j1 + t;
         ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper,
-                      q_near[i], &qs[grp][k][t]);
-        ds[grp][k][t] = g_.sign[i] * (k == 1 && t == 1 ? -slope[t] : slope[t]);
+                      q_near[i], &q[v][t]);
       }
-      if (ok) valid[grp] |= 1 << k;
+      if (!ok) continue;
+      valid |= 1 << v;
+      if (cost != nullptr) {
+        cost[v] = slope[v] = 0.0;
+        for (int t = 0; t < 3; ++t) {
+          const double e = q[v][t] - q_near[j1 + t];
+          cost[v] += e * e;
+        }
+      }
     }
+    return valid;
+  }
+  // One set of atan2/acos serves every variant.
+  const double plus[3] = {FastAtan2(r12, r02), std::acos(Clamp1(r22)), FastAtan2(r21, -r20)};
+  double rate[3] = {0, 0, 0};  // d/dpsi of the + angles, with R' = A cos - B sin
+  if (cost != nullptr) {
+    const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
+    rate[0] = (r02 * diff(1, 2) - r12 * diff(0, 2)) / sin2;
+    rate[1] = -diff(2, 2) / std::sqrt(sin2);
+    rate[2] = (r21 * diff(2, 0) - r20 * diff(2, 1)) / (r20 * r20 + r21 * r21);
+  }
+  // Each joint takes one of two angles modulo 2 pi in the variants: the outer ones a or
+  // a + pi, the middle one +-a2. The - sign is (a1 + pi, -a2, a3 + pi); the elbow twin turns
+  // joint 3 (shoulder) or joint 5 (wrist) by pi. wrapped[t][h], ok[t][h]: joint t's angle h;
+  // e2[t][h], de2[t][h]: its squared distance to q_near and the derivative by psi.
+  double wrapped[3][2] = {}, e2[3][2], de2[3][2];
+  bool ok[3][2];
+  for (int t = 0; t < 3; ++t) {
+    const int i = j1 + t;
+    for (int h = 0; h < 2; ++h) {
+      const double a = t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi;
+      ok[t][h] = WrapNear(g_.sign[i] * a, chain.joints[i].lower, chain.joints[i].upper,
+                          q_near[i], &wrapped[t][h]);
+      const double e = wrapped[t][h] - q_near[i];
+      e2[t][h] = e * e;
+      de2[t][h] = 2.0 * e * g_.sign[i] * (t == 1 && h == 1 ? -rate[t] : rate[t]);
+    }
+  }
+  const int twin_joint = grp == 0 ? 2 : 0;
+  int valid = 0;
+  for (int v = 0; v < 4; ++v) {
+    const int k = v % 2;
+    bool within = true;
+    double sum = 0, sum_slope = 0;
+    for (int t = 0; t < 3; ++t) {
+      const int h = (t == twin_joint && v >= 2) ? 1 - k : k;
+      within = within && ok[t][h];
+      q[v][t] = wrapped[t][h];
+      sum += e2[t][h];
+      sum_slope += de2[t][h];
+    }
+    if (!within) continue;
+    valid |= 1 << v;
+    if (cost != nullptr) {
+      cost[v] = sum;
+      slope[v] = sum_slope;
+    }
+  }
+  return valid;
+}
+
+int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
+                               std::array<JointVector, 8>* q) const {
+  const double s = std::sin(psi), c = std::cos(psi);
+  const ArmChain& chain = robot_.arm(arm_);
+  double q4[2];
+  bool q4_ok[2];
+  for (int e = 0; e < 2; ++e) {
+    q4_ok[e] = WrapNear(g_.sign[3] * (e == 0 ? b.q4 : -b.q4), chain.joints[3].lower,
+                        chain.joints[3].upper, q_near[3], &q4[e]);
+  }
+  double qs[2][4][3];  // [group][variant][joint]
+  int valid[2];
+  for (int grp = 0; grp < 2; ++grp) {
+    valid[grp] = GroupAt(b, grp, s, c, q_near, qs[grp], nullptr, nullptr);
     if (valid[grp] == 0) return 0;
   }
-  double q4 = 0;
-  if (!WrapNear(g_.sign[3] * b.q4, chain.joints[3].lower, chain.joints[3].upper, q_near[3], &q4)) {
-    return 0;
+  int mask = 0;
+  for (int combo = 0; combo < 8; ++combo) {
+    const int e = combo / 4, si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;
+    if (!q4_ok[e] || !(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
+    JointVector& v = (*q)[combo];
+    for (int t = 0; t < 3; ++t) {
+      v[t] = qs[0][si][t];
+      v[4 + t] = qs[1][wi][t];
+    }
+    v[3] = q4[e];
+    mask |= 1 << combo;
+  }
+  return mask;
+}
+
+int AnalyticSrsIk::CostsAt(const Branch& b, double psi, const JointVector& q_near,
+                           double* cost, double* slope, double (*q)[4][3]) const {
+  const double s = std::sin(psi), c = std::cos(psi);
+  // Per group and variant: the cost of its three joints and its slope; the combinations add
+  // up.
+  double gc[2][4], gs[2][4];
+  int valid[2];
+  for (int grp = 0; grp < 2; ++grp) {
+    valid[grp] = GroupAt(b, grp, s, c, q_near, q[grp], gc[grp], gs[grp]);
+    if (valid[grp] == 0) return 0;
   }
   int mask = 0;
-  for (int si = 0; si < 2; ++si) {
-    if (!(valid[0] & (1 << si))) continue;
-    for (int wi = 0; wi < 2; ++wi) {
-      if (!(valid[1] & (1 << wi))) continue;
-      const int combo = si * 2 + wi;
-      JointVector& v = (*q)[combo];
-      for (int t = 0; t < 3; ++t) {
-        v[t] = qs[0][si][t];
-        v[4 + t] = qs[1][wi][t];
-      }
-      v[3] = q4;
-      if (dq != nullptr) {
-        JointVector& d = (*dq)[combo];
-        for (int t = 0; t < 3; ++t) {
-          d[t] = ds[0][si][t];
-          d[4 + t] = ds[1][wi][t];
-        }
-        d[3] = 0.0;
-      }
-      mask |= 1 << combo;
-    }
+  for (int combo = 0; combo < 8; ++combo) {
+    const int e = combo / 4, si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;
+    if (!(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
+    cost[combo] = gc[0][si] + gc[1][wi];
+    slope[combo] = gs[0][si] + gs[1][wi];
+    mask |= 1 << combo;
   }
   return mask;
 }
@@ -570,201 +654,282 @@ namespace {
 // One evaluation of the cost J(psi) = |q(psi) - q_near|^2 of one (branch, combination), with
 // its slope J'(psi); infeasible arm angles have no cost.
 struct CostPoint {
-  double psi = 0;
-  bool feasible = false;
-  double cost = std::numeric_limits<double>::infinity();
-  double slope = 0;
+  double psi;
+  bool feasible;
+  double cost;  // infinite where infeasible
+  double slope;
+};
+
+// The cubic Hermite interpolant of the cost between two feasible points a and b, in
+// t = (psi - a.psi) / (b.psi - a.psi): p(t) = J(a) + m0 t + c2 t^2 + c3 t^3. It estimates the
+// depth of a basin between grid samples (to rank the basins) and steps the refinement.
+struct Hermite {
+  double j0, m0, c2, c3;
+  Hermite(const CostPoint& a, const CostPoint& b) {
+    const double h = b.psi - a.psi, m1 = h * b.slope, d = b.cost - a.cost;
+    j0 = a.cost;
+    m0 = h * a.slope;
+    c2 = 3.0 * d - 2.0 * m0 - m1;
+    c3 = m0 + m1 - 2.0 * d;
+  }
+  double operator()(double t) const { return j0 + t * (m0 + t * (c2 + t * c3)); }
+  // The local minimum of p in (0, 1), if any: the root of p' = m0 + 2 c2 t + 3 c3 t^2 where
+  // p'' = 2 sqrt(c2^2 - 3 c3 m0) > 0, in the form that is stable for small c3.
+  bool Minimum(double* t) const {
+    const double disc = c2 * c2 - 3.0 * c3 * m0;
+    if (disc < 0) return false;
+    const double den = c2 + std::sqrt(disc);
+    if (den > 0) {
+      *t = -m0 / den;
+    } else if (c3 != 0) {
+      *t = (std::sqrt(disc) - c2) / (3.0 * c3);
+    } else {
+      return false;
+    }
+    return *t > 0 && *t < 1;
+  }
 };
 
 }  // namespace
 
 std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& X_WT,
                                                        const JointVector& q_near) const {
-  // The cost is smooth in psi on each feasible arc (away from the singular points of a middle
-  // joint), and SolutionsAt gives its exact slope. Per elbow branch: a 12-point grid started at
-  // the psi whose shoulder rotation is nearest q_near's finds the basins (a slope sign change
-  // between neighbours, or a descent into an infeasible neighbour: a minimum on a limit);
-  // each promising basin is then solved by regula falsi on the slope (Illinois), or by
-  // bisection for the limit. Near a singular point of a middle joint the grid is too coarse:
-  // extra samples at the scale of the singularity find the basins there. The second elbow
-  // branch is skipped when its fixed elbow term alone costs more than the best solution found
-  // (q4 does not depend on psi).
+  // One arm-angle family serves both elbow signs: in canonical angles (q1, q2, q3 + pi, -q4,
+  // q5 - pi, q6, q7) reaches the same pose as q (Rz(pi) Ry(-q4) Rz(-pi) = Ry(q4)), so every
+  // evaluation gives the eight (elbow, shoulder, wrist) combinations from one set of
+  // atan2/acos. The cost is smooth in psi on each feasible arc (away from the singular points
+  // of a middle joint), and CostsAt gives its exact slope. A 10-point grid started at the psi
+  // whose shoulder rotation is nearest q_near's finds the basins: a slope sign change between
+  // neighbours (ranked by the depth of their cubic Hermite interpolant) or a descent into an
+  // infeasible neighbour (a minimum on a limit). The most promising basins are solved by
+  // safeguarded cubic interpolation on the bracket, dropped as soon as Newton's estimate
+  // shows they cannot beat the best cost; a minimum on a limit is placed on the exact limit
+  // crossing (a root of the interval analysis). Near a singular point of a middle joint the
+  // grid is too coarse: extra samples at the scale of the singularity find the basins there.
   Eigen::Matrix3d R07;
   Eigen::Vector3d p_CW;
   if (!WristTarget(X_WT, &R07, &p_CW)) return std::nullopt;
-  const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
-                                   Rz(g_.sign[2] * q_near[2]);
+  Branch b;
+  if (!MakeBranch(R07, p_CW, 1, &b) && !MakeBranch(R07, p_CW, -1, &b)) return std::nullopt;
   const ArmChain& chain = robot_.arm(arm_);
-  std::array<Branch, 2> branches;
-  std::array<double, 2> bound{std::numeric_limits<double>::infinity(),
-                              std::numeric_limits<double>::infinity()};
-  for (int bi = 0; bi < 2; ++bi) {
-    if (!MakeBranch(R07, p_CW, bi == 0 ? 1 : -1, &branches[bi])) continue;
-    if (bi == 1 && branches[1].q4 == 0.0) break;  // both elbow signs are one configuration
-    double q4 = 0;
-    if (WrapNear(g_.sign[3] * branches[bi].q4, chain.joints[3].lower, chain.joints[3].upper,
-                 q_near[3], &q4)) {
-      bound[bi] = (q4 - q_near[3]) * (q4 - q_near[3]);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // The elbow angle and term of the branch (0) and of its twins (1): q4 does not depend on
+  // psi.
+  double elbow_q4[2] = {0, 0}, elbow_cost[2] = {kInf, kInf};
+  for (int e = 0; e < 2; ++e) {
+    if (e == 1 && b.q4 == 0.0) break;  // the twins are the branch itself at psi + pi
+    if (WrapNear(g_.sign[3] * (e == 0 ? b.q4 : -b.q4), chain.joints[3].lower,
+                 chain.joints[3].upper, q_near[3], &elbow_q4[e])) {
+      elbow_cost[e] = (elbow_q4[e] - q_near[3]) * (elbow_q4[e] - q_near[3]);
     }
   }
-  const int first = bound[1] < bound[0] ? 1 : 0;
+  const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
+                                   Rz(g_.sign[2] * q_near[2]);
 
-  double best_cost = std::numeric_limits<double>::infinity();
+  double best_cost = kInf;
   JointVector best_q = q_near;
-  std::array<JointVector, 4> q, dq;
-  // The cost point of a combination from the last SolutionsAt (mask, q, dq), keeping the best.
+  double cost[8], slope[8], angles[2][4][3];
+  // The cost point of a combination from the last CostsAt (mask, angles), keeping the best.
   const auto point = [&](int mask, int combo, double psi) {
-    CostPoint p;
-    p.psi = psi;
-    if (!(mask & (1 << combo))) return p;
-    const JointVector e = q[combo] - q_near;
-    p.feasible = true;
-    p.cost = e.squaredNorm();
-    p.slope = 2.0 * e.dot(dq[combo]);
+    const int e = combo / 4;
+    if (!(mask & (1 << combo)) || elbow_cost[e] == kInf) return CostPoint{psi, false, kInf, 0.0};
+    const CostPoint p{psi, true, cost[combo] + elbow_cost[e], slope[combo]};
     if (p.cost < best_cost) {
       best_cost = p.cost;
-      best_q = q[combo];
+      const int si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;  // as in CostsAt
+      for (int t = 0; t < 3; ++t) {
+        best_q[t] = angles[0][si][t];
+        best_q[4 + t] = angles[1][wi][t];
+      }
+      best_q[3] = elbow_q4[e];
     }
     return p;
   };
-  const auto eval = [&](const Branch& b, int combo, double psi) {
-    return point(SolutionsAt(b, psi, q_near, &q, &dq), combo, psi);
+  const auto eval = [&](int combo, double psi) {
+    return point(CostsAt(b, psi, q_near, cost, slope, angles), combo, psi);
   };
-  // Regula falsi (Illinois) on the slope between lo (descending) and hi (ascending), or
-  // bisection towards the limit when one end is infeasible; a feasible point whose slope
-  // points away from the infeasible end turns the bracket into an interior one.
-  const auto refine = [&](const Branch& b, int combo, CostPoint lo, CostPoint hi) {
-    // Towards a limit: bisection, until the bracket is tiny or a minimum shows before it.
-    while (!(lo.feasible && hi.feasible)) {
-      if (hi.psi - lo.psi < 1e-4) return;
-      const CostPoint m = eval(b, combo, 0.5 * (lo.psi + hi.psi));
-      const bool towards_hi = lo.feasible;  // the feasible end descends towards the other
-      if (!m.feasible || (towards_hi ? m.slope < 0 : m.slope > 0)) {
-        (m.feasible == towards_hi ? lo : hi) = m;
-      } else {
-        (towards_hi ? hi : lo) = m;  // the slope turned: an interior minimum in between
-      }
+  // The sorted critical angles (limit crossings; those of the twins are among them, as the
+  // roots of an outer joint's limit come with the opposite angle), computed when first needed.
+  double crit[32];
+  int n_crit = -1;
+  // True when the combination is within the limits at psi, by the exact test; the twins'
+  // group rotations are R03 Rz(pi) and Rz(pi) R47.
+  const auto within_limits = [&](int combo, double psi) {
+    const double s = std::sin(psi), c = std::cos(psi);
+    Eigen::Matrix3d Rs = b.As * s + b.Bs * c + b.Cs, Rw = b.Aw * s + b.Bw * c + b.Cw;
+    if (combo >= 4) {
+      Rs.leftCols<2>() *= -1.0;
+      Rw.topRows<2>() *= -1.0;
     }
-    // Interior: slope(lo) < 0 < slope(hi). Illinois halves the slope of an end kept twice.
-    double gl = lo.slope, gh = hi.slope;
-    int kept = 0;  // -1: hi moved last (lo kept), +1: lo moved last
-    double last = std::numeric_limits<double>::quiet_NaN();
-    for (int it = 0; it < 12 && hi.psi - lo.psi > 1e-9; ++it) {
-      double x = lo.psi - gl * (hi.psi - lo.psi) / (gh - gl);
-      if (!(x > lo.psi && x < hi.psi)) x = 0.5 * (lo.psi + hi.psi);
-      // Converged: a step of 1e-7 rad changes the cost by less than ~1e-13 near the minimum.
-      if (std::abs(x - last) < 1e-7) return;
-      last = x;
-      const CostPoint m = eval(b, combo, x);
+    return (GroupBits(Rs, 0) & (1 << ((combo / 2) % 2))) != 0 &&
+           (GroupBits(Rw, 4) & (1 << (combo % 2))) != 0;
+  };
+  // The arm angle where a combination, feasible at `from`, first leaves its limits on the way
+  // to `to`: the nearest critical angle beyond which the exact test fails.
+  const auto limit_crossing = [&](int combo, double from, double to, double* out) {
+    if (n_crit < 0) n_crit = CriticalAngles(b, crit);
+    const double dir = to > from ? 1.0 : -1.0;
+    double at = from;
+    for (;;) {
+      double next = to;
+      for (int i = 0; i < n_crit; ++i) {
+        for (int k = -1; k <= 2; ++k) {
+          const double r = crit[i] + kTwoPi * k;
+          if ((r - at) * dir > 0 && (next - r) * dir > 0) next = r;
+        }
+      }
+      if (next == to) return false;
+      if (!within_limits(combo, next + 1e-9 * dir)) {
+        *out = next;
+        return true;
+      }
+      at = next;
+    }
+  };
+  // Refines a basin of one combination between lo and hi (lo.psi < hi.psi).
+  constexpr double kDecreaseMargin = 3.0;
+  const auto refine = [&](int combo, CostPoint lo, CostPoint hi) {
+    if (!lo.feasible || !hi.feasible) {
+      // Descending into a limit: the cost on the limit, or an interior minimum before it.
+      const bool up = lo.feasible;  // the feasible end descends towards the other
+      double r = 0;
+      if (!limit_crossing(combo, up ? lo.psi : hi.psi, up ? hi.psi : lo.psi, &r)) return;
+      CostPoint m = eval(combo, r);
+      if (!m.feasible) m = eval(combo, r + (up ? -1e-7 : 1e-7));  // rounding of the root
+      if (!m.feasible || (up ? m.slope <= 0 : m.slope >= 0)) return;
+      (up ? hi : lo) = m;  // the slope turned before the limit
+    }
+    // Interior: slope(lo) < 0 < slope(hi). Each step goes to the minimum of the cubic
+    // interpolant (order about 2; bisection when it falls outside), until Newton's estimate
+    // of the remaining decrease, slope^2 / (2 curvature), is negligible, or shows that the
+    // basin cannot beat the best cost found (by a margin for the estimate's error).
+    for (int it = 0; it < 12; ++it) {
+      const double h = hi.psi - lo.psi;
+      if (!(h > 1e-12)) return;
+      double t = 0.5;
+      if (!Hermite(lo, hi).Minimum(&t)) t = 0.5;
+      const CostPoint m = eval(combo, lo.psi + t * h);
       if (!m.feasible || m.slope == 0.0) return;  // a gap in the arc, or the minimum
-      if (m.slope < 0) {
-        lo = m;
-        gl = m.slope;
-        if (kept == 1) gh *= 0.5;
-        kept = 1;
-      } else {
-        hi = m;
-        gh = m.slope;
-        if (kept == -1) gl *= 0.5;
-        kept = -1;
-      }
+      (m.slope < 0 ? lo : hi) = m;
+      const double curvature = (hi.slope - lo.slope) / (hi.psi - lo.psi);
+      const double decrease = m.slope * m.slope / (2.0 * curvature);
+      if (decrease < 1e-16 + 1e-10 * m.cost) return;
+      if (m.cost - kDecreaseMargin * decrease > best_cost) return;
     }
   };
-  // A basin between two neighbouring samples of one combination: a slope sign change (an
-  // interior minimum) or a descent into an infeasible neighbour (a minimum on a limit).
+  // The most promising basins between neighbouring samples: a slope sign change (an interior
+  // minimum, ranked by the interpolant's depth), or a descent into an infeasible neighbour (a
+  // minimum on a limit). Basins between samples whose slopes have one sign, which the
+  // interpolant could find, made no measurable difference on this grid.
   struct Candidate {
     double estimate;
     int combo;
     CostPoint lo, hi;
   };
-  std::vector<Candidate> candidates;
+  constexpr int kCandidates = 4;
+  std::array<Candidate, kCandidates> candidates;
+  int n_candidates = 0;
+  const auto add = [&](const Candidate& c) {
+    if (n_candidates == kCandidates && !(c.estimate < candidates.back().estimate)) return;
+    int i = std::min(n_candidates, kCandidates - 1);
+    for (; i > 0 && c.estimate < candidates[i - 1].estimate; --i) {
+      candidates[i] = candidates[i - 1];
+    }
+    candidates[i] = c;
+    n_candidates = std::min(n_candidates + 1, kCandidates);
+  };
   // Evaluates the arm angles psi[0..n) (increasing; with `circular`, psi[n-1] neighbours
   // psi[0] + 2 pi) and collects the basins between neighbours.
-  const auto sample = [&](const Branch& b, const double* psi, int n, bool circular) {
-    std::array<std::array<CostPoint, 4>, 13> run;
+  const auto sample = [&](const double* psi, int n, bool circular) {
+    std::array<std::array<CostPoint, 8>, 12> run;
+    // Per sample, bit masks over the combinations: feasible, descending, ascending. The basins
+    // between neighbours follow from them without a branch per combination.
+    int feasible[12], down[12], up[12];
     for (int k = 0; k < n; ++k) {
-      const int mask = SolutionsAt(b, psi[k], q_near, &q, &dq);
-      for (int combo = 0; combo < 4; ++combo) run[k][combo] = point(mask, combo, psi[k]);
+      const int mask = CostsAt(b, psi[k], q_near, cost, slope, angles);
+      feasible[k] = down[k] = up[k] = 0;
+      for (int combo = 0; combo < 8; ++combo) {
+        const CostPoint& p = run[k][combo] = point(mask, combo, psi[k]);
+        feasible[k] |= p.feasible << combo;
+        down[k] |= (p.feasible && p.slope < 0) << combo;
+        up[k] |= (p.feasible && p.slope > 0) << combo;
+      }
     }
     for (int k = 0; k + 1 < n || (circular && k < n); ++k) {
-      for (int combo = 0; combo < 4; ++combo) {
+      const int l = k + 1 < n ? k + 1 : 0;
+      // A slope sign change, or a descent into an infeasible neighbour.
+      const int interior = down[k] & up[l];
+      const int basins = interior | (down[k] & ~feasible[l]) | (~feasible[k] & up[l]);
+      for (int combo = 0; combo < 8; ++combo) {
+        if (!(basins & (1 << combo))) continue;
         const CostPoint& x = run[k][combo];
-        CostPoint y = run[(k + 1) % n][combo];
-        if (k + 1 == n) y.psi += kTwoPi;
-        if (x.feasible && y.feasible) {
-          if (x.slope < 0 && y.slope > 0) {
-            candidates.push_back({std::min(x.cost, y.cost), combo, x, y});
-          }
-        } else if (x.feasible && x.slope < 0) {
-          candidates.push_back({x.cost, combo, x, y});
-        } else if (y.feasible && y.slope > 0) {
-          candidates.push_back({y.cost, combo, x, y});
+        CostPoint y = run[l][combo];
+        if (l == 0) y.psi += kTwoPi;
+        if (interior & (1 << combo)) {
+          // The depth of the interpolant's minimum (the minimum of the samples if rounding
+          // hides it).
+          const Hermite p(x, y);
+          double t = 0.5;
+          add({p.Minimum(&t) ? p(t) : std::min(x.cost, y.cost), combo, x, y});
+        } else {
+          add({x.feasible ? x.cost : y.cost, combo, x, y});
         }
       }
     }
   };
   // Refines the best basins: those that may beat the best sample by more than a little.
-  const auto refine_best = [&](const Branch& b) {
-    std::sort(candidates.begin(), candidates.end(),
-              [](const Candidate& x, const Candidate& y) { return x.estimate < y.estimate; });
-    for (std::size_t i = 0; i < candidates.size() && i < 3; ++i) {
+  const auto refine_best = [&] {
+    for (int i = 0; i < n_candidates; ++i) {
       if (candidates[i].estimate > 1.5 * best_cost + 1e-3) break;
-      refine(b, candidates[i].combo, candidates[i].lo, candidates[i].hi);
+      refine(candidates[i].combo, candidates[i].lo, candidates[i].hi);
     }
-    candidates.clear();
+    n_candidates = 0;
   };
 
-  constexpr int kGrid = 12;  // samples per full turn
-  bool searched = false;
-  for (int order = 0; order < 2; ++order) {
-    const int bi = order == 0 ? first : 1 - first;
-    if (!(bound[bi] < best_cost)) continue;
-    const Branch& b = branches[bi];
-    searched = true;
-    const double psi_star = std::atan2((R03_near.cwiseProduct(b.As)).sum(),
-                                       (R03_near.cwiseProduct(b.Bs)).sum());
-    double psi[kGrid];
-    for (int k = 0; k < kGrid; ++k) psi[k] = psi_star + k * (kTwoPi / kGrid);
-    sample(b, psi, kGrid, true);
-    // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
-    // range of the order of its sine there: the grid cannot see that, so sample the
-    // neighbourhood of each such extremum of R22(psi) at that scale.
-    for (int grp = 0; grp < 2; ++grp) {
-      const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
-      const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
-      const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
-      if (std::hypot(A(2, 2), B(2, 2)) < 1e-15) continue;
-      const double phi = std::atan2(A(2, 2), B(2, 2));
-      for (double e : {phi, phi + kPi}) {
-        const double r22 = A(2, 2) * std::sin(e) + B(2, 2) * std::cos(e) + C(2, 2);
-        const double sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
-        if (sine > 0.2) continue;
-        const double w = std::max(sine, 1e-9);
-        const double near[] = {e - 3 * w, e - w, e - 0.3 * w, e, e + 0.3 * w, e + w, e + 3 * w};
-        sample(b, near, 7, false);
-      }
+  // Samples per full turn, for all eight combinations at once: 10 are as close to the dense
+  // reference as the former 12 per elbow sign; 8 miss clearly more minima.
+  constexpr int kGrid = 10;
+  const double psi_star = std::atan2(R03_near.cwiseProduct(b.As).sum(),
+                                     R03_near.cwiseProduct(b.Bs).sum());
+  double psi[kGrid];
+  for (int k = 0; k < kGrid; ++k) psi[k] = psi_star + k * (kTwoPi / kGrid);
+  sample(psi, kGrid, true);
+  // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
+  // range of the order of its sine there: the grid cannot see that, so sample the
+  // neighbourhood of each such extremum of R22(psi) = a sin + b cos + c (c +- hypot(a, b))
+  // at that scale.
+  for (int grp = 0; grp < 2; ++grp) {
+    const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
+    const Eigen::Matrix3d& B = grp == 0 ? b.Bs : b.Bw;
+    const Eigen::Matrix3d& C = grp == 0 ? b.Cs : b.Cw;
+    const double amplitude = std::hypot(A(2, 2), B(2, 2));
+    if (amplitude < 1e-15) continue;
+    for (int side = 0; side < 2; ++side) {
+      const double r22 = side == 0 ? C(2, 2) + amplitude : C(2, 2) - amplitude;
+      const double sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
+      if (sine > 0.2) continue;
+      const double e = std::atan2(A(2, 2), B(2, 2)) + side * kPi;
+      const double w = std::max(sine, 1e-9);
+      const double near[] = {e - 3 * w, e - w, e - 0.3 * w, e, e + 0.3 * w, e + w, e + 3 * w};
+      sample(near, 7, false);
     }
-    refine_best(b);
   }
-  if (!searched) return std::nullopt;
-  if (best_cost < std::numeric_limits<double>::infinity()) return best_q;
-  // The samples missed every feasible arc (they are thin): sample inside the arcs found by
-  // the exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
-  double crit[32];
-  for (int bi = 0; bi < 2; ++bi) {
-    if (!(bound[bi] < std::numeric_limits<double>::infinity())) continue;
-    const int n = CriticalAngles(branches[bi], crit);
-    for (int i = 0; i < n; ++i) {
-      const double lo = crit[i], hi = (i + 1 < n) ? crit[i + 1] : crit[0] + kTwoPi;
+  refine_best();
+  if (best_cost == kInf) {
+    // The samples missed every feasible arc (they are thin): sample inside the arcs found by
+    // the exact interval analysis, so that SolveClosest succeeds whenever HasSolution does.
+    if (n_crit < 0) n_crit = CriticalAngles(b, crit);
+    for (int i = 0; i < n_crit; ++i) {
+      const double lo = crit[i], hi = (i + 1 < n_crit) ? crit[i + 1] : crit[0] + kTwoPi;
       if (!(hi > lo)) continue;
       double inside[5];
       for (int k = 0; k < 5; ++k) inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
-      sample(branches[bi], inside, 5, false);
+      sample(inside, 5, false);
     }
-    refine_best(branches[bi]);
+    refine_best();
   }
-  if (best_cost < std::numeric_limits<double>::infinity()) return best_q;
-  return std::nullopt;
+  if (best_cost == kInf) return std::nullopt;
+  return best_q;
 }
 
 std::vector<ArmAngleInterval> AnalyticSrsIk::FeasibleIntervals(
@@ -835,7 +1000,7 @@ std::vector<ArmAngleSolution> AnalyticSrsIk::SampledSolutions(const Eigen::Isome
   if (!WristTarget(X_WT, &R07, &p_CW)) return out;
   const ArmChain& chain = robot_.arm(arm_);
   const JointVector mid = 0.5 * (chain.LowerLimits() + chain.UpperLimits());
-  std::array<JointVector, 4> q;
+  std::array<JointVector, 8> q;
   Branch b;
   for (int elbow : {1, -1}) {
     if (!MakeBranch(R07, p_CW, elbow, &b)) continue;

@@ -66,14 +66,15 @@ class AnalyticSrsIk final : public IkSolver {
   /// measure zero, i.e. tangential contact with a limit). Rejects on the wrist distance first.
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override;
   /// A solution within limits close to q_near (a local minimum of |q - q_near| over the arm
-  /// angle, usually the global one): per elbow branch a 12-point arm-angle grid started at the
-  /// psi whose shoulder rotation is nearest q_near's, extra samples where a middle joint passes
-  /// near its singularity, then the best basins refined with the exact slope of the cost
-  /// (regula falsi) or, for a minimum on a joint limit, by bisection. The other elbow branch is
-  /// skipped when its elbow term alone exceeds the best cost. Exact whenever q_near is itself a
-  /// solution; thin arcs between grid points can be missed for *closeness* (never for
-  /// existence: when the samples find nothing, the arcs of the exact analysis are sampled, so
-  /// it succeeds whenever HasSolution does).
+  /// angle, usually the global one). Both elbow signs share one arm-angle family (the elbow
+  /// twin q3 + pi, -q4, q5 - pi), so each evaluation yields all eight branch combinations: a
+  /// 10-point grid started at the psi whose shoulder rotation is nearest q_near's, extra
+  /// samples where a middle joint passes near its singularity, then the best basins refined
+  /// by cubic interpolation on the exact slope of the cost (dropped once Newton's estimate
+  /// shows they cannot beat the best), or, for a minimum on a joint limit, placed on the exact
+  /// limit crossing. Exact whenever q_near is itself a solution; thin arcs between grid points
+  /// can be missed for *closeness* (never for existence: when the samples find nothing, the
+  /// arcs of the exact analysis are sampled, so it succeeds whenever HasSolution does).
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                           const JointVector& q_near) const override;
   /// Solutions on a 24-point arm-angle grid of every branch (SampledSolutions), distinct
@@ -109,12 +110,25 @@ class AnalyticSrsIk final : public IkSolver {
   int CriticalAngles(const Branch& b, double* out, int groups = 3) const;
   // Canonical wrist target; false when the wrist is out of reach for both elbow signs.
   bool WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* R07, Eigen::Vector3d* p_CW) const;
-  // URDF joint angles of the four (shoulder, wrist) sign combinations at psi, index
-  // 2 * (shoulder < 0) + (wrist < 0), wrapped into the limits nearest q_near. Returns the bit
-  // mask of the combinations within the limits.
-  // With dq, also the derivatives of the angles by psi (zero at a singular point).
+  // URDF joint angles at psi of the eight combinations 4 * (elbow twin) + 2 * (shoulder < 0) +
+  // (wrist < 0), wrapped into the limits nearest q_near: 0-3 on the branch, 4-7 their elbow
+  // twins (q3 + pi, -q4, q5 - pi: the same pose on the other elbow sign). Returns the bit mask
+  // of the combinations within the limits.
   int SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
-                  std::array<JointVector, 4>* q, std::array<JointVector, 4>* dq = nullptr) const;
+                  std::array<JointVector, 8>* q) const;
+  // The search's evaluation: per combination (index as SolutionsAt) the cost
+  // |q - q_near|^2 of the shoulder and wrist joints and its derivative by psi, without
+  // forming the joint vectors; q[group] as GroupAt. Returns the bit mask of the combinations
+  // within the limits.
+  int CostsAt(const Branch& b, double psi, const JointVector& q_near, double* cost,
+              double* slope, double (*q)[4][3]) const;
+  // URDF angles q[v] of one group (0 shoulder, 1 wrist) at the arm angle with sine s and
+  // cosine c, for the variants v = 2 * twin + k of sign k (0 +, 1 -) and the elbow twin
+  // (joint 3 or 5 turned by pi), wrapped near q_near; with cost and slope, also the cost
+  // |q[v] - q_near|^2 of the group's joints and its derivative by psi (zero at a singular
+  // point). Returns the bit mask of the variants within the limits.
+  int GroupAt(const Branch& b, int grp, double s, double c, const JointVector& q_near,
+              double (*q)[3], double* cost, double* slope) const;
 
   // The limits of the outer (z) joints of a z-y-z group, tested on the vector whose atan2 is
   // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
