@@ -500,7 +500,10 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   return false;
 }
 
-int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s, double c,
+// Inlined into its two callers, so that the group (a constant there) selects the matrices and
+// joints at compile time.
+[[gnu::always_inline]] inline int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s,
+                                                         double c,
                            const JointVector& q_near, double (*q)[3], double* cost,
                            double* slope) const {
   const ArmChain& chain = robot_.arm(arm_);
@@ -634,10 +637,10 @@ int AnalyticSrsIk::CostsAt(const Branch& b, double psi, const JointVector& q_nea
   // up.
   double gc[2][4], gs[2][4];
   int valid[2];
-  for (int grp = 0; grp < 2; ++grp) {
-    valid[grp] = GroupAt(b, grp, s, c, q_near, q[grp], gc[grp], gs[grp]);
-    if (valid[grp] == 0) return 0;
-  }
+  valid[0] = GroupAt(b, 0, s, c, q_near, q[0], gc[0], gs[0]);
+  if (valid[0] == 0) return 0;
+  valid[1] = GroupAt(b, 1, s, c, q_near, q[1], gc[1], gs[1]);
+  if (valid[1] == 0) return 0;
   int mask = 0;
   for (int combo = 0; combo < 8; ++combo) {
     const int e = combo / 4, si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;
