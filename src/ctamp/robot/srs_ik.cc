@@ -15,7 +15,12 @@ constexpr double kTwoPi = 2.0 * M_PI;
 constexpr double kRootSlack = 1e-12;
 
 inline double Wrap(double a) {
-  a = std::fmod(a + kPi, kTwoPi);
+  // Without fmod for the common arguments, with the same result: fmod(x, 2 pi) is x itself for
+  // |x| < 2 pi.
+  const double x = a + kPi;
+  if (x >= 0 && x < kTwoPi) return x - kPi;
+  if (x < 0 && x > -kTwoPi) return (x + kTwoPi) - kPi;
+  a = std::fmod(x, kTwoPi);
   if (a < 0) a += kTwoPi;
   return a - kPi;  // [-pi, pi)
 }
@@ -185,6 +190,10 @@ AnalyticSrsIk::AnalyticSrsIk(const RobotModel& robot, Arm a, const SrsGeometry& 
     }
   }
   for (int i = 0; i < kArmDofs; ++i) {
+    cos_lo_[i] = std::cos(lo_[i]);
+    sin_lo_[i] = std::sin(lo_[i]);
+    cos_hi_[i] = std::cos(hi_[i]);
+    sin_hi_[i] = std::sin(hi_[i]);
     if (hi_[i] - lo_[i] < kTwoPi) {
       const double m = 0.5 * (lo_[i] + hi_[i]);
       outer_[i] = {false, std::cos(m), std::sin(m), std::cos(0.5 * (hi_[i] - lo_[i]))};
@@ -279,9 +288,9 @@ int AnalyticSrsIk::CriticalAngles(const Branch& b, double* out, int groups) cons
     // Middle joint: acos(R22) crosses a limit where R22 = cos(limit); its singular points
     // (R22 = +-1, where the outer joints jump by pi, pitfall 1) are extrema of R22(psi).
     if (hi_[j2] - lo_[j2] < kTwoPi) {
-      n += AddRoots(A(2, 2), B(2, 2), C(2, 2) - std::cos(lo_[j2]), out + n);
-      if (std::cos(hi_[j2]) != std::cos(lo_[j2])) {
-        n += AddRoots(A(2, 2), B(2, 2), C(2, 2) - std::cos(hi_[j2]), out + n);
+      n += AddRoots(A(2, 2), B(2, 2), C(2, 2) - cos_lo_[j2], out + n);
+      if (cos_hi_[j2] != cos_lo_[j2]) {
+        n += AddRoots(A(2, 2), B(2, 2), C(2, 2) - cos_hi_[j2], out + n);
       }
     }
     if (std::hypot(A(2, 2), B(2, 2)) > 1e-15) {
@@ -291,15 +300,17 @@ int AnalyticSrsIk::CriticalAngles(const Branch& b, double* out, int groups) cons
     }
     // Outer joints: atan2(y, x) = theta where sin(theta) x - cos(theta) y = 0 (linear in sin,
     // cos; the root set also holds theta + pi, which is harmless: one more interval split).
-    for (double theta : {lo_[j1], hi_[j1]}) {
+    for (int end = 0; end < 2; ++end) {
       if (hi_[j1] - lo_[j1] >= kTwoPi) break;
-      const double s = std::sin(theta), c = std::cos(theta);
+      const double s = end == 0 ? sin_lo_[j1] : sin_hi_[j1],
+                   c = end == 0 ? cos_lo_[j1] : cos_hi_[j1];
       n += AddRoots(s * A(0, 2) - c * A(1, 2), s * B(0, 2) - c * B(1, 2),
                     s * C(0, 2) - c * C(1, 2), out + n);
     }
-    for (double theta : {lo_[j3], hi_[j3]}) {
+    for (int end = 0; end < 2; ++end) {
       if (hi_[j3] - lo_[j3] >= kTwoPi) break;
-      const double s = std::sin(theta), c = std::cos(theta);
+      const double s = end == 0 ? sin_lo_[j3] : sin_hi_[j3],
+                   c = end == 0 ? cos_lo_[j3] : cos_hi_[j3];
       n += AddRoots(-s * A(2, 0) - c * A(2, 1), -s * B(2, 0) - c * B(2, 1),
                     -s * C(2, 0) - c * C(2, 1), out + n);
     }
@@ -505,7 +516,7 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
 [[gnu::always_inline]] inline int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s,
                                                          double c,
                            const JointVector& q_near, double (*q)[3], double* cost,
-                           double* slope) const {
+                           double* slope, int only) const {
   const ArmChain& chain = robot_.arm(arm_);
   const int j1 = grp == 0 ? 0 : 4;
   const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
@@ -519,6 +530,7 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   if (sin2 < 1e-14) {  // singular: atan2 of the outer joints is dominated by rounding
     int valid = 0;
     for (int v = 0; v < 4; ++v) {  // the outer joints are not functions of psi: no derivative
+      if (only >= 0 && v != only) continue;
       Eigen::Matrix3d R = A * s + B * c + C;
       if (v >= 2) {  // the elbow twin: R Rz(pi) for the shoulder, Rz(pi) R for the wrist
         if (grp == 0) {
@@ -563,22 +575,29 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   // a + pi, the middle one +-a2. The - sign is (a1 + pi, -a2, a3 + pi); the elbow twin turns
   // joint 3 (shoulder) or joint 5 (wrist) by pi. wrapped[t][h], ok[t][h]: joint t's angle h;
   // e2[t][h], de2[t][h]: its squared distance to q_near and the derivative by psi.
+  // With `only`, just the angles of that variant.
+  const int twin_joint = grp == 0 ? 2 : 0;
   double wrapped[3][2] = {}, e2[3][2], de2[3][2];
   bool ok[3][2];
   for (int t = 0; t < 3; ++t) {
     const int i = j1 + t;
+    const double rate2 = 2.0 * g_.sign[i] * rate[t];
+    const int h_only =
+        only < 0 ? -1 : ((t == twin_joint && only >= 2) ? 1 - only % 2 : only % 2);
     for (int h = 0; h < 2; ++h) {
+      if (h_only >= 0 && h != h_only) continue;
+      // 2 e sign rate, rounded once as before (the factors 2 and sign are exact).
       const double a = t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi;
       ok[t][h] = WrapNear(g_.sign[i] * a, chain.joints[i].lower, chain.joints[i].upper,
                           q_near[i], &wrapped[t][h]);
       const double e = wrapped[t][h] - q_near[i];
       e2[t][h] = e * e;
-      de2[t][h] = 2.0 * e * g_.sign[i] * (t == 1 && h == 1 ? -rate[t] : rate[t]);
+      de2[t][h] = e * (t == 1 && h == 1 ? -rate2 : rate2);
     }
   }
-  const int twin_joint = grp == 0 ? 2 : 0;
   int valid = 0;
   for (int v = 0; v < 4; ++v) {
+    if (only >= 0 && v != only) continue;
     const int k = v % 2;
     bool within = true;
     double sum = 0, sum_slope = 0;
@@ -630,19 +649,27 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
   return mask;
 }
 
-int AnalyticSrsIk::CostsAt(const Branch& b, double psi, const JointVector& q_near,
-                           double* cost, double* slope, double (*q)[4][3]) const {
+// Inlined into its two callers in SolveClosest: the grid's (all combinations) and the
+// refinement's (one).
+[[gnu::always_inline]] inline int AnalyticSrsIk::CostsAt(const Branch& b, double psi,
+                                                         const JointVector& q_near,
+                                                         double* cost, double* slope,
+                                                         double (*q)[4][3], int only) const {
   const double s = std::sin(psi), c = std::cos(psi);
   // Per group and variant: the cost of its three joints and its slope; the combinations add
   // up.
   double gc[2][4], gs[2][4];
   int valid[2];
-  valid[0] = GroupAt(b, 0, s, c, q_near, q[0], gc[0], gs[0]);
+  // With `only`, the one combination's variants (as below).
+  const int only_s = only < 0 ? -1 : 2 * (only / 4) + (only / 2) % 2,
+            only_w = only < 0 ? -1 : 2 * (only / 4) + only % 2;
+  valid[0] = GroupAt(b, 0, s, c, q_near, q[0], gc[0], gs[0], only_s);
   if (valid[0] == 0) return 0;
-  valid[1] = GroupAt(b, 1, s, c, q_near, q[1], gc[1], gs[1]);
+  valid[1] = GroupAt(b, 1, s, c, q_near, q[1], gc[1], gs[1], only_w);
   if (valid[1] == 0) return 0;
   int mask = 0;
   for (int combo = 0; combo < 8; ++combo) {
+    if (only >= 0 && combo != only) continue;
     const int e = combo / 4, si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;
     if (!(valid[0] & (1 << si)) || !(valid[1] & (1 << wi))) continue;
     cost[combo] = gc[0][si] + gc[1][wi];
@@ -749,7 +776,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     return p;
   };
   const auto eval = [&](int combo, double psi) {
-    return point(CostsAt(b, psi, q_near, cost, slope, angles), combo, psi);
+    return point(CostsAt(b, psi, q_near, cost, slope, angles, combo), combo, psi);
   };
   // The sorted critical angles (limit crossings; those of the twins are among them, as the
   // roots of an outer joint's limit come with the opposite angle), computed when first needed.
@@ -849,7 +876,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     // between neighbours follow from them without a branch per combination.
     int feasible[12], down[12], up[12];
     for (int k = 0; k < n; ++k) {
-      const int mask = CostsAt(b, psi[k], q_near, cost, slope, angles);
+      const int mask = CostsAt(b, psi[k], q_near, cost, slope, angles, -1);
       feasible[k] = down[k] = up[k] = 0;
       for (int combo = 0; combo < 8; ++combo) {
         const CostPoint& p = run[k][combo] = point(mask, combo, psi[k]);
@@ -863,8 +890,8 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       // A slope sign change, or a descent into an infeasible neighbour.
       const int interior = down[k] & up[l];
       const int basins = interior | (down[k] & ~feasible[l]) | (~feasible[k] & up[l]);
-      for (int combo = 0; combo < 8; ++combo) {
-        if (!(basins & (1 << combo))) continue;
+      for (int rest = basins & 0xff; rest != 0; rest &= rest - 1) {
+        const int combo = __builtin_ctz(rest);
         const CostPoint& x = run[k][combo];
         CostPoint y = run[l][combo];
         if (l == 0) y.psi += kTwoPi;

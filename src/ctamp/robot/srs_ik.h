@@ -119,16 +119,18 @@ class AnalyticSrsIk final : public IkSolver {
   // The search's evaluation: per combination (index as SolutionsAt) the cost
   // |q - q_near|^2 of the shoulder and wrist joints and its derivative by psi, without
   // forming the joint vectors; q[group] as GroupAt. Returns the bit mask of the combinations
-  // within the limits.
+  // within the limits. With only >= 0, just that combination (the refinement's, which follows
+  // one): the other entries are left unset and their bits clear.
   int CostsAt(const Branch& b, double psi, const JointVector& q_near, double* cost,
-              double* slope, double (*q)[4][3]) const;
+              double* slope, double (*q)[4][3], int only) const;
   // URDF angles q[v] of one group (0 shoulder, 1 wrist) at the arm angle with sine s and
   // cosine c, for the variants v = 2 * twin + k of sign k (0 +, 1 -) and the elbow twin
   // (joint 3 or 5 turned by pi), wrapped near q_near; with cost and slope, also the cost
   // |q[v] - q_near|^2 of the group's joints and its derivative by psi (zero at a singular
-  // point). Returns the bit mask of the variants within the limits.
+  // point). Returns the bit mask of the variants within the limits; with only >= 0, of that
+  // variant alone (the others are not computed).
   int GroupAt(const Branch& b, int grp, double s, double c, const JointVector& q_near,
-              double (*q)[3], double* cost, double* slope) const;
+              double (*q)[3], double* cost, double* slope, int only = -1) const;
 
   // The limits of the outer (z) joints of a z-y-z group, tested on the vector whose atan2 is
   // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
@@ -146,6 +148,7 @@ class AnalyticSrsIk final : public IkSolver {
   Arm arm_;
   SrsGeometry g_;
   std::array<double, kArmDofs> lo_, hi_;  // canonical limits
+  std::array<double, kArmDofs> cos_lo_, sin_lo_, cos_hi_, sin_hi_;  // of lo_, hi_ (CriticalAngles)
   std::array<OuterLimit, kArmDofs> outer_;          // of joints 1, 3, 5, 7 (indices 0, 2, 4, 6)
   std::array<std::array<MiddleLimit, 2>, kArmDofs> middle_;  // of joints 2, 6: +acos, -acos
   double d2_min_ = 0, d2_max_ = 0;        // squared wrist distance range over the q4 limits
