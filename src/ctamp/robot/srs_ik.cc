@@ -127,6 +127,18 @@ inline bool WrapNear(double angle, double lo, double hi, double near, double* ou
   return true;
 }
 
+// WrapNear with the limit's slack bounds precomputed (`narrow`: the limits span less than a
+// full turn less the slack, the common case); the same steps and result.
+inline bool WrapNearNarrow(double angle, double lo, double hi, double lo_s, double hi_s,
+                           double* out) {
+  double a = angle;
+  while (a > hi_s) a -= kTwoPi;
+  while (a < lo_s) a += kTwoPi;
+  if (a > hi_s) return false;
+  *out = a < lo ? lo : (a > hi ? hi : a);
+  return true;
+}
+
 }  // namespace
 
 // One elbow branch for one target: the coefficients of R03(psi) = As sin + Bs cos + Cs and
@@ -190,6 +202,11 @@ AnalyticSrsIk::AnalyticSrsIk(const RobotModel& robot, Arm a, const SrsGeometry& 
     }
   }
   for (int i = 0; i < kArmDofs; ++i) {
+    constexpr double kSlack = 1e-9;  // as WrapNear
+    const double lower = chain.joints[i].lower, upper = chain.joints[i].upper;
+    narrow_[i] = upper - lower < kTwoPi - 2 * kSlack;
+    lo_slack_[i] = lower - kSlack;
+    hi_slack_[i] = upper + kSlack;
     cos_lo_[i] = std::cos(lo_[i]);
     sin_lo_[i] = std::sin(lo_[i]);
     cos_hi_[i] = std::cos(hi_[i]);
@@ -588,8 +605,11 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
       if (h_only >= 0 && h != h_only) continue;
       // 2 e sign rate, rounded once as before (the factors 2 and sign are exact).
       const double a = t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi;
-      ok[t][h] = WrapNear(g_.sign[i] * a, chain.joints[i].lower, chain.joints[i].upper,
-                          q_near[i], &wrapped[t][h]);
+      ok[t][h] = narrow_[i] ? WrapNearNarrow(g_.sign[i] * a, chain.joints[i].lower,
+                                             chain.joints[i].upper, lo_slack_[i],
+                                             hi_slack_[i], &wrapped[t][h])
+                            : WrapNear(g_.sign[i] * a, chain.joints[i].lower,
+                                       chain.joints[i].upper, q_near[i], &wrapped[t][h]);
       const double e = wrapped[t][h] - q_near[i];
       e2[t][h] = e * e;
       de2[t][h] = e * (t == 1 && h == 1 ? -rate2 : rate2);

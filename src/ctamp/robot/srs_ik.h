@@ -149,6 +149,9 @@ class AnalyticSrsIk final : public IkSolver {
   SrsGeometry g_;
   std::array<double, kArmDofs> lo_, hi_;  // canonical limits
   std::array<double, kArmDofs> cos_lo_, sin_lo_, cos_hi_, sin_hi_;  // of lo_, hi_ (CriticalAngles)
+  // URDF limits less and plus WrapNear's slack; narrow_: they span less than a turn less it.
+  std::array<double, kArmDofs> lo_slack_, hi_slack_;
+  std::array<bool, kArmDofs> narrow_;
   std::array<OuterLimit, kArmDofs> outer_;          // of joints 1, 3, 5, 7 (indices 0, 2, 4, 6)
   std::array<std::array<MiddleLimit, 2>, kArmDofs> middle_;  // of joints 2, 6: +acos, -acos
   double d2_min_ = 0, d2_max_ = 0;        // squared wrist distance range over the q4 limits
