@@ -816,17 +816,29 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   };
   // The arm angle where a combination, feasible at `from`, first leaves its limits on the way
   // to `to`: the nearest critical angle beyond which the exact test fails.
+  // crit + 2 pi k, k = -1..2, in increasing order (crit spans less than a turn), for the
+  // nearest one beyond a point.
+  double shifted[4 * 32];
+  int n_shifted = -1;
   const auto limit_crossing = [&](int combo, double from, double to, double* out) {
     if (n_crit < 0) n_crit = CriticalAngles(b, crit);
+    if (n_shifted < 0) {
+      n_shifted = 0;
+      for (int k = -1; k <= 2; ++k) {
+        for (int i = 0; i < n_crit; ++i) shifted[n_shifted++] = crit[i] + kTwoPi * k;
+      }
+    }
     const double dir = to > from ? 1.0 : -1.0;
     double at = from;
     for (;;) {
+      // The nearest shifted angle strictly beyond `at` and before `to`, else `to`.
       double next = to;
-      for (int i = 0; i < n_crit; ++i) {
-        for (int k = -1; k <= 2; ++k) {
-          const double r = crit[i] + kTwoPi * k;
-          if ((r - at) * dir > 0 && (next - r) * dir > 0) next = r;
-        }
+      if (dir > 0) {
+        const double* r = std::upper_bound(shifted, shifted + n_shifted, at);
+        if (r != shifted + n_shifted && *r < to) next = *r;
+      } else {
+        const double* r = std::lower_bound(shifted, shifted + n_shifted, at);
+        if (r != shifted && *(r - 1) > to) next = *(r - 1);
       }
       if (next == to) return false;
       if (!within_limits(combo, next + 1e-9 * dir)) {
