@@ -103,9 +103,7 @@ TEST(ExperimentTest, RejectsBadOptions) {
 // The real robot, small runs: every experiment, a few instances, small sample counts.
 class ExperimentRunTest : public ::testing::TestWithParam<ExperimentKind> {
  protected:
-  static void SetUpTestSuite() {
-    setup_ = LoadRobotSetup({}, {}, {}).release();
-  }
+  static void SetUpTestSuite() { setup_ = LoadRobotSetup({}, {}, {}).release(); }
   static void TearDownTestSuite() {
     delete setup_;
     setup_ = nullptr;
@@ -136,8 +134,9 @@ TEST_P(ExperimentRunTest, WritesWellFormedCsvAndSummaryWithoutFalseRejections) {
     EXPECT_EQ(r.records[i].algorithm, i % 2 == 0 ? Algorithm::kDfs : Algorithm::kSaf);
     EXPECT_LE(r.records[i].summary.configs, 40);
   }
-  const std::filesystem::path csv = std::filesystem::path(CTAMP_BINARY_DIR) /
-                                    ("experiment_test_" + std::string(ToString(GetParam())) + ".csv");
+  const std::filesystem::path csv =
+      std::filesystem::path(CTAMP_BINARY_DIR) /
+      ("experiment_test_" + std::string(ToString(GetParam())) + ".csv");
   WriteRunsCsv(r, csv);
   std::ifstream in(csv);
   std::string line;
@@ -177,6 +176,26 @@ TEST_P(ExperimentRunTest, SameSeedGivesSameRecordsWithAnyNumberOfJobs) {
       EXPECT_TRUE(SameSolution(x, y));
     }
   }
+}
+
+TEST_F(ExperimentRunTest, EachRunSeedsItsInstanceOrderUnlessTheOrderIsFixed) {
+  ExperimentOptions o = SmallOptions(1);
+  const ExperimentResult shuffled = RunExperiment(*setup_, ExperimentKind::kPickPlace, o);
+  o.shuffle_instances = false;
+  const ExperimentResult fixed = RunExperiment(*setup_, ExperimentKind::kPickPlace, o);
+  EXPECT_EQ(SummaryJson(shuffled)["shuffle_instances"], true);
+  EXPECT_EQ(SummaryJson(fixed)["shuffle_instances"], false);
+  ASSERT_EQ(shuffled.records.size(), fixed.records.size());
+  int differ = 0;
+  for (std::size_t i = 0; i < fixed.records.size(); ++i) {
+    const RunRecord& x = shuffled.records[i];
+    const RunRecord& y = fixed.records[i];
+    ASSERT_EQ(x.summary.outcome, SearchOutcome::kSolved);
+    ASSERT_EQ(y.summary.outcome, SearchOutcome::kSolved);
+    // Same instances of the scene, but the first grasp tried (and taken) differs.
+    differ += !x.configurations.front().isApprox(y.configurations.front(), 1e-9);
+  }
+  EXPECT_EQ(differ, static_cast<int>(fixed.records.size()));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllExperiments, ExperimentRunTest, ::testing::ValuesIn(kAllExperiments),
