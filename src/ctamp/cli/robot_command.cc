@@ -272,14 +272,10 @@ int RunCheck(const RobotFiles& files, int samples, unsigned seed, bool as_json) 
     const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
     const JointVector near = MidRange(c);
     std::mt19937 rng(seed + 1000003u * Index(a));
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     int solved = 0, exists = 0;
     double max_p = 0, max_r = 0, ik_s = 0, exists_s = 0;
     for (int k = 0; k < samples; ++k) {
-      JointVector q;
-      for (int i = 0; i < kArmDofs; ++i) {
-        q[i] = c.joints[i].lower + u(rng) * (c.joints[i].upper - c.joints[i].lower);
-      }
+      const JointVector q = c.RandomWithinLimits(&rng);
       const Eigen::Isometry3d X = robot.TcpPose(a, q);
       const auto t0 = std::chrono::steady_clock::now();
       const bool has = ik->HasSolution(X);

@@ -33,13 +33,10 @@ const Poses& TestPoses() {
   static const Poses poses = [] {
     Poses p;
     std::mt19937 rng(1);
-    std::uniform_real_distribution<double> u(0.0, 1.0), s(-1.0, 1.0);
+    std::uniform_real_distribution<double> s(-1.0, 1.0);
     const ArmChain& c = Robot().arm(Arm::kLeft);
     while (p.reachable.size() < 1000) {
-      JointVector q;
-      for (int i = 0; i < kArmDofs; ++i) {
-        q[i] = c.joints[i].lower + u(rng) * (c.joints[i].upper - c.joints[i].lower);
-      }
+      const JointVector q = c.RandomWithinLimits(&rng);
       p.q.push_back(q);
       p.reachable.push_back(Robot().TcpPose(Arm::kLeft, q));
     }

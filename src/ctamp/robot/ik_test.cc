@@ -11,15 +11,6 @@ namespace {
 
 const std::filesystem::path kTestRobots = std::filesystem::path(CTAMP_TEST_DATA_DIR) / "robots";
 
-JointVector RandomWithinLimits(const ArmChain& c, std::mt19937* rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  JointVector q;
-  for (int i = 0; i < kArmDofs; ++i) {
-    q[i] = c.joints[i].lower + u(*rng) * (c.joints[i].upper - c.joints[i].lower);
-  }
-  return q;
-}
-
 JointVector Filled(double v) { return JointVector::Constant(v); }
 
 TEST(PickDistinctSolutionsTest, KeepsTheNearestThatAreApartFromTheClosestAndOneAnother) {
@@ -45,8 +36,8 @@ void ExpectValidAlternatives(const RobotModel& robot, Arm a, const IkSolver& ik,
   std::mt19937 rng(seed);
   int found = 0;
   for (int k = 0; k < 20; ++k) {
-    const JointVector q = RandomWithinLimits(chain, &rng);
-    const JointVector near = RandomWithinLimits(chain, &rng);
+    const JointVector q = chain.RandomWithinLimits(&rng);
+    const JointVector near = chain.RandomWithinLimits(&rng);
     const Eigen::Isometry3d X = robot.TcpPose(a, q);
     const std::optional<JointVector> closest = ik.SolveClosest(X, near);
     ASSERT_TRUE(closest.has_value());

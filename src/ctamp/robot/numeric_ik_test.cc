@@ -12,15 +12,6 @@ namespace {
 
 const std::filesystem::path kTestRobots = std::filesystem::path(CTAMP_TEST_DATA_DIR) / "robots";
 
-JointVector RandomWithinLimits(const ArmChain& c, std::mt19937* rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  JointVector q;
-  for (int i = 0; i < kArmDofs; ++i) {
-    q[i] = c.joints[i].lower + u(*rng) * (c.joints[i].upper - c.joints[i].lower);
-  }
-  return q;
-}
-
 RobotModel OffsetArms() {
   return RobotModel::Load(kTestRobots / "offset_arms.urdf",
                           kTestRobots / "offset_arms.profile.yaml");
@@ -55,7 +46,7 @@ TEST(NumericIkTest, RoundTripsOnNonSrsArms) {
     int solved = 0, near_ok = 0;
     constexpr int kSamples = 60;
     for (int k = 0; k < kSamples; ++k) {
-      const JointVector q = RandomWithinLimits(chain, &rng);
+      const JointVector q = chain.RandomWithinLimits(&rng);
       const Eigen::Isometry3d X = robot.TcpPose(a, q);
       // Starting next to a solution, DLS (minimum-norm steps) ends on the self-motion
       // manifold about as close to the start as that solution (not exactly: the steps are
@@ -90,7 +81,7 @@ TEST(NumericIkTest, AgreesWithAnalyticIkOnDefaultRobot) {
   std::mt19937 rng(4);
   int numeric_found = 0, reachable = 0;
   for (int k = 0; k < 60; ++k) {
-    const JointVector q = RandomWithinLimits(robot.arm(a), &rng);
+    const JointVector q = robot.arm(a).RandomWithinLimits(&rng);
     const Eigen::Isometry3d X = robot.TcpPose(a, q);
     ASSERT_TRUE(analytic.HasSolution(X));
     ++reachable;
@@ -112,7 +103,8 @@ TEST(NumericIkTest, IsDeterministic) {
   const NumericIk a(robot, Arm::kLeft), b(robot, Arm::kLeft);
   std::mt19937 rng(8);
   for (int k = 0; k < 10; ++k) {
-    const Eigen::Isometry3d X = robot.TcpPose(Arm::kLeft, RandomWithinLimits(robot.arm(Arm::kLeft), &rng));
+    const Eigen::Isometry3d X =
+        robot.TcpPose(Arm::kLeft, robot.arm(Arm::kLeft).RandomWithinLimits(&rng));
     const auto x = a.SolveClosest(X, JointVector::Zero());
     const auto y = b.SolveClosest(X, JointVector::Zero());
     ASSERT_EQ(x.has_value(), y.has_value());

@@ -517,6 +517,15 @@ bool ArmChain::WithinLimits(const JointVector& q, double slack) const {
   return true;
 }
 
+JointVector ArmChain::RandomWithinLimits(std::mt19937* rng) const {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  JointVector q;
+  for (int i = 0; i < kArmDofs; ++i) {
+    q[i] = joints[i].lower + u(*rng) * (joints[i].upper - joints[i].lower);
+  }
+  return q;
+}
+
 RobotModel RobotModel::Load(const std::filesystem::path& urdf,
                             const std::filesystem::path& profile) {
   const std::string urdf_text = ReadFileOrThrow(urdf, "URDF");

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,9 @@ struct ArmChain {
   JointVector UpperLimits() const;
   /// True when every joint angle lies within its limits (with `slack` radians).
   bool WithinLimits(const JointVector& q, double slack = 0.0) const;
+  /// A configuration drawn uniformly within the limits: one uniform [0, 1) draw per joint,
+  /// in chain order (for tests, benchmarks and `ctamp robot check`).
+  JointVector RandomWithinLimits(std::mt19937* rng) const;
 };
 
 /// A loaded robot. Cheap to copy is not a goal; share it by const reference.

@@ -105,8 +105,8 @@ TEST(RobotModelTest, ShoulderPitchOfNinetyDegreesPointsArmForward) {
   for (Arm a : kBothArms) {
     const Eigen::Vector3d shoulder(0.35, a == Arm::kLeft ? 0.256 : -0.256, 1.48);
     const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
-    EXPECT_TRUE(X_WT.translation().isApprox(shoulder + Eigen::Vector3d(kTcpFromShoulder, 0, 0),
-                                            1e-12))
+    EXPECT_TRUE(
+        X_WT.translation().isApprox(shoulder + Eigen::Vector3d(kTcpFromShoulder, 0, 0), 1e-12))
         << X_WT.translation().transpose();
     EXPECT_TRUE(X_WT.linear().col(2).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
   }

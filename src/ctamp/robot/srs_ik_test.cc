@@ -12,15 +12,6 @@ double RotationError(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A.transpose() * B).angle();
 }
 
-JointVector RandomWithinLimits(const ArmChain& c, std::mt19937* rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  JointVector q;
-  for (int i = 0; i < kArmDofs; ++i) {
-    q[i] = c.joints[i].lower + u(*rng) * (c.joints[i].upper - c.joints[i].lower);
-  }
-  return q;
-}
-
 class SrsIkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { robot_ = new RobotModel(RobotModel::LoadDefault()); }
@@ -51,11 +42,12 @@ TEST_F(SrsIkTest, CanonicalChainReproducesUrdfForwardKinematics) {
   for (Arm a : kBothArms) {
     const SrsGeometry g = *DetectSrsGeometry(robot(), a);
     for (int k = 0; k < 50; ++k) {
-      const JointVector q = RandomWithinLimits(robot().arm(a), &rng);
+      const JointVector q = robot().arm(a).RandomWithinLimits(&rng);
       Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
       Eigen::Vector3d p = Eigen::Vector3d::Zero();
       for (int i = 0; i < kArmDofs; ++i) {
-        const Eigen::Vector3d axis = (i % 2 == 0) ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
+        const Eigen::Vector3d axis =
+            (i % 2 == 0) ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
         R = R * Eigen::AngleAxisd(g.sign[i] * q[i], axis).toRotationMatrix();
         if (i == 2) p += R * Eigen::Vector3d(0, 0, g.d_se);
         if (i == 3) p += R * Eigen::Vector3d(0, 0, g.d_ew);
@@ -76,7 +68,7 @@ TEST_F(SrsIkTest, RoundTripsRandomConfigurationsOnBothArms) {
     for (unsigned seed = 1; seed <= 10; ++seed) {
       std::mt19937 rng(seed);
       for (int k = 0; k < 100; ++k) {
-        const JointVector q = RandomWithinLimits(chain, &rng);
+        const JointVector q = chain.RandomWithinLimits(&rng);
         const Eigen::Isometry3d X = robot().TcpPose(a, q);
         ASSERT_TRUE(ik.HasSolution(X)) << "seed " << seed << " k " << k;
         // Near the original configuration: the closest solution is the configuration itself.
@@ -158,7 +150,7 @@ TEST_F(SrsIkTest, FeasibleIntervalsContainOnlySolutions) {
   const ArmChain& chain = robot().arm(Arm::kRight);
   std::mt19937 rng(5);
   for (int k = 0; k < 50; ++k) {
-    const JointVector q = RandomWithinLimits(chain, &rng);
+    const JointVector q = chain.RandomWithinLimits(&rng);
     const Eigen::Isometry3d X = robot().TcpPose(Arm::kRight, q);
     const std::vector<ArmAngleInterval> arcs = ik.FeasibleIntervals(X);
     ASSERT_FALSE(arcs.empty());

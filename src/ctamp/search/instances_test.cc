@@ -5,32 +5,11 @@
 #include <set>
 
 #include "ctamp/search/search.h"
+#include "ctamp/search/test_scenes.h"
 #include "ctamp/symbolic/sequence.h"
 
 namespace ctamp {
 namespace {
-
-Scene OneCupScene() {
-  Scene scene;
-  scene.name = "one cup";
-  scene.file = "one_cup.yaml";
-  FixedBody table{.name = "table", .size = {0.8, 1.2, 0.8}};
-  table.X_WB.translation() = Eigen::Vector3d(0.7, 0, 0.4);
-  scene.bodies.push_back(table);
-  Location top{.name = "table", .half_size = {0.3, 0.5}, .body = "table"};
-  top.X_WL.translation() = Eigen::Vector3d(0.7, 0, 0.8);
-  scene.locations.push_back(top);
-  MovableObject cup;
-  cup.name = "cup1";
-  cup.kind = "cup";
-  cup.radius = 0.04;
-  cup.height = 0.1;
-  cup.grasps[static_cast<int>(GraspType::kTop)] = GraspParams{.delta = 0.12, .epsilon = 0.01};
-  cup.initial_location = "table";
-  cup.X_WO.translation() = Eigen::Vector3d(0.6, 0.2, 0.8);
-  scene.objects.push_back(cup);
-  return scene;
-}
 
 TEST(InstanceShiftTest, SeedZeroIsNoShiftAndOtherSeedsAreDeterministicOffsetsInTheUnitCube) {
   for (int action = 0; action < 3; ++action) {
@@ -52,7 +31,7 @@ TEST(InstanceShiftTest, SeedZeroIsNoShiftAndOtherSeedsAreDeterministicOffsetsInT
 }
 
 TEST(InstanceShiftTest, AShiftedPlaceSequenceStaysInTheRegionAndSpreadsOverIt) {
-  const Scene scene = OneCupScene();
+  const Scene scene = testing_scenes::TwoCupScene();
   const Sequence sequence = ParseSequence(
       "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\n", "t.txt", scene);
   SymbolicGeometricState state = InitialState(scene, {JointVector::Zero(), JointVector::Zero()});

@@ -13,6 +13,7 @@
 #include "ctamp/motion/fake_path_planner.h"
 #include "ctamp/scene/grasp.h"
 #include "ctamp/search/instances.h"
+#include "ctamp/search/test_scenes.h"
 
 namespace ctamp {
 namespace {
@@ -78,34 +79,8 @@ class FakeBounds final : public KinematicBounds {
   Rule feasible_;
 };
 
-Scene TwoCupScene() {
-  Scene scene;
-  scene.name = "two cups";
-  scene.file = "two_cups.yaml";
-  FixedBody table{.name = "table", .size = {0.8, 1.2, 0.8}};
-  table.X_WB.translation() = Eigen::Vector3d(0.7, 0, 0.4);
-  scene.bodies.push_back(table);
-  Location top{.name = "table", .half_size = {0.3, 0.5}, .body = "table"};
-  top.X_WL.translation() = Eigen::Vector3d(0.7, 0, 0.8);
-  scene.locations.push_back(top);
-  for (const auto& [name, y] : {std::pair{"cup1", 0.2}, std::pair{"cup2", -0.2}}) {
-    MovableObject cup;
-    cup.name = name;
-    cup.kind = "cup";
-    cup.radius = 0.04;
-    cup.height = 0.1;
-    cup.grasps[static_cast<int>(GraspType::kTop)] = GraspParams{.delta = 0.12, .epsilon = 0.01};
-    cup.stackable = true;
-    cup.stack_height = 0.03;
-    cup.initial_location = "table";
-    cup.X_WO.translation() = Eigen::Vector3d(0.6, y, 0.8);
-    scene.objects.push_back(cup);
-  }
-  return scene;
-}
-
 struct Fixture {
-  Scene scene = TwoCupScene();
+  Scene scene = testing_scenes::TwoCupScene();
   Sequence sequence;
   FakeIk ik;
   FakeCollision collision;
