@@ -54,6 +54,13 @@ strip() { cut -d, -f1-6,11,12 "$1"; }
 diff <(strip "$tmp/stacking/runs.csv") <(strip "$tmp/stacking-1/runs.csv") >/dev/null ||
   fail "stacking: rows differ between --jobs 2 and --jobs 1 with the same seed"
 
+# The instance order (seeded per run unless --fixed-order) and IK alternatives are recorded.
+expect_exit 0 experiment stacking --out "$tmp/stacking-fixed" "${small[@]}" --fixed-order --ik-alternatives 4 --no-plot
+check_dir "$tmp/stacking-fixed" stacking
+json_check "$tmp/stacking-fixed/summary.json" "j['shuffle_instances'] is False and j['ik_alternatives'] == 4"
+json_check "$tmp/stacking/summary.json" "j['shuffle_instances'] is True and j['ik_alternatives'] == 0"
+expect_exit 2 experiment stacking --out "$tmp/x" --ik-alternatives -1
+
 # Plots, when matplotlib is present.
 py=python3
 [ -x /usr/bin/python3 ] && py=/usr/bin/python3

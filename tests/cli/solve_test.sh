@@ -47,6 +47,20 @@ expect_exit 0 solve --scene stacking --sequence stacking --planner rrt --maps "$
 json_check "$tmp/out" "j['outcome'] == 'solved'"
 
 # Bad input: exit 2 with the option or file named.
+# Seeded instance orders: the same seed, the same search; seed 0 is the default order. IK
+# alternatives on collision: never more configurations explored here than without.
+for run in a b; do
+  expect_exit 0 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" \
+    --instance-seed 7 --no-smooth --json
+  cp "$tmp/out" "$tmp/seed7.$run"
+done
+json_check "$tmp/seed7.b" "all(j[k] == json.load(open('$tmp/seed7.a'))[k] for k in ('configs', 'samples', 'rejected_ik', 'rejected_collision'))"
+expect_exit 0 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --instance-seed 0 --no-smooth --json
+json_check "$tmp/out" "j['configs'] == json.load(open('$tmp/dfs.summary'))['configs']"
+expect_exit 0 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --ik-alternatives 8 --no-smooth --json
+json_check "$tmp/out" "j['outcome'] == 'solved' and j['rejected_collision'] <= json.load(open('$tmp/dfs.summary'))['rejected_collision']"
+expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --ik-alternatives -1
+
 expect_exit 2 solve --scene stacking --sequence stacking --planner prm --maps "$maps"
 expect_err "--planner"
 expect_exit 2 solve --scene stacking --sequence stacking --algorithm bfs --maps "$maps"
