@@ -1,5 +1,7 @@
 #include "ctamp/search/instances.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -17,6 +19,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2 * kPi;
+// Angles closer than this (modulo 2π) meet a final goal; well above the rounding of WrapAngle.
+constexpr double kAngleTolerance = 1e-9;
+
+double AngleDistance(double a, double b) { return std::abs(WrapAngle(a - b)); }
 
 int ObjectIndex(const Scene& scene, const std::string& name) {
   const MovableObject* object = scene.FindObject(name);
@@ -123,8 +129,31 @@ SymbolicGeometricState InitialState(const Scene& scene, const std::array<JointVe
   return state;
 }
 
+FinalAngles ResolveFinalAngles(const Scene& scene, const Sequence& sequence) {
+  FinalAngles out;
+  out.at_action.assign(sequence.actions.size(), std::nullopt);
+  for (const FinalOrientation& f : sequence.finals) {
+    int last = -1;
+    for (int j = 0; j < static_cast<int>(sequence.actions.size()); ++j) {
+      const Action& a = sequence.actions[j];
+      if (IsPlaceLike(a.kind) && a.object == f.object) last = j;
+    }
+    if (last >= 0) {
+      out.at_action[last] = f.angle;
+      continue;
+    }
+    const MovableObject& object = scene.objects[ObjectIndex(scene, f.object)];
+    if (AngleDistance(object.initial_angle, f.angle) > kAngleTolerance) {
+      out.unmet.push_back(fmt::format("{} (line {}): it never moves and stands at {:.6g} rad, "
+                                      "the goal is {:.6g}",
+                                      f.object, f.line, object.initial_angle, f.angle));
+    }
+  }
+  return out;
+}
+
 int InstanceCount(const Scene& scene, const SymbolicGeometricState& state, const Action& action,
-                  const SearchOptions& options) {
+                  const SearchOptions& options, std::optional<double> final_angle) {
   (void)state;
   switch (action.kind) {
     case ActionKind::kPick:
@@ -134,7 +163,7 @@ int InstanceCount(const Scene& scene, const SymbolicGeometricState& state, const
       return options.place_samples;
     case ActionKind::kStack: {
       const MovableObject& below = scene.objects[ObjectIndex(scene, action.below)];
-      return below.stack_same_orientation ? 1 : options.stack_samples;
+      return below.stack_same_orientation || final_angle ? 1 : options.stack_samples;
     }
     case ActionKind::kPlaceRegrasp:
       return options.regrasp_samples;
@@ -158,7 +187,8 @@ InstanceShift MakeInstanceShift(std::uint64_t seed, int action_index) {
 
 std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometricState& state,
                                      const Action& action, int k, const SearchOptions& options,
-                                     const InstanceShift& shift) {
+                                     const InstanceShift& shift,
+                                     std::optional<double> final_angle) {
   Instance instance;
   instance.kind = action.kind;
   instance.index = k;
@@ -187,7 +217,8 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
       if (!region.Fits()) return std::nullopt;
       const double u = region.x_lo + HaltonCoordinate(k, 0, shift) * (region.x_hi - region.x_lo);
       const double v = region.y_lo + HaltonCoordinate(k, 1, shift) * (region.y_hi - region.y_lo);
-      const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 2, shift);
+      const double theta =
+          final_angle ? *final_angle : -kPi + kTwoPi * HaltonCoordinate(k, 2, shift);
       instance.sampled = {u, v, theta};
       instance.X_WO =
           ObjectPose(action.orientation, theta, region.X_WL * Eigen::Vector3d(u, v, region.z_L));
@@ -196,7 +227,11 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
     case ActionKind::kStack: {
       const int b = ObjectIndex(scene, action.below);
       const MovableObject& below = scene.objects[b];
-      const double theta = below.stack_same_orientation ? state.angle[b] : SampleAngle(k, shift);
+      double theta = final_angle ? *final_angle : SampleAngle(k, shift);
+      if (below.stack_same_orientation) {
+        theta = state.angle[b];
+        if (final_angle && AngleDistance(theta, *final_angle) > kAngleTolerance) return std::nullopt;
+      }
       instance.sampled = {theta};
       const Eigen::Vector3d p =
           state.world.X_WO[b].translation() + Eigen::Vector3d(0, 0, below.stack_height);
@@ -209,7 +244,8 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
           box.lo.x() + HaltonCoordinate(k, 0, shift) * (box.hi.x() - box.lo.x()),
           box.lo.y() + HaltonCoordinate(k, 1, shift) * (box.hi.y() - box.lo.y()),
           box.lo.z() + HaltonCoordinate(k, 2, shift) * (box.hi.z() - box.lo.z()));
-      const double theta = -kPi + kTwoPi * HaltonCoordinate(k, 3, shift);
+      const double theta =
+          final_angle ? *final_angle : -kPi + kTwoPi * HaltonCoordinate(k, 3, shift);
       instance.sampled = {p.x(), p.y(), p.z(), theta};
       instance.X_WO = ObjectPose(action.orientation, theta, p);
       break;

@@ -69,9 +69,23 @@ struct Instance {
   double tcp_angle = 0;     ///< pouring: the TCP's angle about its pair's axis
 };
 
-/// How many instances the action has (Table I, from the options).
+/// The `final OBJ ANGLE` goals (§VI-D) as the search meets them: an object's angle after its
+/// last move (place, stack or place_regrasp) is not sampled but set to the goal, so that DFS
+/// and SAF draw the same instances and every solution meets the goal.
+struct FinalAngles {
+  /// Per action: the angle its object must take, when the action is the last move of an
+  /// object with a `final` line.
+  std::vector<std::optional<double>> at_action;
+  /// The goals of objects the sequence never moves whose initial angle differs from the goal
+  /// (no instantiation can meet them), as "OBJ (line N): ..." for the message.
+  std::vector<std::string> unmet;
+};
+FinalAngles ResolveFinalAngles(const Scene& scene, const Sequence& sequence);
+
+/// How many instances the action has (Table I, from the options); one for a stack whose angle
+/// is fixed by the object below or by a final goal.
 int InstanceCount(const Scene& scene, const SymbolicGeometricState& state, const Action& action,
-                  const SearchOptions& options);
+                  const SearchOptions& options, std::optional<double> final_angle = std::nullopt);
 
 /// The Cranley–Patterson shift of one action's instance sequence: each of the (up to four)
 /// Halton coordinates is moved by this offset modulo 1, which keeps the points' low
@@ -83,9 +97,12 @@ InstanceShift MakeInstanceShift(std::uint64_t seed, int action_index);
 
 /// Instance k of the action, deterministic (low-discrepancy sampling, shifted by `shift`);
 /// nullopt when instance k does not exist geometrically (it then counts as no sample).
+/// `final_angle` (FinalAngles::at_action) replaces the sampled angle of a place-like action;
+/// a stack whose angle the object below fixes has no instance when that angle misses it.
 std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometricState& state,
                                      const Action& action, int k, const SearchOptions& options,
-                                     const InstanceShift& shift = {});
+                                     const InstanceShift& shift = {},
+                                     std::optional<double> final_angle = std::nullopt);
 
 /// The worlds of one step: during the motion towards the instance, at its goal configuration
 /// (what the collision test checks) and once the action is done.

@@ -58,5 +58,55 @@ TEST(InstanceShiftTest, AShiftedPlaceSequenceStaysInTheRegionAndSpreadsOverIt) {
   }
 }
 
+TEST(FinalAnglesTest, TheLastPlaceLikeActionOfAnObjectCarriesItsGoal) {
+  const Scene scene = testing_scenes::TwoCupScene();
+  const Sequence sequence = ParseSequence(
+      "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\n"
+      "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\n"
+      "final cup1 1.5\nfinal cup2 0\n",
+      "t.txt", scene);
+  const FinalAngles finals = ResolveFinalAngles(scene, sequence);
+  ASSERT_EQ(finals.at_action.size(), 4u);
+  EXPECT_FALSE(finals.at_action[1]);  // cup1 moves again afterwards
+  ASSERT_TRUE(finals.at_action[3]);
+  EXPECT_EQ(*finals.at_action[3], 1.5);
+  EXPECT_TRUE(finals.unmet.empty());  // cup2 never moves and already stands at 0
+}
+
+TEST(FinalAnglesTest, AGoalAnUnmovedObjectMissesIsUnmet) {
+  const Scene scene = testing_scenes::TwoCupScene();
+  const Sequence sequence = ParseSequence(
+      "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\nfinal cup2 0.5\n",
+      "t.txt", scene);
+  const FinalAngles finals = ResolveFinalAngles(scene, sequence);
+  ASSERT_EQ(finals.unmet.size(), 1u);
+  EXPECT_NE(finals.unmet[0].find("cup2 (line 3)"), std::string::npos) << finals.unmet[0];
+}
+
+TEST(FinalAnglesTest, AGoalFixesThePlacementAngleAndAStackMissingItHasNoInstance) {
+  const Scene scene = testing_scenes::TwoCupScene();
+  const Sequence sequence = ParseSequence(
+      "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\n"
+      "pick left_hand top Oz1 cup2\nstack left_hand top cup1 Oz1 cup2\n",
+      "t.txt", scene);
+  SymbolicGeometricState state = InitialState(scene, {JointVector::Zero(), JointVector::Zero()});
+  state.world.held[0] = 0;
+  const SearchOptions options;
+  for (int k = 0; k < 8; ++k) {
+    const std::optional<Instance> placed =
+        MakeInstance(scene, state, sequence.actions[1], k, options, {}, 1.0);
+    ASSERT_TRUE(placed);
+    EXPECT_EQ(placed->sampled.back(), 1.0);
+    EXPECT_EQ(placed->object_angle, 1.0);
+    EXPECT_TRUE(placed->X_WO.linear().isApprox(
+        Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()).toRotationMatrix(), 1e-12));
+  }
+  // cup2 goes onto cup1 with cup1's angle (0): a goal of 1.0 leaves no instance, 0 one.
+  state.world.held[0] = 1;
+  EXPECT_EQ(InstanceCount(scene, state, sequence.actions[3], options, 1.0), 1);
+  EXPECT_FALSE(MakeInstance(scene, state, sequence.actions[3], 0, options, {}, 1.0));
+  EXPECT_TRUE(MakeInstance(scene, state, sequence.actions[3], 0, options, {}, 0.0));
+}
+
 }  // namespace
 }  // namespace ctamp

@@ -52,6 +52,7 @@ class SearchRun {
         options_(options),
         trace_(trace),
         saf_(options.algorithm == Algorithm::kSaf),
+        finals_(ResolveFinalAngles(*problem.scene, *problem.sequence)),
         start_(Clock::now()) {
     if (options_.time_limit_s > 0) {
       deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
@@ -77,6 +78,9 @@ class SearchRun {
     if (saf_ && root.domains.empty()) {
       summary_.outcome = SearchOutcome::kRejected;
       summary_.message = "the initial filtering is inconsistent: rejected without search";
+    } else if (!finals_.unmet.empty()) {
+      summary_.outcome = SearchOutcome::kRejected;
+      summary_.message = "final goal of " + finals_.unmet.front() + ": rejected without search";
     } else {
       solved = Expand(0, root);
       if (solved) {
@@ -205,12 +209,13 @@ class SearchRun {
     if (depth == static_cast<int>(sequence.actions.size())) return true;
     const Action& action = sequence.actions[depth];
     const Arm arm = action.arm;
-    const int count = InstanceCount(*problem_.scene, node.state, action, options_);
+    const std::optional<double> final_angle = finals_.at_action[depth];
+    const int count = InstanceCount(*problem_.scene, node.state, action, options_, final_angle);
     const InstanceShift shift = MakeInstanceShift(options_.instance_seed, depth);
     for (int k = 0; k < count; ++k) {
       if (OutOfTime()) return false;
       const std::optional<Instance> instance =
-          MakeInstance(*problem_.scene, node.state, action, k, options_, shift);
+          MakeInstance(*problem_.scene, node.state, action, k, options_, shift, final_angle);
       if (!instance) continue;
       ++summary_.samples;
 
@@ -314,6 +319,7 @@ class SearchRun {
   const SearchOptions& options_;
   const TraceSink& trace_;
   const bool saf_;
+  const FinalAngles finals_;
   const Clock::time_point start_;
   Clock::time_point deadline_ = Clock::time_point::max();
   Stop stop_ = Stop::kNone;

@@ -307,6 +307,34 @@ TEST(SearchTest, SafAndDfsReturnTheSameSolutionWhenTheFilterPrunesNothing) {
   EXPECT_GT(saf.summary.filter_calls, 0);
 }
 
+TEST(SearchTest, DfsAndSafBothMeetAFinalGoal) {
+  Fixture f(std::string(kPickPlace) + "final cup1 1.0\n");
+  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+  const FakeBounds everywhere;
+  f.problem.network = &network;
+  f.problem.bounds = &everywhere;
+  SearchOptions options = DfsOptions(3, 4);
+  const SearchResult dfs = Search(f.problem, options);
+  options.algorithm = Algorithm::kSaf;
+  const SearchResult saf = Search(f.problem, options);
+  for (const SearchResult* r : {&dfs, &saf}) {
+    ASSERT_EQ(r->summary.outcome, SearchOutcome::kSolved) << r->summary.BriefReport();
+    ASSERT_EQ(r->steps.size(), 2u);
+    EXPECT_TRUE(r->steps[1].after.X_WO[0].linear().isApprox(
+        Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()).toRotationMatrix(), 1e-12));
+  }
+  EXPECT_EQ(dfs.steps[1].q, saf.steps[1].q);
+  EXPECT_EQ(saf.summary.rejected_domain, 0);
+}
+
+TEST(SearchTest, RejectsAFinalGoalOfAnObjectThatNeverMovesWithoutSearch) {
+  Fixture f(std::string(kPickPlace) + "final cup2 0.5\n");
+  const SearchResult result = Search(f.problem, DfsOptions(3, 4));
+  EXPECT_EQ(result.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(result.summary.samples, 0);
+  EXPECT_NE(result.summary.message.find("cup2"), std::string::npos) << result.summary.message;
+}
+
 TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
   // The right arm cannot reach y < 0.1, so cup2 must be placed at y >= 0.1 for the second
   // pick (the first placement samples lie at y < 0.1). DFS learns it from IK failures after each placement; SAF's filter knows it.
