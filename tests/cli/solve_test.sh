@@ -31,6 +31,14 @@ json_check "$tmp/saf.summary" "j['num_variables'] > 0 and j['domains_created'] =
 expect_exit 0 solve --scene stacking --sequence stacking --maps "$maps" --out "$tmp/saf2.json"
 cmp -s "$tmp/saf.json" "$tmp/saf2.json" || fail "two runs with the same seed wrote different solutions"
 
+# A final goal is met by both algorithms: cup1 ends at yaw 1.0 (Oz1: the angle about z).
+{ cat "$src/data/sequences/stacking.txt"; echo "final cup1 1.0"; } >"$tmp/final.txt"
+for algorithm in saf dfs; do
+  expect_exit 0 solve --scene stacking --sequence "$tmp/final.txt" --algorithm $algorithm \
+    --maps "$maps" --out "$tmp/final_$algorithm.json"
+  json_check "$tmp/final_$algorithm.json" "abs(j['steps'][1]['sampled'][2] - 1.0) < 1e-12 and abs(2 * __import__('math').atan2(j['steps'][1]['object_pose']['quaternion'][3], j['steps'][1]['object_pose']['quaternion'][0]) - 1.0) < 1e-9"
+done
+
 # Rejected without search: cup2 out of the left arm's reach; the culprit is named.
 expect_exit 1 solve --scene pick_place --sequence pick_place --maps "$maps" \
   --object cup2=1.10,-0.7,0.80,0 --json
