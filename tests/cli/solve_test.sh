@@ -39,6 +39,19 @@ for algorithm in saf dfs; do
   json_check "$tmp/final_$algorithm.json" "abs(j['steps'][1]['sampled'][2] - 1.0) < 1e-12 and abs(2 * __import__('math').atan2(j['steps'][1]['object_pose']['quaternion'][3], j['steps'][1]['object_pose']['quaternion'][0]) - 1.0) < 1e-9"
 done
 
+# Goals that contradict the equal-orientation stacks: SAF blames the final lines; a goal on an
+# object that never moves, missed by its initial angle, rejects both algorithms without search.
+{ cat "$src/data/sequences/stacking.txt"; printf "final cup1 0\nfinal cup3 1.0\n"; } >"$tmp/finals.txt"
+expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps" --json
+json_check "$tmp/out" "j['outcome'] == 'rejected' and j['configs'] == 0 and j['culprit_action'] == 0 and j['culprit_finals']"
+expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps"
+grep -q "culprit: the final goals (lines 11, 12)" "$tmp/out" || fail "text output lacks the final-goal culprit"
+{ grep -v cup3 "$src/data/sequences/stacking.txt"; echo "final cup3 2.0"; } >"$tmp/unmoved.txt"
+for algorithm in saf dfs; do
+  expect_exit 1 solve --scene stacking --sequence "$tmp/unmoved.txt" --algorithm $algorithm --maps "$maps" --json
+  json_check "$tmp/out" "j['outcome'] == 'rejected' and j['samples'] == 0 and 'cup3 (line' in j['message']"
+done
+
 # Rejected without search: cup2 out of the left arm's reach; the culprit is named.
 expect_exit 1 solve --scene pick_place --sequence pick_place --maps "$maps" \
   --object cup2=1.10,-0.7,0.80,0 --json

@@ -27,6 +27,7 @@
 #include "ctamp/filter/export_lp.h"
 #include "ctamp/filter/filter.h"
 #include "ctamp/kinmap/robot_maps.h"
+#include "ctamp/reasoner/reasoner.h"
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/scene/scene.h"
 #include "ctamp/symbolic/sequence.h"
@@ -133,19 +134,9 @@ int RunFilter(const FilterArgs& args) {
   int culprit = 0;
   bool culprit_finals = false;
   if (!summary.consistent()) {
-    culprit = FirstInconsistentPrefix(
-        n, [&](int k) { return BuildNetworkPrefix(scene, sequence, k, network_options); }, maps,
-        filter_options);
-    if (culprit == n && !sequence.finals.empty()) {
-      NetworkOptions no_finals = network_options;
-      no_finals.include_finals = false;
-      const ConstraintNetwork without = BuildNetwork(scene, sequence, no_finals);
-      DomainList d = InitialDomains(without);
-      if (FilterDomainList(without, maps, filter_options, &d).consistent()) {
-        culprit = 0;
-        culprit_finals = true;
-      }
-    }
+    const Culprit c = FindCulprit(scene, sequence, maps, network_options, filter_options);
+    culprit = c.action;
+    culprit_finals = c.finals;
   }
   const double culprit_ms = MsSince(t0);
   const double time_ms = MsSince(start);

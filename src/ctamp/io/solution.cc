@@ -53,7 +53,8 @@ nlohmann::json SummaryCountsToJson(const SearchSummary& s) {
           {"lp_solves", s.lp_solves},
           {"domains_created", s.domains_created},
           {"domains_kept", s.domains_kept},
-          {"culprit_action", s.culprit_action}};
+          {"culprit_action", s.culprit_action},
+          {"culprit_finals", s.culprit_finals}};
 }
 
 nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult& result) {

@@ -63,12 +63,31 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
   summary.time_s += report.network_time_s;
   if (saf && options.explain_rejection && summary.outcome == SearchOutcome::kRejected &&
       summary.samples == 0) {
-    summary.culprit_action = FirstInconsistentPrefix(
-        static_cast<int>(sequence.actions.size()),
-        [&](int k) { return BuildNetworkPrefix(scene, sequence, k, options.network); }, setup.maps,
-        options.search.filter);
+    const Culprit culprit =
+        FindCulprit(scene, sequence, setup.maps, options.network, options.search.filter);
+    summary.culprit_action = culprit.action;
+    summary.culprit_finals = culprit.finals;
   }
   return report;
+}
+
+Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const KinematicBounds& bounds,
+                    const NetworkOptions& network_options, const FilterOptions& filter_options) {
+  const int n = static_cast<int>(sequence.actions.size());
+  Culprit culprit;
+  culprit.action = FirstInconsistentPrefix(
+      n, [&](int k) { return BuildNetworkPrefix(scene, sequence, k, network_options); }, bounds,
+      filter_options);
+  if (culprit.action == n && !sequence.finals.empty()) {
+    NetworkOptions no_finals = network_options;
+    no_finals.include_finals = false;
+    const ConstraintNetwork without = BuildNetwork(scene, sequence, no_finals);
+    DomainList domains = InitialDomains(without);
+    if (FilterDomainList(without, bounds, filter_options, &domains).consistent()) {
+      culprit = Culprit{.action = 0, .finals = true};
+    }
+  }
+  return culprit;
 }
 
 }  // namespace ctamp

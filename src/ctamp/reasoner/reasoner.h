@@ -61,6 +61,18 @@ struct SolveReport {
 SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Sequence& sequence,
                           const SolveOptions& options, const TraceSink& trace = {});
 
+/// What makes a sequence's constraint network inconsistent (call it when the whole is).
+struct Culprit {
+  int action = 0;       ///< the first action (1-based) whose prefix is inconsistent; 0: none
+  bool finals = false;  ///< every prefix of actions is consistent: the `final` goals are to blame
+};
+
+/// The culprit of an inconsistent network: FirstInconsistentPrefix over the actions (about
+/// log2(n) + 1 filterings) and, when only the whole sequence is inconsistent and it has
+/// `final` lines, one filtering without them.
+Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const KinematicBounds& bounds,
+                    const NetworkOptions& network_options, const FilterOptions& filter_options);
+
 /// The search problem's arm data from a robot and a scene: start = home = the scene's initial
 /// configuration, joint limits from the robot.
 void FillArmData(const RobotModel& robot, const Scene& scene, SearchProblem* problem);

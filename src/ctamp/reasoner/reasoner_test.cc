@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "ctamp/motion/smoothing.h"
@@ -95,6 +97,20 @@ TEST(ReasonerTest, SafRejectsAnUnreachableCupWithoutSearchAndNamesTheCulprit) {
   EXPECT_EQ(saf.result.summary.outcome, SearchOutcome::kRejected);
   EXPECT_EQ(saf.result.summary.configs, 0);
   EXPECT_EQ(saf.result.summary.culprit_action, 3);  // pick left_hand top Oz1 cup2
+}
+
+TEST(ReasonerTest, SafBlamesTheFinalGoalsWhenEveryPrefixOfActionsIsConsistent) {
+  Task task = LoadTask("stacking");
+  // The cups are stacked with equal orientations, so cup3 cannot end at another angle than cup1.
+  std::ifstream in(task.sequence.file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  task.sequence = ParseSequence(text + "final cup1 0\nfinal cup3 1.0\n", task.sequence.file,
+                                task.scene);
+  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  EXPECT_EQ(saf.result.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(saf.result.summary.configs, 0);
+  EXPECT_EQ(saf.result.summary.culprit_action, 0);
+  EXPECT_TRUE(saf.result.summary.culprit_finals);
 }
 
 TEST(ReasonerTest, SameInputsAndSeedGiveTheSameSolution) {

@@ -63,6 +63,14 @@ class SearchRun {
   SearchResult Run() {
     SearchResult result;
     Node root{.state = InitialState(*problem_.scene, problem_.q_start), .domains = {}};
+    if (!finals_.unmet.empty()) {  // decided by the initial state alone, for both algorithms
+      result.initial = root.state.world;
+      summary_.outcome = SearchOutcome::kRejected;
+      summary_.message = "final goal of " + finals_.unmet.front() + ": rejected without search";
+      summary_.time_s = SecondsSince(start_);
+      result.summary = summary_;
+      return result;
+    }
     if (saf_) {
       ScopedTimer timer(&summary_.overhead_s);
       root.state.AttachVariables(*problem_.network);
@@ -78,9 +86,6 @@ class SearchRun {
     if (saf_ && root.domains.empty()) {
       summary_.outcome = SearchOutcome::kRejected;
       summary_.message = "the initial filtering is inconsistent: rejected without search";
-    } else if (!finals_.unmet.empty()) {
-      summary_.outcome = SearchOutcome::kRejected;
-      summary_.message = "final goal of " + finals_.unmet.front() + ": rejected without search";
     } else {
       solved = Expand(0, root);
       if (solved) {

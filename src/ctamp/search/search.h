@@ -127,6 +127,9 @@ struct SearchSummary {
   /// The action (1-based) whose constraints first made the network empty; 0 if not rejected
   /// by the initial filtering. Filled by callers that run the culprit analysis.
   int culprit_action = 0;
+  /// Rejected by the initial filtering although every prefix of actions is consistent: the
+  /// `final` goals are to blame (culprit_action is then 0).
+  bool culprit_finals = false;
   /// Seconds: the whole search, set-up (building the network and the initial filtering),
   /// filtering during search, IK, collision checks, path planning.
   double time_s = 0;
