@@ -671,11 +671,10 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
 
 // Inlined into its two callers in SolveClosest: the grid's (all combinations) and the
 // refinement's (one).
-[[gnu::always_inline]] inline int AnalyticSrsIk::CostsAt(const Branch& b, double psi,
+[[gnu::always_inline]] inline int AnalyticSrsIk::CostsAt(const Branch& b, double s, double c,
                                                          const JointVector& q_near,
                                                          double* cost, double* slope,
                                                          double (*q)[4][3], int only) const {
-  const double s = std::sin(psi), c = std::cos(psi);
   // Per group and variant: the cost of its three joints and its slope; the combinations add
   // up.
   double gc[2][4], gs[2][4];
@@ -796,7 +795,8 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     return p;
   };
   const auto eval = [&](int combo, double psi) {
-    return point(CostsAt(b, psi, q_near, cost, slope, angles, combo), combo, psi);
+    return point(CostsAt(b, std::sin(psi), std::cos(psi), q_near, cost, slope, angles, combo),
+                 combo, psi);
   };
   // The sorted critical angles (limit crossings; those of the twins are among them, as the
   // roots of an outer joint's limit come with the opposite angle), computed when first needed.
@@ -901,14 +901,16 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     n_candidates = std::min(n_candidates + 1, kCandidates);
   };
   // Evaluates the arm angles psi[0..n) (increasing; with `circular`, psi[n-1] neighbours
-  // psi[0] + 2 pi) and collects the basins between neighbours.
-  const auto sample = [&](const double* psi, int n, bool circular) {
+  // psi[0] + 2 pi), given with their sines and cosines, and collects the basins between
+  // neighbours.
+  const auto sample = [&](const double* psi, const double* sine, const double* cosine, int n,
+                          bool circular) {
     std::array<std::array<CostPoint, 8>, 12> run;
     // Per sample, bit masks over the combinations: feasible, descending, ascending. The basins
     // between neighbours follow from them without a branch per combination.
     int feasible[12], down[12], up[12];
     for (int k = 0; k < n; ++k) {
-      const int mask = CostsAt(b, psi[k], q_near, cost, slope, angles, -1);
+      const int mask = CostsAt(b, sine[k], cosine[k], q_near, cost, slope, angles, -1);
       feasible[k] = down[k] = up[k] = 0;
       for (int combo = 0; combo < 8; ++combo) {
         const CostPoint& p = run[k][combo] = point(mask, combo, psi[k]);
@@ -950,12 +952,25 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
 
   // Samples per full turn, for all eight combinations at once: 10 are as close to the dense
   // reference as the former 12 per elbow sign; 8 miss clearly more minima.
+  // The grid's sines and cosines by rotating (sin, cos) of psi_star by the grid step (its
+  // cosine and sine are cos 36 deg = (1 + sqrt 5) / 4 and sin 36 deg): no sincos per sample;
+  // the rounding error grows by about an ulp a step, which is harmless for 10 steps.
   constexpr int kGrid = 10;
-  const double psi_star = std::atan2(R03_near.cwiseProduct(b.As).sum(),
-                                     R03_near.cwiseProduct(b.Bs).sum());
-  double psi[kGrid];
-  for (int k = 0; k < kGrid; ++k) psi[k] = psi_star + k * (kTwoPi / kGrid);
-  sample(psi, kGrid, true);
+  constexpr double kStepCos = 0.80901699437494742410, kStepSin = 0.58778525229247312917;
+  const double y_star = R03_near.cwiseProduct(b.As).sum(),
+               x_star = R03_near.cwiseProduct(b.Bs).sum(), r_star = std::hypot(x_star, y_star);
+  const double psi_star = std::atan2(y_star, x_star);
+  double psi[kGrid], sine[kGrid], cosine[kGrid];
+  sine[0] = r_star > 0 ? y_star / r_star : 0.0;
+  cosine[0] = r_star > 0 ? x_star / r_star : 1.0;
+  for (int k = 0; k < kGrid; ++k) {
+    psi[k] = psi_star + k * (kTwoPi / kGrid);
+    if (k > 0) {
+      sine[k] = sine[k - 1] * kStepCos + cosine[k - 1] * kStepSin;
+      cosine[k] = cosine[k - 1] * kStepCos - sine[k - 1] * kStepSin;
+    }
+  }
+  sample(psi, sine, cosine, kGrid, true);
   // Where a middle joint passes close to 0, its outer joints swing by up to pi over a psi
   // range of the order of its sine there: the grid cannot see that, so sample the
   // neighbourhood of each such extremum of R22(psi) = a sin + b cos + c (c +- hypot(a, b))
@@ -968,12 +983,29 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     if (amplitude < 1e-15) continue;
     for (int side = 0; side < 2; ++side) {
       const double r22 = side == 0 ? C(2, 2) + amplitude : C(2, 2) - amplitude;
-      const double sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
-      if (sine > 0.2) continue;
+      const double middle_sine = std::sqrt(std::max(0.0, 1.0 - r22 * r22));
+      if (middle_sine > 0.2) continue;
+      // The extremum e (sin e = a / hypot, cos e = b / hypot, negated on the other side) and
+      // e +- d for the offsets d, by the angle sums.
       const double e = std::atan2(A(2, 2), B(2, 2)) + side * kPi;
-      const double w = std::max(sine, 1e-9);
-      const double near[] = {e - 3 * w, e - w, e - 0.3 * w, e, e + 0.3 * w, e + w, e + 3 * w};
-      sample(near, 7, false);
+      const double sign = side == 0 ? 1.0 : -1.0;
+      const double sin_e = sign * A(2, 2) / amplitude, cos_e = sign * B(2, 2) / amplitude;
+      const double w = std::max(middle_sine, 1e-9);
+      constexpr double kOffsets[] = {-3, -1, -0.3, 0, 0.3, 1, 3};
+      double near[7], near_sin[7], near_cos[7];
+      for (int k = 0; k < 7; ++k) {
+        near[k] = e + kOffsets[k] * w;
+        if (k < 3) {
+          const double d = kOffsets[6 - k] * w, sin_d = std::sin(d), cos_d = std::cos(d);
+          near_sin[k] = sin_e * cos_d - cos_e * sin_d;
+          near_cos[k] = cos_e * cos_d + sin_e * sin_d;
+          near_sin[6 - k] = sin_e * cos_d + cos_e * sin_d;
+          near_cos[6 - k] = cos_e * cos_d - sin_e * sin_d;
+        }
+      }
+      near_sin[3] = sin_e;
+      near_cos[3] = cos_e;
+      sample(near, near_sin, near_cos, 7, false);
     }
   }
   refine_best();
@@ -984,9 +1016,13 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     for (int i = 0; i < n_crit; ++i) {
       const double lo = crit[i], hi = (i + 1 < n_crit) ? crit[i + 1] : crit[0] + kTwoPi;
       if (!(hi > lo)) continue;
-      double inside[5];
-      for (int k = 0; k < 5; ++k) inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
-      sample(inside, 5, false);
+      double inside[5], inside_sin[5], inside_cos[5];
+      for (int k = 0; k < 5; ++k) {
+        inside[k] = lo + (hi - lo) * (0.02 + 0.24 * k);
+        inside_sin[k] = std::sin(inside[k]);
+        inside_cos[k] = std::cos(inside[k]);
+      }
+      sample(inside, inside_sin, inside_cos, 5, false);
     }
     refine_best();
   }

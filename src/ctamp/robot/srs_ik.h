@@ -116,12 +116,13 @@ class AnalyticSrsIk final : public IkSolver {
   // of the combinations within the limits.
   int SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
                   std::array<JointVector, 8>* q) const;
-  // The search's evaluation: per combination (index as SolutionsAt) the cost
-  // |q - q_near|^2 of the shoulder and wrist joints and its derivative by psi, without
+  // The search's evaluation at the arm angle with sine s and cosine c: per combination (index
+  // as SolutionsAt) the cost |q - q_near|^2 of the shoulder and wrist joints and its
+  // derivative by psi, without
   // forming the joint vectors; q[group] as GroupAt. Returns the bit mask of the combinations
   // within the limits. With only >= 0, just that combination (the refinement's, which follows
   // one): the other entries are left unset and their bits clear.
-  int CostsAt(const Branch& b, double psi, const JointVector& q_near, double* cost,
+  int CostsAt(const Branch& b, double s, double c, const JointVector& q_near, double* cost,
               double* slope, double (*q)[4][3], int only) const;
   // URDF angles q[v] of one group (0 shoulder, 1 wrist) at the arm angle with sine s and
   // cosine c, for the variants v = 2 * twin + k of sign k (0 +, 1 -) and the elbow twin
