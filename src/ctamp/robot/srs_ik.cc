@@ -592,15 +592,19 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   // a + pi, the middle one +-a2. The - sign is (a1 + pi, -a2, a3 + pi); the elbow twin turns
   // joint 3 (shoulder) or joint 5 (wrist) by pi. wrapped[t][h], ok[t][h]: joint t's angle h;
   // e2[t][h], de2[t][h]: its squared distance to q_near and the derivative by psi.
-  // With `only`, just the angles of that variant.
+  // With `only`, just the angles of that variant. The loops are unrolled (GCC does not by
+  // itself at -O3): with the indices constant the arrays stay in registers, about 6% of a call.
   const int twin_joint = grp == 0 ? 2 : 0;
-  double wrapped[3][2] = {}, e2[3][2], de2[3][2];
-  bool ok[3][2];
+  // (Zeroed for the compiler, which cannot see that `only` reads only what it wrote.)
+  double wrapped[3][2] = {}, e2[3][2] = {}, de2[3][2] = {};
+  bool ok[3][2] = {};
+#pragma GCC unroll 3
   for (int t = 0; t < 3; ++t) {
     const int i = j1 + t;
     const double rate2 = 2.0 * g_.sign[i] * rate[t];
     const int h_only =
         only < 0 ? -1 : ((t == twin_joint && only >= 2) ? 1 - only % 2 : only % 2);
+#pragma GCC unroll 2
     for (int h = 0; h < 2; ++h) {
       if (h_only >= 0 && h != h_only) continue;
       // 2 e sign rate, rounded once as before (the factors 2 and sign are exact).
@@ -616,6 +620,7 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
     }
   }
   int valid = 0;
+#pragma GCC unroll 4
   for (int v = 0; v < 4; ++v) {
     if (only >= 0 && v != only) continue;
     const int k = v % 2;
