@@ -51,6 +51,29 @@ inline double FastAtan2(double y, double x) {
   return std::copysign(r, y);
 }
 
+// acos by Cephes' rational approximation of asin (S. L. Moshier): acos(x) = pi/2 - asin(x) for
+// |x| <= 1/2, else 2 asin(sqrt((1 - |x|) / 2)) (subtracted from pi for x < 0), so that asin is
+// only needed on [0, 1/2], where a + a z P(z) / Q(z), z = a^2, is within 1.2e-18 relatively.
+// Within a few ulp of std::acos and about half its cost; for x in [-1, 1].
+inline double FastAcos(double x) {
+  constexpr double P0 = -8.198089802484824371615e0, P1 = 1.956261983317594739197e1,
+                   P2 = -1.626247967210700244449e1, P3 = 5.444622390564711410273e0,
+                   P4 = -6.019598008014123785661e-1, P5 = 4.253011369004428248960e-3;
+  constexpr double Q0 = -4.918853881490881290097e1, Q1 = 1.395105614657485689735e2,
+                   Q2 = -1.471791292232726029859e2, Q3 = 7.049610280856842141659e1,
+                   Q4 = -1.474091372988853791896e1;
+  constexpr double kPio4 = 0.25 * kPi, kMoreBits = 6.123233995736765886130e-17;  // pi/2 - 2 kPio4
+  const double ax = std::abs(x);
+  const bool outer = ax > 0.5;
+  const double a = outer ? std::sqrt(0.5 - 0.5 * ax) : ax;  // in [0, 1/2]
+  const double z = a * a;
+  const double p = ((((P5 * z + P4) * z + P3) * z + P2) * z + P1) * z + P0;
+  const double q = ((((z + Q4) * z + Q3) * z + Q2) * z + Q1) * z + Q0;
+  const double asin_a = a + a * (z * p / q);
+  if (outer) return x > 0 ? 2.0 * asin_a : kPi - 2.0 * asin_a;
+  return ((kPio4 - std::copysign(asin_a, x)) + kMoreBits) + kPio4;
+}
+
 inline double Clamp1(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
 
 // True when some representative angle + 2 pi k lies in [lo, hi].
@@ -580,7 +603,7 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
     return valid;
   }
   // One set of atan2/acos serves every variant.
-  const double plus[3] = {FastAtan2(r12, r02), std::acos(Clamp1(r22)), FastAtan2(r21, -r20)};
+  const double plus[3] = {FastAtan2(r12, r02), FastAcos(Clamp1(r22)), FastAtan2(r21, -r20)};
   double rate[3] = {0, 0, 0};  // d/dpsi of the + angles, with R' = A cos - B sin
   if (cost != nullptr) {
     const auto diff = [&](int r, int k) { return A(r, k) * c - B(r, k) * s; };
