@@ -86,12 +86,14 @@ inline bool InLimits(double angle, double lo, double hi) {
 
 // Roots in [-pi, pi) of a sin(psi) + b cos(psi) + c = 0 (at most two), appended to out.
 inline int AddRoots(double a, double b, double c, double* out) {
-  const double r = std::hypot(a, b);
+  // The coefficients are entries of rotation matrices (at most a few in size): no overflow
+  // guard is needed for the norm, and the fast inverse functions are accurate to an ulp or so.
+  const double r = std::sqrt(a * a + b * b);
   if (r < 1e-15) return 0;
   const double x = -c / r;
   if (x > 1.0 + kRootSlack || x < -1.0 - kRootSlack) return 0;
-  const double phi = std::atan2(a, b);  // a sin + b cos = r cos(psi - phi)
-  const double d = std::acos(Clamp1(x));
+  const double phi = FastAtan2(a, b);  // a sin + b cos = r cos(psi - phi)
+  const double d = FastAcos(Clamp1(x));
   out[0] = Wrap(phi + d);
   out[1] = Wrap(phi - d);
   return 2;
@@ -295,24 +297,34 @@ bool AnalyticSrsIk::MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d
   if (d < 1e-12) return false;
   const double c4 =
       (d * d - g_.d_se * g_.d_se - g_.d_ew * g_.d_ew) / (2.0 * g_.d_se * g_.d_ew);
-  const double q4 = elbow * std::acos(Clamp1(c4));
+  const double cos4 = Clamp1(c4);
+  const double q4 = elbow * std::acos(cos4);
   if (!InLimits(q4, lo_[3], hi_[3])) return false;
   b->elbow = elbow;
   b->q4 = q4;
-  // Reference shoulder rotation R0 (q3 = 0) taking the elbow-bent arm vector v to W. Any
-  // rotation doing so works (DESIGN.md pitfall 2): psi then only shifts by a constant, so the
-  // vertical shoulder-wrist line, where atan2(0, 0) picks q1 = 0, needs no special case.
-  const double alpha = std::atan2(g_.d_ew * std::sin(q4), g_.d_se + g_.d_ew * std::cos(q4));
-  const double q1 = std::atan2(p_CW.y(), p_CW.x());
-  const double q2 = std::acos(Clamp1(p_CW.z() / d)) - alpha;
-  const Eigen::Matrix3d R0 = Rz(q1) * Ry(q2);
+  // Reference shoulder rotation R0 = Rz(q1) Ry(q2) (q3 = 0) taking the elbow-bent arm vector
+  // v = (d_ew sin q4, 0, d_se + d_ew cos q4) to W. Any rotation doing so works (DESIGN.md
+  // pitfall 2): psi then only shifts by a constant, so the vertical shoulder-wrist line, where
+  // q1 = 0 is picked, needs no special case. Its sines and cosines follow from W and v without
+  // trigonometry: q1 is W's azimuth, and q2 = theta - alpha with theta W's polar angle and alpha
+  // v's (|v| = d up to rounding).
+  const double sin4 = elbow * std::sqrt(std::max(0.0, 1.0 - cos4 * cos4));
+  const double vx = g_.d_ew * sin4, vz = g_.d_se + g_.d_ew * cos4;
+  const double v = std::sqrt(vx * vx + vz * vz);
+  const double rho = std::sqrt(p_CW.x() * p_CW.x() + p_CW.y() * p_CW.y());
+  const double cos1 = rho > 0 ? p_CW.x() / rho : 1.0, sin1 = rho > 0 ? p_CW.y() / rho : 0.0;
+  const double cos_t = p_CW.z() / d, sin_t = rho / d, cos_a = vz / v, sin_a = vx / v;
+  const double cos2 = cos_t * cos_a + sin_t * sin_a, sin2 = sin_t * cos_a - cos_t * sin_a;
+  Eigen::Matrix3d R0;
+  R0 << cos1 * cos2, -sin1, cos1 * sin2, sin1 * cos2, cos1, sin1 * sin2, -sin2, 0, cos2;
   const Eigen::Vector3d u = p_CW / d;
   const Eigen::Matrix3d ux = Skew(u);
   // Rot(u, psi) = u u^T + sin(psi) [u]x - cos(psi) [u]x^2.
   b->As = ux * R0;
   b->Bs = -ux * b->As;
   b->Cs = u * (u.transpose() * R0);
-  const Eigen::Matrix3d R4t = Ry(q4).transpose();
+  Eigen::Matrix3d R4t;  // Ry(q4)^T
+  R4t << cos4, 0, -sin4, 0, 1, 0, sin4, 0, cos4;
   b->Aw = R4t * b->As.transpose() * R07;
   b->Bw = R4t * b->Bs.transpose() * R07;
   b->Cw = R4t * b->Cs.transpose() * R07;
