@@ -182,11 +182,7 @@ int RunFilter(const FilterArgs& args) {
       j["culprit_line"] = sequence.actions[culprit - 1].line;
       j["culprit_text"] = sequence.actions[culprit - 1].text;
     }
-    if (culprit_finals) {
-      std::vector<int> lines;
-      for (const FinalOrientation& f : sequence.finals) lines.push_back(f.line);
-      j["culprit_final_lines"] = lines;
-    }
+    if (culprit_finals) j["culprit_final_lines"] = FinalLines(sequence);
     j["message"] = summary.message;
     j["time_ms"] = time_ms;
     j["build_ms"] = build_ms;
@@ -221,11 +217,8 @@ int RunFilter(const FilterArgs& args) {
       const Action& a = sequence.actions[culprit - 1];
       fmt::print("culprit   action {} (line {}): {}\n", culprit, a.line, a.text);
     } else if (culprit_finals) {
-      std::string lines;
-      for (const FinalOrientation& f : sequence.finals) {
-        lines += (lines.empty() ? "" : ", ") + std::to_string(f.line);
-      }
-      fmt::print("culprit   the final orientations (line {})\n", lines);
+      fmt::print("culprit   the final orientations (line {})\n",
+                 fmt::join(FinalLines(sequence), ", "));
     }
     fmt::print(
         "time      {:.2f} ms (build {:.2f}, filter {:.2f}, culprit {:.2f}; maps {:.0f} ms)\n",

@@ -115,12 +115,9 @@ int RunSolve(SolveArgs& args) {
                                culprit.line, culprit.text);
     }
     if (summary.culprit_finals) {
-      std::string lines;
-      for (const FinalOrientation& f : sequence.finals) {
-        lines += (lines.empty() ? "" : ", ") + std::to_string(f.line);
-      }
-      std::cout << "  culprit: the final goals (line" << (sequence.finals.size() > 1 ? "s " : " ")
-                << lines << "); every prefix of the actions is consistent\n";
+      std::cout << fmt::format(
+          "  culprit: the final goals (line{} {}); every prefix of the actions is consistent\n",
+          sequence.finals.size() > 1 ? "s" : "", fmt::join(FinalLines(sequence), ", "));
     }
     if (!args.out.empty()) std::cout << "  solution written to " << args.out << '\n';
     if (!args.trace.empty()) std::cout << "  trace written to " << args.trace << '\n';

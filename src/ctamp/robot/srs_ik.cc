@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "ctamp/common/error.h"
@@ -129,31 +130,14 @@ double DistanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& p0,
   return (p - p0).cross(w0).norm();
 }
 
-// Moves `angle` by multiples of 2 pi into [lo, hi], nearest to `near`; false when impossible.
-inline bool WrapNear(double angle, double lo, double hi, double near, double* out) {
-  constexpr double kSlack = 1e-9;
-  if (hi - lo < kTwoPi - 2 * kSlack) {
-    // The common case: at most one representative lies in the limits, so `near` is moot.
-    // Whole turns by steps, not by ceil: the angles are atan2/acos plus at most 2 pi, so the
-    // loops run once or twice, and this is the evaluation's hot spot.
-    double a = angle;
-    while (a > hi + kSlack) a -= kTwoPi;
-    while (a < lo - kSlack) a += kTwoPi;
-    if (a > hi + kSlack) return false;
-    *out = a < lo ? lo : (a > hi ? hi : a);
-    return true;
-  }
-  const double k_lo = std::ceil((lo - kSlack - angle) / kTwoPi);
-  const double k_hi = std::floor((hi + kSlack - angle) / kTwoPi);
-  if (k_lo > k_hi) return false;
-  double k = std::round((near - angle) / kTwoPi);
-  k = std::clamp(k, k_lo, k_hi);
-  *out = std::clamp(angle + kTwoPi * k, lo, hi);
-  return true;
-}
+// Slack on joint limits when wrapping an angle into them (WrapNear, WrapNearNarrow).
+constexpr double kWrapSlack = 1e-9;
 
-// WrapNear with the limit's slack bounds precomputed (`narrow`: the limits span less than a
-// full turn less the slack, the common case); the same steps and result.
+// WrapNear for limits spanning less than a full turn less the slack (the common case), with
+// the slack bounds lo_s = lo - kWrapSlack and hi_s = hi + kWrapSlack given: at most one
+// representative lies in the limits. Whole turns by steps, not by ceil: the angles are
+// atan2/acos plus at most 2 pi, so the loops run once or twice, and this is the evaluation's
+// hot spot.
 inline bool WrapNearNarrow(double angle, double lo, double hi, double lo_s, double hi_s,
                            double* out) {
   double a = angle;
@@ -161,6 +145,20 @@ inline bool WrapNearNarrow(double angle, double lo, double hi, double lo_s, doub
   while (a < lo_s) a += kTwoPi;
   if (a > hi_s) return false;
   *out = a < lo ? lo : (a > hi ? hi : a);
+  return true;
+}
+
+// Moves `angle` by multiples of 2 pi into [lo, hi], nearest to `near`; false when impossible.
+inline bool WrapNear(double angle, double lo, double hi, double near, double* out) {
+  if (hi - lo < kTwoPi - 2 * kWrapSlack) {
+    return WrapNearNarrow(angle, lo, hi, lo - kWrapSlack, hi + kWrapSlack, out);  // `near` is moot
+  }
+  const double k_lo = std::ceil((lo - kWrapSlack - angle) / kTwoPi);
+  const double k_hi = std::floor((hi + kWrapSlack - angle) / kTwoPi);
+  if (k_lo > k_hi) return false;
+  double k = std::round((near - angle) / kTwoPi);
+  k = std::clamp(k, k_lo, k_hi);
+  *out = std::clamp(angle + kTwoPi * k, lo, hi);
   return true;
 }
 
@@ -227,11 +225,10 @@ AnalyticSrsIk::AnalyticSrsIk(const RobotModel& robot, Arm a, const SrsGeometry& 
     }
   }
   for (int i = 0; i < kArmDofs; ++i) {
-    constexpr double kSlack = 1e-9;  // as WrapNear
     const double lower = chain.joints[i].lower, upper = chain.joints[i].upper;
-    narrow_[i] = upper - lower < kTwoPi - 2 * kSlack;
-    lo_slack_[i] = lower - kSlack;
-    hi_slack_[i] = upper + kSlack;
+    narrow_[i] = upper - lower < kTwoPi - 2 * kWrapSlack;
+    lo_slack_[i] = lower - kWrapSlack;
+    hi_slack_[i] = upper + kWrapSlack;
     cos_lo_[i] = std::cos(lo_[i]);
     sin_lo_[i] = std::sin(lo_[i]);
     cos_hi_[i] = std::cos(hi_[i]);
@@ -858,7 +855,7 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   // to `to`: the nearest critical angle beyond which the exact test fails.
   // crit + 2 pi k, k = -1..2, in increasing order (crit spans less than a turn), for the
   // nearest one beyond a point.
-  double shifted[4 * 32];
+  double shifted[4 * std::size(crit)];
   int n_shifted = -1;
   const auto limit_crossing = [&](int combo, double from, double to, double* out) {
     if (n_crit < 0) n_crit = CriticalAngles(b, crit);

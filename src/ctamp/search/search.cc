@@ -63,15 +63,10 @@ class SearchRun {
   SearchResult Run() {
     SearchResult result;
     Node root{.state = InitialState(*problem_.scene, problem_.q_start), .domains = {}};
-    if (!finals_.unmet.empty()) {  // decided by the initial state alone, for both algorithms
-      result.initial = root.state.world;
-      summary_.outcome = SearchOutcome::kRejected;
-      summary_.message = "final goal of " + finals_.unmet.front() + ": rejected without search";
-      summary_.time_s = SecondsSince(start_);
-      result.summary = summary_;
-      return result;
-    }
-    if (saf_) {
+    // A final goal of an object that never moves is decided by the initial state alone, for
+    // both algorithms: no filtering, no search.
+    const bool finals_unmet = !finals_.unmet.empty();
+    if (saf_ && !finals_unmet) {
       ScopedTimer timer(&summary_.overhead_s);
       root.state.AttachVariables(*problem_.network);
       root.domains = InitialDomains(*problem_.network);
@@ -83,7 +78,10 @@ class SearchRun {
     }
     result.initial = root.state.world;
     bool solved = false;
-    if (saf_ && root.domains.empty()) {
+    if (finals_unmet) {
+      summary_.outcome = SearchOutcome::kRejected;
+      summary_.message = "final goal of " + finals_.unmet.front() + ": rejected without search";
+    } else if (saf_ && root.domains.empty()) {
       summary_.outcome = SearchOutcome::kRejected;
       summary_.message = "the initial filtering is inconsistent: rejected without search";
     } else {

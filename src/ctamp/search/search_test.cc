@@ -109,6 +109,25 @@ SearchOptions DfsOptions(int picks, int places) {
   return SearchOptions{.algorithm = Algorithm::kDfs, .pick_samples = picks, .place_samples = places};
 }
 
+// DFS and SAF on the fixture's problem with the same options; SAF with the sequence's network
+// and `bounds`.
+struct BothResults {
+  SearchResult dfs;
+  SearchResult saf;
+};
+BothResults SearchBoth(Fixture* f, const KinematicBounds& bounds, SearchOptions options) {
+  const ConstraintNetwork network = BuildNetwork(f->scene, f->sequence);
+  f->problem.network = &network;
+  f->problem.bounds = &bounds;
+  BothResults both;
+  both.dfs = Search(f->problem, options);
+  options.algorithm = Algorithm::kSaf;
+  both.saf = Search(f->problem, options);
+  f->problem.network = nullptr;
+  f->problem.bounds = nullptr;
+  return both;
+}
+
 constexpr const char* kPickPlace =
     "pick left_hand top Oz1 cup1\n"
     "place left_hand top table Oz1 cup1\n";
@@ -290,14 +309,7 @@ TEST(SearchTest, SafAndDfsReturnTheSameSolutionWhenTheFilterPrunesNothing) {
       "pick left_hand top Oz1 cup2\n"
       "stack left_hand top cup1 Oz1 cup2\n"
       "move_away left_hand\n");
-  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
-  const FakeBounds everywhere;
-  f.problem.network = &network;
-  f.problem.bounds = &everywhere;
-  SearchOptions options = DfsOptions(3, 4);
-  const SearchResult dfs = Search(f.problem, options);
-  options.algorithm = Algorithm::kSaf;
-  const SearchResult saf = Search(f.problem, options);
+  const auto [dfs, saf] = SearchBoth(&f, FakeBounds(), DfsOptions(3, 4));
   ASSERT_EQ(dfs.summary.outcome, SearchOutcome::kSolved);
   ASSERT_EQ(saf.summary.outcome, SearchOutcome::kSolved) << saf.summary.BriefReport();
   ASSERT_EQ(dfs.steps.size(), saf.steps.size());
@@ -309,14 +321,7 @@ TEST(SearchTest, SafAndDfsReturnTheSameSolutionWhenTheFilterPrunesNothing) {
 
 TEST(SearchTest, DfsAndSafBothMeetAFinalGoal) {
   Fixture f(std::string(kPickPlace) + "final cup1 1.0\n");
-  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
-  const FakeBounds everywhere;
-  f.problem.network = &network;
-  f.problem.bounds = &everywhere;
-  SearchOptions options = DfsOptions(3, 4);
-  const SearchResult dfs = Search(f.problem, options);
-  options.algorithm = Algorithm::kSaf;
-  const SearchResult saf = Search(f.problem, options);
+  const auto [dfs, saf] = SearchBoth(&f, FakeBounds(), DfsOptions(3, 4));
   for (const SearchResult* r : {&dfs, &saf}) {
     ASSERT_EQ(r->summary.outcome, SearchOutcome::kSolved) << r->summary.BriefReport();
     ASSERT_EQ(r->steps.size(), 2u);
@@ -345,15 +350,9 @@ TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
       "pick right_hand top Oz1 cup2\n");
   const FakeIk right_ik([](const Eigen::Isometry3d& X) { return X.translation().y() >= 0.1; });
   f.problem.ik[Index(Arm::kRight)] = &right_ik;
-  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
   const FakeBounds right_reach(
       [](Arm arm, const Box3& box) { return arm == Arm::kLeft || box.hi.y() >= 0.1; });
-  f.problem.network = &network;
-  f.problem.bounds = &right_reach;
-  SearchOptions options = DfsOptions(3, 40);
-  const SearchResult dfs = Search(f.problem, options);
-  options.algorithm = Algorithm::kSaf;
-  const SearchResult saf = Search(f.problem, options);
+  const auto [dfs, saf] = SearchBoth(&f, right_reach, DfsOptions(3, 40));
   ASSERT_EQ(dfs.summary.outcome, SearchOutcome::kSolved);
   ASSERT_EQ(saf.summary.outcome, SearchOutcome::kSolved) << saf.summary.BriefReport();
   EXPECT_GT(saf.summary.rejected_domain + saf.summary.rejected_filter, 0);
@@ -389,17 +388,11 @@ TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
     const FakeIk right_ik(
         [right_min_y](const Eigen::Isometry3d& X) { return X.translation().y() >= right_min_y; });
     f.problem.ik[Index(Arm::kRight)] = &right_ik;
-    const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
     // Conservative: a box is feasible when it meets the arm's reachable region.
     const FakeBounds bounds([right_min_y, left_max_x](Arm arm, const Box3& box) {
       return arm == Arm::kLeft ? box.lo.x() <= left_max_x : box.hi.y() >= right_min_y;
     });
-    f.problem.network = &network;
-    f.problem.bounds = &bounds;
-    SearchOptions options = DfsOptions(4, 30);
-    const SearchResult dfs = Search(f.problem, options);
-    options.algorithm = Algorithm::kSaf;
-    const SearchResult saf = Search(f.problem, options);
+    const auto [dfs, saf] = SearchBoth(&f, bounds, DfsOptions(4, 30));
     SCOPED_TRACE(seed);
     EXPECT_EQ(dfs.summary.outcome, saf.summary.outcome);
     EXPECT_LE(saf.summary.configs, dfs.summary.configs);

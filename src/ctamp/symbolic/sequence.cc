@@ -462,4 +462,10 @@ Sequence LoadSequence(const std::filesystem::path& file, const Scene& scene) {
   return ParseSequence(buffer.str(), file, scene);
 }
 
+std::vector<int> FinalLines(const Sequence& sequence) {
+  std::vector<int> lines;
+  for (const FinalOrientation& f : sequence.finals) lines.push_back(f.line);
+  return lines;
+}
+
 }  // namespace ctamp

@@ -61,6 +61,9 @@ struct Sequence {
   std::vector<FinalOrientation> finals;
 };
 
+/// The file lines of the sequence's `final` goals, in order (for messages naming them).
+std::vector<int> FinalLines(const Sequence& sequence);
+
 /// Parses sequence text against a scene (its objects, locations and initial state).
 /// @throws InputError naming the file, the line and the parameter for a malformed line, an
 ///         unknown object or location, or a symbolically invalid step (picking with a full
