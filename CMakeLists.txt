@@ -63,6 +63,15 @@ set(CTAMP_INSTALL_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/ctamp)
 add_subdirectory(src/ctamp)
 add_subdirectory(fuzz)
 
+# The sources follow .clang-format; checked where clang-format is installed (scripts/format.sh).
+if(CTAMP_BUILD_TESTS)
+  find_program(CTAMP_CLANG_FORMAT NAMES clang-format clang-format-14)
+  if(CTAMP_CLANG_FORMAT)
+    add_test(NAME style.clang_format COMMAND ${CMAKE_COMMAND} -E env
+      CLANG_FORMAT=${CTAMP_CLANG_FORMAT} bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+  endif()
+endif()
+
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ctamp)
 install(EXPORT ctampTargets NAMESPACE ctamp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ctamp)
 configure_package_config_file(cmake/ctampConfig.cmake.in

@@ -4,6 +4,8 @@
 # and the reliability checks (docs/RELIABILITY.md):
 #   make test-sanitize   every test again, built with ASan + UBSan (in build-asan/)
 #   make fuzz            the libFuzzer targets of fuzz/, FUZZ_SECONDS each (clang, in build-fuzz/)
+# and for developers:
+#   make format          reformat the C++ sources (.clang-format; `make test` checks them)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
@@ -26,7 +28,7 @@ export_sanitizer_env = \
          UBSAN_OPTIONS=$(SANITIZER_COMMON):suppressions=$(SANITIZER_SUPP)/ubsan.supp \
          LSAN_OPTIONS=suppressions=$(SANITIZER_SUPP)/lsan.supp:print_suppressions=0
 
-.PHONY: all setup configure build demo test bench clean test-sanitize fuzz
+.PHONY: all setup configure build demo test bench clean test-sanitize fuzz format
 
 all: build
 
@@ -64,6 +66,9 @@ fuzz:
 	  -DCTAMP_FUZZ=ON -DCTAMP_BUILD_TESTS=OFF -DCTAMP_BUILD_BENCHMARKS=OFF >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(FUZZ_TARGETS:%=%_fuzzer)
 	@fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+format:
+	@scripts/format.sh
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

@@ -51,5 +51,4 @@ void AddDemoCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
 
-
 }  // namespace ctamp::cli

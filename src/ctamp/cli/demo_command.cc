@@ -90,21 +90,31 @@ int RunDemo(const DemoArgs& args) {
             << Row("outcome", std::string(ToString(d.outcome)), std::string(ToString(s.outcome)))
             << Row("configs explored", std::to_string(d.configs), std::to_string(s.configs))
             << Row("instances sampled", std::to_string(d.samples), std::to_string(s.samples))
-            << Row("pruned by domain", std::to_string(d.rejected_domain), std::to_string(s.rejected_domain))
-            << Row("pruned by filter", std::to_string(d.rejected_filter), std::to_string(s.rejected_filter))
+            << Row("pruned by domain", std::to_string(d.rejected_domain),
+                   std::to_string(s.rejected_domain))
+            << Row("pruned by filter", std::to_string(d.rejected_filter),
+                   std::to_string(s.rejected_filter))
             << Row("rejected by IK", std::to_string(d.rejected_ik), std::to_string(s.rejected_ik))
-            << Row("rejected: collision", std::to_string(d.rejected_collision), std::to_string(s.rejected_collision))
-            << Row("rejected: path", std::to_string(d.rejected_path), std::to_string(s.rejected_path))
+            << Row("rejected: collision", std::to_string(d.rejected_collision),
+                   std::to_string(s.rejected_collision))
+            << Row("rejected: path", std::to_string(d.rejected_path),
+                   std::to_string(s.rejected_path))
             << Row("backtracks", std::to_string(d.backtracks), std::to_string(s.backtracks))
-            << Row("domains kept/created", "-", fmt::format("{}/{}", s.domains_kept, s.domains_created))
+            << Row("domains kept/created", "-",
+                   fmt::format("{}/{}", s.domains_kept, s.domains_created))
             << Row("LPs solved", "-", std::to_string(s.lp_solves))
             << Row("time (s)", fmt::format("{:.3f}", d.time_s), fmt::format("{:.3f}", s.time_s))
-            << Row("  overhead (s)", fmt::format("{:.3f}", d.overhead_s), fmt::format("{:.3f}", s.overhead_s))
-            << Row("  filtering (s)", fmt::format("{:.3f}", d.filter_time_s), fmt::format("{:.3f}", s.filter_time_s))
-            << Row("  paths (s)", fmt::format("{:.3f}", d.path_time_s), fmt::format("{:.3f}", s.path_time_s))
+            << Row("  overhead (s)", fmt::format("{:.3f}", d.overhead_s),
+                   fmt::format("{:.3f}", s.overhead_s))
+            << Row("  filtering (s)", fmt::format("{:.3f}", d.filter_time_s),
+                   fmt::format("{:.3f}", s.filter_time_s))
+            << Row("  paths (s)", fmt::format("{:.3f}", d.path_time_s),
+                   fmt::format("{:.3f}", s.path_time_s))
             << '\n';
 
-  const SolutionContext context{.robot = &setup->robot, .scene = &scene, .sequence = &sequence,
+  const SolutionContext context{.robot = &setup->robot,
+                                .scene = &scene,
+                                .sequence = &sequence,
                                 .options = &saf_options.search};
   const nlohmann::json solution = SolutionToJson(context, saf.result);
   WriteJsonFile(out / "solution.json", solution);
@@ -132,8 +142,8 @@ int RunDemo(const DemoArgs& args) {
   const bool plotted = PlotComparison(csv, out / "comparison.png");
 
   std::cout << "  wrote " << (out / "solution.json").string() << "  (the SAF solution)\n"
-            << "  wrote " << (out / "plan.html").string() << "  (open it in a browser: "
-            << viewer.BriefReport() << ")\n"
+            << "  wrote " << (out / "plan.html").string()
+            << "  (open it in a browser: " << viewer.BriefReport() << ")\n"
             << "  wrote " << csv.string() << "\n";
   if (plotted) {
     std::cout << "  wrote " << (out / "comparison.png").string() << "\n";
@@ -151,7 +161,8 @@ void AddDemoCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "demo", "Solve the stacking task with DFS and SAF, compare, and write a 3-D viewer");
   sub->add_option("--out", args->out, "output folder")->capture_default_str();
-  sub->add_option("--maps", args->maps, "kinematic map file (default: the cache, built if missing)");
+  sub->add_option("--maps", args->maps,
+                  "kinematic map file (default: the cache, built if missing)");
   sub->add_option("--seed", args->seed, "seed of path planning")
       ->check(kNonNegativeInteger)
       ->capture_default_str();

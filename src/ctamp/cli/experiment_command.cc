@@ -121,7 +121,9 @@ bool RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& 
   const int total = options.runs * static_cast<int>(options.algorithms.size());
   Progress progress(std::string("experiment ") + std::string(ToString(kind)),
                     static_cast<std::size_t>(total), !args.quiet);
-  options.progress = [&progress](int done, int) { progress.Update(static_cast<std::size_t>(done)); };
+  options.progress = [&progress](int done, int) {
+    progress.Update(static_cast<std::size_t>(done));
+  };
   const ExperimentResult result = RunExperiment(setup, kind, options);
   progress.Finish();
   WriteRunsCsv(result, dir / "runs.csv");
@@ -142,10 +144,11 @@ void RunScaling(const RobotSetup& setup, const ExperimentArgs& args,
   if (!args.quiet) {
     std::cout << "filter-scaling (median of " << args.scaling.repeats << " repeats)\n";
     for (const FilterScalingRow& r : rows) {
-      std::cout << fmt::format("  {:<10} {:>2} actions: {:>3} variables, {:>3} constraints, "
-                               "{:>2} domains: {:.3f} ms per domain ({:.3f} ms all)\n",
-                               r.task, r.num_actions, r.num_variables, r.num_constraints,
-                               r.num_domains, r.filter_ms, r.filter_all_ms);
+      std::cout << fmt::format(
+          "  {:<10} {:>2} actions: {:>3} variables, {:>3} constraints, "
+          "{:>2} domains: {:.3f} ms per domain ({:.3f} ms all)\n",
+          r.task, r.num_actions, r.num_variables, r.num_constraints, r.num_domains, r.filter_ms,
+          r.filter_all_ms);
     }
   }
   if (!args.no_plot) Plot(dir, args.quiet);
@@ -236,10 +239,10 @@ void AddExperimentCommand(CLI::App& app) {
                 "sequences) instead of one seeded by its seed");
   sub->add_option("--repeats", args->scaling.repeats, "filter-scaling: timed repeats (median)")
       ->capture_default_str();
-  sub->add_option("--max-actions", args->scaling.max_actions,
-                  "filter-scaling: longest sequence")
+  sub->add_option("--max-actions", args->scaling.max_actions, "filter-scaling: longest sequence")
       ->capture_default_str();
-  sub->add_option("--maps", args->maps, "kinematic map file (default: the cache, built if missing)");
+  sub->add_option("--maps", args->maps,
+                  "kinematic map file (default: the cache, built if missing)");
   sub->add_flag("--no-plot", args->no_plot, "write CSV and JSON only");
   sub->add_flag("--quiet", args->quiet, "no progress bar, no summary");
   AddRobotOptions(sub, &args->robot);

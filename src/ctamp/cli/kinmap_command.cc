@@ -37,7 +37,8 @@ int PairOrThrow(const KinematicMaps& maps, const std::string& name) {
   if (index < 0) {
     std::string known;
     for (const MapPair& p : maps.pairs()) known += (known.empty() ? "" : ", ") + p.name;
-    throw InputError("--pair", 0, "pair", "no map pair '" + name + "' (the file has: " + known + ")");
+    throw InputError("--pair", 0, "pair",
+                     "no map pair '" + name + "' (the file has: " + known + ")");
   }
   return index;
 }
@@ -88,8 +89,8 @@ void PrintInfo(const KinematicMaps& maps, const std::filesystem::path& file) {
   for (Arm a : kBothArms) {
     const ArmMaps& am = maps.arm(a);
     std::printf("%-5s arm:   %d x %d x %d cells, reach %.3f m around (%.3f, %.3f, %.3f)\n",
-                ArmName(a).c_str(), am.grid.size.x(), am.grid.size.y(), am.grid.size.z(),
-                am.reach, am.p_W_shoulder.x(), am.p_W_shoulder.y(), am.p_W_shoulder.z());
+                ArmName(a).c_str(), am.grid.size.x(), am.grid.size.y(), am.grid.size.z(), am.reach,
+                am.p_W_shoulder.x(), am.p_W_shoulder.y(), am.p_W_shoulder.z());
   }
   std::printf("%-12s %-12s %8s %8s\n", "pair", "axis", "left", "right");
   for (std::size_t p = 0; p < maps.pairs().size(); ++p) {
@@ -174,8 +175,10 @@ void AddKinmapCommand(CLI::App& app) {
     auto quiet = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
     AddRobotOptions(sub, robot_files.get());
-    sub->add_option("--resolution", options->resolution, "cell edge, metres")->capture_default_str();
-    sub->add_option("--angle-step", options->angle_step, "angle step, radians")->capture_default_str();
+    sub->add_option("--resolution", options->resolution, "cell edge, metres")
+        ->capture_default_str();
+    sub->add_option("--angle-step", options->angle_step, "angle step, radians")
+        ->capture_default_str();
     sub->add_option("--threads", options->threads, "worker threads (0: all cores)")
         ->capture_default_str();
     sub->add_option("--pair", options->pairs, "build only these pairs (repeatable)");
@@ -236,7 +239,8 @@ void AddKinmapCommand(CLI::App& app) {
   // check
   {
     auto* sub = kinmap->add_subcommand(
-        "check", "count conservativeness violations against the exact IK (exit 1 if any at centres)");
+        "check",
+        "count conservativeness violations against the exact IK (exit 1 if any at centres)");
     auto file = std::make_shared<std::string>();
     auto robot_files = std::make_shared<RobotFiles>();
     auto options = std::make_shared<CheckOptions>();
@@ -333,12 +337,11 @@ void AddKinmapCommand(CLI::App& app) {
       WriteCsv(maps, a, p, f, layer);
       std::fclose(f);
       const double z_cell = grid.resolution * (grid.origin.z() + layer);
-      const std::string title = fmt::format("{} {} arm, {}, z = {:.3f} m", maps.robot_name(),
-                                            ArmName(a), *pair, z_cell);
-      const std::string command = fmt::format("{} {} {} {} --title {}",
-                                              ShellQuote(PythonInterpreter()), ShellQuote(script),
-                                              ShellQuote(data.string()), ShellQuote(*out),
-                                              ShellQuote(title));
+      const std::string title =
+          fmt::format("{} {} arm, {}, z = {:.3f} m", maps.robot_name(), ArmName(a), *pair, z_cell);
+      const std::string command =
+          fmt::format("{} {} {} {} --title {}", ShellQuote(PythonInterpreter()), ShellQuote(script),
+                      ShellQuote(data.string()), ShellQuote(*out), ShellQuote(title));
       const int status = std::system(command.c_str());
       std::error_code ec;
       std::filesystem::remove(data, ec);

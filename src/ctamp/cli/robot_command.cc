@@ -102,8 +102,9 @@ Eigen::Isometry3d ParsePose(const std::string& text) {
   const std::vector<double> v = ParseNumbers(text, 7, "--pose");
   Eigen::Quaterniond quat(v[3], v[4], v[5], v[6]);
   if (std::abs(quat.norm() - 1.0) > 1e-3) {
-    throw InputError("--pose", 0, "",
-                     fmt::format("the quaternion (w,x,y,z) has norm {:.6g}, expected 1", quat.norm()));
+    throw InputError(
+        "--pose", 0, "",
+        fmt::format("the quaternion (w,x,y,z) has norm {:.6g}, expected 1", quat.norm()));
   }
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -121,9 +122,9 @@ json PoseJson(const Eigen::Isometry3d& X) {
 std::string PoseText(const Eigen::Isometry3d& X) {
   Eigen::Quaterniond q(X.linear());
   if (q.w() < 0) q.coeffs() = -q.coeffs();
-  return fmt::format("position {:.6f} {:.6f} {:.6f}  quaternion(w,x,y,z) {:.6f} {:.6f} {:.6f} {:.6f}",
-                     X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(),
-                     q.y(), q.z());
+  return fmt::format(
+      "position {:.6f} {:.6f} {:.6f}  quaternion(w,x,y,z) {:.6f} {:.6f} {:.6f} {:.6f}",
+      X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z());
 }
 
 std::vector<double> ToStd(const JointVector& q) { return {q.data(), q.data() + kArmDofs}; }
@@ -139,15 +140,11 @@ JointVector MidRange(const ArmChain& c) { return 0.5 * (c.LowerLimits() + c.Uppe
 int RunInfo(const RobotFiles& files, bool as_json) {
   const RobotModel robot = LoadRobot(files);
   const RobotFiles r = ResolveRobotFiles(files);
-  json j{{"robot", robot.name()},
-         {"identity", robot.identity()},
-         {"urdf", r.urdf},
-         {"profile", r.profile},
-         {"links", robot.links().size()},
-         {"arms", json::array()}};
-  std::string text = fmt::format("robot {} (identity {})\n  urdf    {}\n  profile {}\n  {} links\n",
-                                 robot.name(), robot.identity(), r.urdf, r.profile,
-                                 robot.links().size());
+  json j{{"robot", robot.name()}, {"identity", robot.identity()},  {"urdf", r.urdf},
+         {"profile", r.profile},  {"links", robot.links().size()}, {"arms", json::array()}};
+  std::string text =
+      fmt::format("robot {} (identity {})\n  urdf    {}\n  profile {}\n  {} links\n", robot.name(),
+                  robot.identity(), r.urdf, r.profile, robot.links().size());
   for (Arm a : kBothArms) {
     const ArmChain& c = robot.arm(a);
     const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
@@ -163,15 +160,17 @@ int RunInfo(const RobotFiles& files, bool as_json) {
     text += fmt::format("arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link,
                         c.tip_link, ik->IsAnalytic() ? "analytic (SRS)" : "numeric", c.reach);
     if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
-      arm["srs"] = {{"shoulder_to_elbow_m", g->d_se},
-                    {"elbow_to_wrist_m", g->d_ew},
-                    {"wrist_to_tcp_m", g->X_7T.translation().norm()},
-                    {"shoulder", {g->X_WC.translation().x(), g->X_WC.translation().y(),
-                                  g->X_WC.translation().z()}}};
-      text += fmt::format("  SRS: shoulder {:.3f} {:.3f} {:.3f}, upper arm {:.3f} m, forearm {:.3f} m, wrist to TCP {:.3f} m\n",
-                          g->X_WC.translation().x(), g->X_WC.translation().y(),
-                          g->X_WC.translation().z(), g->d_se, g->d_ew,
-                          g->X_7T.translation().norm());
+      arm["srs"] = {
+          {"shoulder_to_elbow_m", g->d_se},
+          {"elbow_to_wrist_m", g->d_ew},
+          {"wrist_to_tcp_m", g->X_7T.translation().norm()},
+          {"shoulder",
+           {g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z()}}};
+      text += fmt::format(
+          "  SRS: shoulder {:.3f} {:.3f} {:.3f}, upper arm {:.3f} m, forearm {:.3f} m, wrist to "
+          "TCP {:.3f} m\n",
+          g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z(), g->d_se,
+          g->d_ew, g->X_7T.translation().norm());
     }
     for (const ArmJoint& jt : c.joints) {
       arm["joints"].push_back({{"name", jt.name}, {"lower", jt.lower}, {"upper", jt.upper}});
@@ -195,9 +194,9 @@ int RunFk(const RobotFiles& files, const std::string& arm_text, const std::strin
   const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
   const Eigen::Isometry3d X_WF = robot.FlangePose(a, q);
   if (as_json) {
-    const json j{{"arm", ToString(a)},        {"joint_names", names},
-                 {"q", ToStd(q)},             {"within_limits", c.WithinLimits(q)},
-                 {"tcp", PoseJson(X_WT)},     {"flange", PoseJson(X_WF)}};
+    const json j{{"arm", ToString(a)},    {"joint_names", names},
+                 {"q", ToStd(q)},         {"within_limits", c.WithinLimits(q)},
+                 {"tcp", PoseJson(X_WT)}, {"flange", PoseJson(X_WF)}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format("arm {} q {}{}\n  joints {}\n  TCP    {}\n  flange {}\n", ToString(a),
@@ -224,9 +223,9 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
          {"exists", exists || q.has_value()},
          {"near", ToStd(q_near)},
          {"solution", q ? json(ToStd(*q)) : json(nullptr)}};
-  std::string text = fmt::format("arm {} ({} IK): {}\n", ToString(a),
-                                 ik->IsAnalytic() ? "analytic" : "numeric",
-                                 exists || q ? "solution exists" : "no solution");
+  std::string text =
+      fmt::format("arm {} ({} IK): {}\n", ToString(a), ik->IsAnalytic() ? "analytic" : "numeric",
+                  exists || q ? "solution exists" : "no solution");
   if (q) {
     text += fmt::format("  closest to {}\n  q {}\n  TCP {}\n", JointsText(q_near), JointsText(*q),
                         PoseText(robot.TcpPose(a, *q)));
@@ -234,10 +233,14 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
   if (srs) {
     json arcs = json::array();
     for (const ArmAngleInterval& r : srs->FeasibleIntervals(X_WT)) {
-      arcs.push_back({{"elbow", r.elbow}, {"shoulder", r.shoulder}, {"wrist", r.wrist},
-                      {"psi_lo", r.lo}, {"psi_hi", r.hi}});
-      text += fmt::format("  arm angle arc [{:+.4f}, {:+.4f}] elbow {:+d} shoulder {:+d} wrist {:+d}\n",
-                          r.lo, r.hi, r.elbow, r.shoulder, r.wrist);
+      arcs.push_back({{"elbow", r.elbow},
+                      {"shoulder", r.shoulder},
+                      {"wrist", r.wrist},
+                      {"psi_lo", r.lo},
+                      {"psi_hi", r.hi}});
+      text +=
+          fmt::format("  arm angle arc [{:+.4f}, {:+.4f}] elbow {:+d} shoulder {:+d} wrist {:+d}\n",
+                      r.lo, r.hi, r.elbow, r.shoulder, r.wrist);
     }
     j["feasible_arm_angles"] = arcs;
   }
@@ -248,8 +251,11 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
     json sols = json::array();
     const std::vector<ArmAngleSolution> found = srs->SampledSolutions(X_WT, samples);
     for (const ArmAngleSolution& s : found) {
-      sols.push_back({{"psi", s.psi}, {"elbow", s.elbow}, {"shoulder", s.shoulder},
-                      {"wrist", s.wrist}, {"q", ToStd(s.q)}});
+      sols.push_back({{"psi", s.psi},
+                      {"elbow", s.elbow},
+                      {"shoulder", s.shoulder},
+                      {"wrist", s.wrist},
+                      {"q", ToStd(s.q)}});
       text += fmt::format("  psi {:+.4f} e{:+d} s{:+d} w{:+d}  q {}\n", s.psi, s.elbow, s.shoulder,
                           s.wrist, JointsText(s.q));
     }
@@ -344,8 +350,9 @@ void AddRobotCommand(CLI::App& app) {
   }
   {
     CLI::App* sub = robot->add_subcommand(
-        "ik", "Does a TCP pose have an IK solution? The closest one, or all on an arm-angle grid.\n"
-              "Exit 0 when a solution exists, 1 when none does");
+        "ik",
+        "Does a TCP pose have an IK solution? The closest one, or all on an arm-angle grid.\n"
+        "Exit 0 when a solution exists, 1 when none does");
     auto files = std::make_shared<RobotFiles>();
     auto arm = std::make_shared<std::string>();
     auto pose = std::make_shared<std::string>();
@@ -355,9 +362,11 @@ void AddRobotCommand(CLI::App& app) {
     auto as_json = std::make_shared<bool>(false);
     AddRobotOptions(sub, files.get());
     sub->add_option("--arm", *arm, "left or right")->required();
-    sub->add_option("--pose", *pose, "x,y,z,qw,qx,qy,qz: TCP pose in the world (metres, unit quaternion)")
+    sub->add_option("--pose", *pose,
+                    "x,y,z,qw,qx,qy,qz: TCP pose in the world (metres, unit quaternion)")
         ->required();
-    sub->add_option("--near", *near, "q1,...,q7: return the solution closest to this (default: mid-range)");
+    sub->add_option("--near", *near,
+                    "q1,...,q7: return the solution closest to this (default: mid-range)");
     sub->add_flag("--all", *all, "all analytic solutions on an arm-angle grid");
     sub->add_option("--samples", *samples, "arm angles in the --all grid (default 36)");
     sub->add_flag("--json", *as_json, "machine-readable output");

@@ -46,9 +46,7 @@ struct Reach {
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-double YawOf(const Eigen::Isometry3d& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
+double YawOf(const Eigen::Isometry3d& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
 
 int RunSceneCheck(const SceneCheckArgs& args) {
   if (args.angles < 1 || args.angles > 3600) {
@@ -160,9 +158,9 @@ int RunSceneCheck(const SceneCheckArgs& args) {
   out += "bodies:\n";
   for (const FixedBody& b : scene.bodies) {
     const Eigen::Vector3d p = b.X_WB.translation();
-    out += fmt::format("  {:<10} box {:.3f} x {:.3f} x {:.3f} at ({:.3f}, {:.3f}, {:.3f}) yaw {:.1f} deg\n",
-                       b.name, b.size.x(), b.size.y(), b.size.z(), p.x(), p.y(), p.z(),
-                       YawOf(b.X_WB) * 180 / kPi);
+    out += fmt::format(
+        "  {:<10} box {:.3f} x {:.3f} x {:.3f} at ({:.3f}, {:.3f}, {:.3f}) yaw {:.1f} deg\n",
+        b.name, b.size.x(), b.size.y(), b.size.z(), p.x(), p.y(), p.z(), YawOf(b.X_WB) * 180 / kPi);
   }
   out += "locations:\n";
   for (const Location& l : scene.locations) {
@@ -201,7 +199,8 @@ int RunSceneCheck(const SceneCheckArgs& args) {
   out += "\n";
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     for (Arm a : kBothArms) {
-      out += fmt::format("  {:<10} {:<6}", a == Arm::kLeft ? scene.objects[o].name : "", ArmName(a));
+      out +=
+          fmt::format("  {:<10} {:<6}", a == Arm::kLeft ? scene.objects[o].name : "", ArmName(a));
       for (GraspType g : kAllGraspTypes) {
         const auto& v = reach[o][Index(a)][static_cast<int>(g)];
         out += v ? fmt::format(" {:>14}", fmt::format("{}/{} free {}", v->reachable, args.angles,

@@ -99,8 +99,8 @@ int RunSolve(SolveArgs& args) {
   const SearchSummary& summary = report.result.summary;
 
   if (!args.out.empty()) {
-    const SolutionContext context{.robot = &setup->robot, .scene = &scene, .sequence = &sequence,
-                                  .options = &options.search};
+    const SolutionContext context{
+        .robot = &setup->robot, .scene = &scene, .sequence = &sequence, .options = &options.search};
     WriteJsonFile(args.out, SolutionToJson(context, report.result));
   }
   if (args.json) {
@@ -167,7 +167,8 @@ void AddSolveCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--object", args->objects,
                   "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
-  sub->add_option("--maps", args->maps, "kinematic map file (default: the cache, built if missing)");
+  sub->add_option("--maps", args->maps,
+                  "kinematic map file (default: the cache, built if missing)");
   sub->add_flag("--no-smooth", args->no_smooth, "keep the raw paths of the solution");
   sub->add_option("--out", args->out, "write the solution JSON (docs/formats/solution.md)");
   sub->add_option("--trace", args->trace, "write every sample of the search as a JSON line");

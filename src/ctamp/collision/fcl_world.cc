@@ -96,8 +96,8 @@ std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const CollisionShape& s) {
 CollisionShape ObjectShape(const MovableObject& o, double shrink) {
   CollisionShape s;
   s.type = CollisionShape::Type::kCylinder;
-  s.size = Eigen::Vector3d(std::max(o.radius - shrink, 1e-6),
-                           std::max(o.height - 2 * shrink, 1e-6), 0.0);
+  s.size = Eigen::Vector3d(std::max(o.radius - shrink, 1e-6), std::max(o.height - 2 * shrink, 1e-6),
+                           0.0);
   s.X_LS = Eigen::Isometry3d::Identity();
   s.X_LS.translation() = Eigen::Vector3d(0, 0, o.height / 2);
   return s;
@@ -165,8 +165,7 @@ class FclCollisionWorld::Lease {
 namespace {
 
 /// Tree distance, in movable joints, between two rigid robot bodies.
-int Separation(const std::vector<int>& group_parent, const std::vector<int>& depth, int a,
-               int b) {
+int Separation(const std::vector<int>& group_parent, const std::vector<int>& depth, int a, int b) {
   int n = 0;
   while (a != b) {
     if (depth[a] >= depth[b]) {
@@ -357,8 +356,8 @@ std::unique_ptr<FclCollisionWorld::Scratch> FclCollisionWorld::Acquire() const {
   }
   for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
     const CollisionShape shape = ObjectShape(scene_.objects[o], options_.resting_tolerance);
-    s->resting.push_back(std::make_unique<PlacedObject>(
-        MakeGeometry(shape), shape, model_->object_elements[o]));
+    s->resting.push_back(
+        std::make_unique<PlacedObject>(MakeGeometry(shape), shape, model_->object_elements[o]));
   }
   s->active.assign(elements.size(), 0);
   return s;
@@ -391,8 +390,8 @@ bool TreeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* da
   // The tree passes its own object first.
   const auto* fixed = static_cast<const PlacedObject*>(o1);
   const auto* moving = static_cast<const PlacedObject*>(o2);
-  d->query->report->push_back(Ordered((*d->elements)[moving->tag()].name,
-                                      d->scene->bodies[fixed->tag()].name));
+  d->query->report->push_back(
+      Ordered((*d->elements)[moving->tag()].name, d->scene->bodies[fixed->tag()].name));
   return false;
 }
 
@@ -458,7 +457,8 @@ bool AllowedByState(const std::vector<Element>& elements, const std::array<int, 
     // Stacked cups nest, so an object may overlap every object below it in its stack.
     const auto below = [&state](int upper, int lower) {
       for (int o = state.stands_on[upper], steps = 0;
-           o >= 0 && steps < static_cast<int>(state.stands_on.size()); o = state.stands_on[o], ++steps) {
+           o >= 0 && steps < static_cast<int>(state.stands_on.size());
+           o = state.stands_on[o], ++steps) {
         if (o == lower) return true;
       }
       return false;

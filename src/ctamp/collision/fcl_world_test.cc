@@ -232,8 +232,8 @@ TEST(FclWorldTest, HeldObjectMovesWithItsHand) {
                                 [](const ShapePose& s) { return s.name == "cup"; });
   ASSERT_NE(cup, shapes.end());
   // The cylinder's centre: TCP - delta + height / 2.
-  EXPECT_TRUE(cup->X_WS.translation().isApprox(Eigen::Vector3d(0.8, 0.4, 1.05 - 0.08 + 0.045),
-                                               1e-6))
+  EXPECT_TRUE(
+      cup->X_WS.translation().isApprox(Eigen::Vector3d(0.8, 0.4, 1.05 - 0.08 + 0.045), 1e-6))
       << cup->X_WS.translation().transpose();
 }
 
@@ -319,9 +319,10 @@ TEST(FclWorldTest, ShapePosesFollowTheRobotsForwardKinematics) {
     }
   }
   const auto shapes = world.ShapePoses(state);
-  EXPECT_EQ(std::count_if(shapes.begin(), shapes.end(),
-                          [](const ShapePose& s) { return s.owner == ShapePose::Owner::kFixedBody; }),
-            static_cast<long>(scene.bodies.size()));
+  EXPECT_EQ(
+      std::count_if(shapes.begin(), shapes.end(),
+                    [](const ShapePose& s) { return s.owner == ShapePose::Owner::kFixedBody; }),
+      static_cast<long>(scene.bodies.size()));
 }
 
 /// Random configurations of one arm, the other parked at zero.
@@ -368,7 +369,8 @@ TEST(FclWorldTest, ConcurrentQueriesGiveTheSameAnswers) {
     for (std::size_t i = 0; i < states.size(); ++i) got_a[i] = world.InCollision(states[i]);
   });
   std::thread b([&] {
-    for (std::size_t i = states.size(); i-- > 0;) got_b[i] = world.ArmInCollision(states[i], Arm::kLeft);
+    for (std::size_t i = states.size(); i-- > 0;)
+      got_b[i] = world.ArmInCollision(states[i], Arm::kLeft);
   });
   a.join();
   b.join();

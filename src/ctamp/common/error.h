@@ -45,12 +45,12 @@ void RequireInputFile(const std::filesystem::path& path, std::string_view kind);
 
 }  // namespace ctamp
 
-#define CTAMP_DEMAND(cond)                                         \
-  do {                                                             \
+#define CTAMP_DEMAND(cond)                                             \
+  do {                                                                 \
     if (!(cond)) ::ctamp::DemandFailed(#cond, __FILE__, __LINE__, ""); \
   } while (false)
 
-#define CTAMP_DEMAND_MSG(cond, msg)                                   \
-  do {                                                                \
+#define CTAMP_DEMAND_MSG(cond, msg)                                       \
+  do {                                                                    \
     if (!(cond)) ::ctamp::DemandFailed(#cond, __FILE__, __LINE__, (msg)); \
   } while (false)

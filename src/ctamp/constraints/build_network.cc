@@ -59,11 +59,12 @@ class Builder {
       for (const FinalOrientation& f : sequence_.finals) AddFinal(f);
     }
     if (static_cast<int>(net_.periodic.size()) > options_.max_periodic) {
-      throw InputError(sequence_.file.string(), 0, "periodic",
-                       "the sequence needs " + std::to_string(net_.periodic.size()) +
-                           " periodic variables (stacks with equal orientation, pours and finals), " +
-                           "3^" + std::to_string(net_.periodic.size()) + " domains; the limit is " +
-                           std::to_string(options_.max_periodic));
+      throw InputError(
+          sequence_.file.string(), 0, "periodic",
+          "the sequence needs " + std::to_string(net_.periodic.size()) +
+              " periodic variables (stacks with equal orientation, pours and finals), " + "3^" +
+              std::to_string(net_.periodic.size()) + " domains; the limit is " +
+              std::to_string(options_.max_periodic));
     }
     return std::move(net_);
   }

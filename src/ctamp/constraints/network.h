@@ -28,7 +28,7 @@ struct Variable {
   std::string name;  ///< readable: "cup1.x@2", "right.gamma@1", "k@stack3"
   double lo = 0;     ///< initial bounds
   double hi = 0;
-  int action = 0;    ///< the action that created it (1-based); 0 for the initial state
+  int action = 0;  ///< the action that created it (1-based); 0 for the initial state
 };
 
 /// a . v in [lo, hi] (lo == hi for an equality; ±infinity for one-sided rows).

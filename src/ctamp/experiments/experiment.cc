@@ -47,7 +47,9 @@ nlohmann::json Stats(const std::vector<double>& v) {
           {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
 }
 
-bool IsLimit(SearchOutcome o) { return o == SearchOutcome::kCutoff || o == SearchOutcome::kTimeout; }
+bool IsLimit(SearchOutcome o) {
+  return o == SearchOutcome::kCutoff || o == SearchOutcome::kTimeout;
+}
 
 }  // namespace
 
@@ -198,8 +200,8 @@ void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& f
   for (const RunRecord& r : result.records) {
     const SearchSummary& s = r.summary;
     out << fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n", r.run, r.seed,
-                       ToString(r.algorithm), ToString(s.outcome), s.configs, s.samples,
-                       s.time_s, s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls,
+                       ToString(r.algorithm), ToString(s.outcome), s.configs, s.samples, s.time_s,
+                       s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls,
                        s.collision_checks);
   }
   if (!out) throw InputError(file.string(), 0, "--out", "write failed");
@@ -265,7 +267,8 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
       configs.push_back(s.configs);
       times.push_back(s.time_s);
       overheads.push_back(s.overhead_s);
-      outcomes[std::string(ToString(s.outcome))] = outcomes[std::string(ToString(s.outcome))].get<int>() + 1;
+      outcomes[std::string(ToString(s.outcome))] =
+          outcomes[std::string(ToString(s.outcome))].get<int>() + 1;
       if (s.outcome == SearchOutcome::kSolved) solved_times.push_back(s.time_s);
       if (s.outcome == SearchOutcome::kRejected) {
         rejected_times.push_back(s.time_s);
@@ -281,8 +284,9 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
         {"rejected_time_s_mean", Mean(rejected_times)},
         {"rejected_without_search", rejected_without_search},
         {"rejected_without_search_share",
-         by[a].empty() ? 0.0 : static_cast<double>(rejected_without_search) /
-                                   static_cast<double>(by[a].size())}};
+         by[a].empty()
+             ? 0.0
+             : static_cast<double>(rejected_without_search) / static_cast<double>(by[a].size())}};
   }
   j["algorithms"] = algos;
 

@@ -116,7 +116,8 @@ ExperimentInstance Cups(const Scene& base, std::uint64_t seed, const Rect& regio
       out.unreachable_object = cups[i];
     } else {
       xy = Draw(uniform, region, [&](double x, double y) {
-        return Distance(x, y, kLeftShoulderXy) <= max_reach && ClearOfBodies(out.scene, x, y, radius + 0.02) && ClearOfPlaced(placed, x, y, gap);
+        return Distance(x, y, kLeftShoulderXy) <= max_reach &&
+               ClearOfBodies(out.scene, x, y, radius + 0.02) && ClearOfPlaced(placed, x, y, gap);
       });
     }
     placed.push_back(xy);
@@ -131,9 +132,9 @@ ExperimentInstance Glass(const Scene& base, std::uint64_t seed, bool reject) {
   const MovableObject& glass = Require(base, "glass");
   const MovableObject& bottle = Require(base, "bottle");
   // The glass on the left arm's side, the bottle on the right arm's, as in Fig. 13.
-  const Eigen::Vector2d p_glass = Draw(uniform, Rect{0.50, 0.74, 0.08, 0.40}, [&](double x, double y) {
-    return ClearOfBodies(out.scene, x, y, glass.radius + 0.02);
-  });
+  const Eigen::Vector2d p_glass =
+      Draw(uniform, Rect{0.50, 0.74, 0.08, 0.40},
+           [&](double x, double y) { return ClearOfBodies(out.scene, x, y, glass.radius + 0.02); });
   const double gap = glass.radius + bottle.radius + 0.10;
   Eigen::Vector2d p_bottle;
   if (reject) {
@@ -159,12 +160,18 @@ ExperimentInstance Glass(const Scene& base, std::uint64_t seed, bool reject) {
 
 std::string_view ToString(ExperimentKind kind) {
   switch (kind) {
-    case ExperimentKind::kPickPlace: return "pick-place";
-    case ExperimentKind::kStacking: return "stacking";
-    case ExperimentKind::kFillGlass: return "fill-glass";
-    case ExperimentKind::kRejectPickPlace: return "reject-pick-place";
-    case ExperimentKind::kRejectStacking: return "reject-stacking";
-    case ExperimentKind::kRejectFillGlass: return "reject-fill-glass";
+    case ExperimentKind::kPickPlace:
+      return "pick-place";
+    case ExperimentKind::kStacking:
+      return "stacking";
+    case ExperimentKind::kFillGlass:
+      return "fill-glass";
+    case ExperimentKind::kRejectPickPlace:
+      return "reject-pick-place";
+    case ExperimentKind::kRejectStacking:
+      return "reject-stacking";
+    case ExperimentKind::kRejectFillGlass:
+      return "reject-fill-glass";
   }
   return "?";
 }
@@ -181,11 +188,14 @@ bool IsRejection(ExperimentKind kind) { return static_cast<int>(kind) >= 4; }
 std::string_view TaskName(ExperimentKind kind) {
   switch (kind) {
     case ExperimentKind::kPickPlace:
-    case ExperimentKind::kRejectPickPlace: return "pick_place";
+    case ExperimentKind::kRejectPickPlace:
+      return "pick_place";
     case ExperimentKind::kStacking:
-    case ExperimentKind::kRejectStacking: return "stacking";
+    case ExperimentKind::kRejectStacking:
+      return "stacking";
     case ExperimentKind::kFillGlass:
-    case ExperimentKind::kRejectFillGlass: return "fill_glass";
+    case ExperimentKind::kRejectFillGlass:
+      return "fill_glass";
   }
   return "?";
 }

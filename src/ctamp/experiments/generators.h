@@ -25,9 +25,9 @@ enum class ExperimentKind {
   kRejectFillGlass = 6,  ///< Exp. 6: as 3, the bottle out of the right arm's reach (Fig. 21)
 };
 inline constexpr std::array<ExperimentKind, 6> kAllExperiments{
-    ExperimentKind::kPickPlace,       ExperimentKind::kStacking,
-    ExperimentKind::kFillGlass,       ExperimentKind::kRejectPickPlace,
-    ExperimentKind::kRejectStacking,  ExperimentKind::kRejectFillGlass};
+    ExperimentKind::kPickPlace,      ExperimentKind::kStacking,
+    ExperimentKind::kFillGlass,      ExperimentKind::kRejectPickPlace,
+    ExperimentKind::kRejectStacking, ExperimentKind::kRejectFillGlass};
 
 /// "pick-place", "stacking", "fill-glass", "reject-pick-place", ...
 std::string_view ToString(ExperimentKind kind);

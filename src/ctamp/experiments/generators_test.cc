@@ -15,8 +15,7 @@ Scene Base(ExperimentKind kind) {
 }
 
 double ShoulderDistance(const MovableObject& o, const std::array<double, 2>& shoulder) {
-  return std::hypot(o.X_WO.translation().x() - shoulder[0],
-                    o.X_WO.translation().y() - shoulder[1]);
+  return std::hypot(o.X_WO.translation().x() - shoulder[0], o.X_WO.translation().y() - shoulder[1]);
 }
 
 TEST(GeneratorsTest, NamesRoundTrip) {
@@ -73,9 +72,9 @@ TEST(GeneratorsTest, FeasibleInstancesKeepObjectsOnTheTableApartAndUpright) {
         }
       }
       // The shipped sequence still parses against the instance.
-      EXPECT_NO_THROW(LoadSequence(std::filesystem::path(CTAMP_DATA_DIR) / "sequences" /
-                                       (std::string(TaskName(k)) + ".txt"),
-                                   inst.scene));
+      EXPECT_NO_THROW(LoadSequence(
+          std::filesystem::path(CTAMP_DATA_DIR) / "sequences" / (std::string(TaskName(k)) + ".txt"),
+          inst.scene));
     }
   }
 }
@@ -89,9 +88,9 @@ TEST(GeneratorsTest, RejectionInstancesPutOneObjectOutOfReach) {
       const MovableObject* cup = inst.scene.FindObject(inst.unreachable_object);
       ASSERT_NE(cup, nullptr) << inst.unreachable_object;
       // Out of reach of the task's grasp: top grasps for pick-place, side grasps for stacking.
-      EXPECT_GE(ShoulderDistance(*cup, kLeftShoulderXy),
-                k == ExperimentKind::kRejectPickPlace ? kTopGraspUnreachable
-                                                      : kSideGraspUnreachable);
+      EXPECT_GE(ShoulderDistance(*cup, kLeftShoulderXy), k == ExperimentKind::kRejectPickPlace
+                                                             ? kTopGraspUnreachable
+                                                             : kSideGraspUnreachable);
       ++per_cup[inst.unreachable_object.back() - '1'];
       for (const MovableObject& o : inst.scene.objects) {
         if (o.name != cup->name) {

@@ -12,9 +12,12 @@ constexpr double kPi = std::numbers::pi;
 
 TEST(OrientationTest, TemplateFrameTakesMainAxisToTheNamedWorldAxis) {
   const std::pair<Orientation, Eigen::Vector3d> expected[] = {
-      {Orientation::kOx1, Eigen::Vector3d::UnitX()}, {Orientation::kOx2, -Eigen::Vector3d::UnitX()},
-      {Orientation::kOy1, Eigen::Vector3d::UnitY()}, {Orientation::kOy2, -Eigen::Vector3d::UnitY()},
-      {Orientation::kOz1, Eigen::Vector3d::UnitZ()}, {Orientation::kOz2, -Eigen::Vector3d::UnitZ()}};
+      {Orientation::kOx1, Eigen::Vector3d::UnitX()},
+      {Orientation::kOx2, -Eigen::Vector3d::UnitX()},
+      {Orientation::kOy1, Eigen::Vector3d::UnitY()},
+      {Orientation::kOy2, -Eigen::Vector3d::UnitY()},
+      {Orientation::kOz1, Eigen::Vector3d::UnitZ()},
+      {Orientation::kOz2, -Eigen::Vector3d::UnitZ()}};
   for (const auto& [o, axis] : expected) {
     const Eigen::Matrix3d O = ObjectTemplateFrame(o);
     EXPECT_TRUE((O * Eigen::Vector3d::UnitZ()).isApprox(axis, 1e-12)) << ToString(o);

@@ -34,8 +34,8 @@ std::optional<HybridPose> ToHybridPose(const Eigen::Isometry3d& X,
   const Eigen::Vector3d Ra = R * a;
   const double gamma = std::atan2(Ra.dot(b), Ra.dot(a));
   if ((Rotation(u, gamma) - R).cwiseAbs().maxCoeff() > tolerance) return std::nullopt;
-  HybridPose pose{.template_frame = template_frame, .axis = u, .angle = WrapAngle(gamma),
-                  .p = X.translation()};
+  HybridPose pose{
+      .template_frame = template_frame, .axis = u, .angle = WrapAngle(gamma), .p = X.translation()};
   return pose;
 }
 

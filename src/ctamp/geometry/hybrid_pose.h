@@ -26,7 +26,8 @@ struct HybridPose {
 /// Expresses a rigid transform in the hybrid representation with a given template frame and
 /// axis. Returns nullopt when X's rotation is not Rot(axis, gamma) * template_frame for any
 /// gamma (within `tolerance` on the rotation matrix's entries). The angle is in (-π, π].
-std::optional<HybridPose> ToHybridPose(const Eigen::Isometry3d& X, const Eigen::Matrix3d& template_frame,
+std::optional<HybridPose> ToHybridPose(const Eigen::Isometry3d& X,
+                                       const Eigen::Matrix3d& template_frame,
                                        const Eigen::Vector3d& axis, double tolerance = 1e-9);
 
 /// Wraps an angle into (-π, π].

@@ -79,7 +79,8 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
       {"outcome", std::string(ToString(result.summary.outcome))},
       {"summary", SummaryCountsToJson(result.summary)},
       {"joint_names", joint_names},
-      {"initial", {{"q", Configurations(result.initial)}, {"objects", ObjectPoses(scene, result.initial)}}},
+      {"initial",
+       {{"q", Configurations(result.initial)}, {"objects", ObjectPoses(scene, result.initial)}}},
   };
   nlohmann::json steps = nlohmann::json::array();
   for (const PlanStep& step : result.steps) {

@@ -82,7 +82,8 @@ void KinmapOptions::Validate() const {
                      fmt::format("must be in [0.001, π] radians, got {}", angle_step));
   }
   if (threads < 0 || threads > 256) {
-    throw InputError("--threads", 0, "threads", fmt::format("must be in [0, 256], got {}", threads));
+    throw InputError("--threads", 0, "threads",
+                     fmt::format("must be in [0, 256], got {}", threads));
   }
   std::set<std::string> seen;
   for (const std::string& name : pairs) {
@@ -104,10 +105,13 @@ std::string KinmapSummary::BriefReport() const {
       "built {} pairs x 2 arms ({} tested, the rest equivalent) in {:.2f} s on {} threads: {} "
       "cells in reach of {} per pair, {} cell tests ({:.0f} cells/s), {} angle samples, {} IK "
       "calls ({} skipped by the wrist filter; filter left {}, right {}), {} reachable cells{}",
-      pairs, tested_pairs, build_time_s, threads, cells_in_reach, cells, cell_tests, CellsPerSecond(),
-      angle_tests, ik_calls, angle_tests - ik_calls, wrist_filter[0] ? "on" : "off",
-      wrist_filter[1] ? "on" : "off", reachable_cells,
-      mirrored ? fmt::format("; {} of the right arm's pairs derived from the left by mirror symmetry", mirrored_pairs) : "");
+      pairs, tested_pairs, build_time_s, threads, cells_in_reach, cells, cell_tests,
+      CellsPerSecond(), angle_tests, ik_calls, angle_tests - ik_calls,
+      wrist_filter[0] ? "on" : "off", wrist_filter[1] ? "on" : "off", reachable_cells,
+      mirrored
+          ? fmt::format("; {} of the right arm's pairs derived from the left by mirror symmetry",
+                        mirrored_pairs)
+          : "");
 }
 
 KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::string robot_name,
@@ -149,7 +153,8 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
   // Rotations per (pair, sample), and per arm the wrist-centre offsets R * p_TW.
   std::vector<Eigen::Matrix3d> rotations(static_cast<std::size_t>(num_pairs) * samples);
   for (int p = 0; p < num_pairs; ++p) {
-    for (int k = 0; k < samples; ++k) rotations[p * samples + k] = pairs[p].RotationAt(-kPi + k * step);
+    for (int k = 0; k < samples; ++k)
+      rotations[p * samples + k] = pairs[p].RotationAt(-kPi + k * step);
   }
   std::array<std::vector<Eigen::Vector3d>, 2> wrist_offsets;
   std::array<MapGrid, 2> grids;
@@ -161,7 +166,8 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     grids[a] = MapGrid::Covering(arms[a].p_W_shoulder, arms[a].reach, options.resolution);
     s.cells += grids[a].CellCount();
     for (int c = 0; c < grids[a].CellCount(); ++c) {
-      if ((grids[a].Centre(c) - arms[a].p_W_shoulder).norm() <= arms[a].reach) work.push_back({a, c});
+      if ((grids[a].Centre(c) - arms[a].p_W_shoulder).norm() <= arms[a].reach)
+        work.push_back({a, c});
     }
     if (arms[a].wrist) {
       s.wrist_filter[a] = true;
@@ -184,8 +190,8 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
     const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
     tested_on[1].clear();
     for (int pr : tested) {
-      const MapPair image{.name = "", .R_p = M * pairs[pr].R_p * *arms[1].mirror_D,
-                          .axis = M * pairs[pr].axis};
+      const MapPair image{
+          .name = "", .R_p = M * pairs[pr].R_p * *arms[1].mirror_D, .axis = M * pairs[pr].axis};
       for (int q : tested) {
         if (const auto relation = RelatePairs(image, pairs[q])) {
           mirror_source[pr] = *relation;
@@ -288,8 +294,7 @@ KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::strin
       if (src.pair < 0) continue;
       for (std::size_t c = 0; c < n; ++c) {
         const Eigen::Vector3i ijk = g.Coords(static_cast<int>(c));
-        const std::size_t from =
-            src.pair * n + g.Index(ijk.x(), g.size.y() - 1 - ijk.y(), ijk.z());
+        const std::size_t from = src.pair * n + g.Index(ijk.x(), g.size.y() - 1 - ijk.y(), ijk.z());
         const std::size_t to = pr * n + c;
         reachable[1][to] = reachable[0][from];
         if (!reachable[0][from]) continue;

@@ -24,7 +24,8 @@ bool WithinLinearBounds(const LinearBounds& b, const Eigen::Vector3d& p, double 
 
 void CheckOptions::Validate() const {
   if (samples < 1 || samples > 100'000'000) {
-    throw InputError("--samples", 0, "samples", fmt::format("must be in [1, 1e8], got {}", samples));
+    throw InputError("--samples", 0, "samples",
+                     fmt::format("must be in [1, 1e8], got {}", samples));
   }
   if (!(box_min > 0 && box_min <= box_max && box_max <= 10)) {
     throw InputError("--box", 0, "box_min/box_max",
@@ -53,8 +54,7 @@ std::string CheckSummary::BriefReport() const {
          fmt::format("checked in {:.2f} s\n", time_s);
 }
 
-CheckSummary CheckKinematicMaps(const KinematicMaps& maps,
-                                const std::array<const IkSolver*, 2>& ik,
+CheckSummary CheckKinematicMaps(const KinematicMaps& maps, const std::array<const IkSolver*, 2>& ik,
                                 const CheckOptions& options) {
   options.Validate();
   CTAMP_DEMAND(ik[0] != nullptr && ik[1] != nullptr);

@@ -35,8 +35,8 @@ struct CheckCounts {
   std::int64_t violations_linear = 0;  ///< feasible, but outside Linearize's planes
   /// The first few violations, readable: "left top/Oz1 p=(x, y, z) gamma=g: cell|linear".
   std::vector<std::string> examples;
-  double CellRate() const;             ///< violations_cells / feasible (0 without feasible)
-  double LinearRate() const;           ///< violations_linear / feasible
+  double CellRate() const;    ///< violations_cells / feasible (0 without feasible)
+  double LinearRate() const;  ///< violations_linear / feasible
 };
 
 /// What CheckKinematicMaps found.
@@ -52,8 +52,7 @@ struct CheckSummary {
 
 /// Draws random poses, runs the exact IK (`ik[Index(arm)]`) and counts violations.
 /// @throws InputError when the options are invalid.
-CheckSummary CheckKinematicMaps(const KinematicMaps& maps,
-                                const std::array<const IkSolver*, 2>& ik,
+CheckSummary CheckKinematicMaps(const KinematicMaps& maps, const std::array<const IkSolver*, 2>& ik,
                                 const CheckOptions& options);
 
 }  // namespace ctamp

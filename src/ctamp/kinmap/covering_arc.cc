@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <queue>
 #include <utility>
-#include <numbers>
 
 #include "ctamp/common/error.h"
 

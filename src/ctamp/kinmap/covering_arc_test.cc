@@ -196,8 +196,8 @@ TEST(UnwrapArcsTest, CentresFullArcsOnTheirNeighbours) {
   const Eigen::Vector3i size(5, 1, 1);
   std::vector<std::uint8_t> reachable(5, 1);
   // Cell 2 is the seed (the narrowest arc); cell 4 is given wrapped.
-  std::vector<Arc> arcs = {{2.5, 3.0}, {2.7, 3.2}, {2.9, 3.3}, {-kPi, kPi},
-                           {3.3 - kTwoPi, 3.8 - kTwoPi}};
+  std::vector<Arc> arcs = {
+      {2.5, 3.0}, {2.7, 3.2}, {2.9, 3.3}, {-kPi, kPi}, {3.3 - kTwoPi, 3.8 - kTwoPi}};
   UnwrapArcs(size, reachable, &arcs);
   EXPECT_NEAR(arcs[2].lo, 2.9, 1e-12);
   EXPECT_NEAR(arcs[3].lo, 3.1 - kPi, 1e-12);

@@ -21,8 +21,8 @@ class FakeArmIk final : public IkSolver {
 
   /// The wrist condition this fake obeys: |p_WS - X_WT * p_TW| in [d_min, d_max].
   WristFilter Wrist() const {
-    return {.p_WS = p_WS_, .p_TW = Eigen::Vector3d(0, 0, -0.12), .d_min = 0.1,
-            .d_max = reach_ - 0.1};
+    return {
+        .p_WS = p_WS_, .p_TW = Eigen::Vector3d(0, 0, -0.12), .d_min = 0.1, .d_max = reach_ - 0.1};
   }
 
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override {
@@ -39,7 +39,8 @@ class FakeArmIk final : public IkSolver {
     if (z_T.dot(radial) < -0.4 + 1.1 * dist / reach_) return false;
     // The hand's x axis must not point back at the body, with a limit varying over space.
     Eigen::Vector3d tangent(d.x(), d.y(), 0);
-    tangent = tangent.norm() > 1e-9 ? Eigen::Vector3d(tangent.normalized()) : Eigen::Vector3d::UnitX();
+    tangent =
+        tangent.norm() > 1e-9 ? Eigen::Vector3d(tangent.normalized()) : Eigen::Vector3d::UnitX();
     return x_T.dot(tangent) >= -0.3 + 0.5 * radial.z();
   }
 

@@ -79,8 +79,8 @@ void LinearizeOptions::Validate() const {
   }
 }
 
-KinematicMaps::KinematicMaps(std::string robot_name, std::string robot_identity,
-                             double resolution, double angle_step, std::vector<MapPair> pairs,
+KinematicMaps::KinematicMaps(std::string robot_name, std::string robot_identity, double resolution,
+                             double angle_step, std::vector<MapPair> pairs,
                              std::array<ArmMaps, 2> arms, double build_time_s)
     : robot_name_(std::move(robot_name)),
       robot_identity_(std::move(robot_identity)),

@@ -24,7 +24,8 @@
 namespace ctamp {
 
 /// The format version Save writes and Load accepts.
-inline constexpr std::uint32_t kKinmapFormatVersion = 2;  // 2: the unwrapping cut behind the shoulders
+inline constexpr std::uint32_t kKinmapFormatVersion =
+    2;  // 2: the unwrapping cut behind the shoulders
 
 /// The cell grid of one arm: axis-aligned in the world, cell (i, j, k) centred at
 /// resolution * (origin + (i, j, k)) and spanning ± resolution / 2 about its centre, so that the
@@ -111,8 +112,7 @@ class KinematicMaps final : public KinematicBounds {
   /// True when the map says gamma (modulo 2π) may have an IK solution with the TCP in the cell
   /// containing p_WT: the cell is reachable and gamma + 2πk lies in its arc for some k.
   /// @throws InputError when the pair is unknown.
-  bool MayBeFeasible(Arm a, std::string_view pair, const Eigen::Vector3d& p_WT,
-                     double gamma) const;
+  bool MayBeFeasible(Arm a, std::string_view pair, const Eigen::Vector3d& p_WT, double gamma) const;
 
   /// h_min and h_max of §V-E over the box of TCP positions. The cells used are every cell the
   /// box intersects (the cell containing a TCP position may have its centre outside the box).

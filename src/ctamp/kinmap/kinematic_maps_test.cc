@@ -168,7 +168,8 @@ TEST(KinematicMapsTest, ResultDoesNotDependOnThreadsOrTheWristFilter) {
   two.threads = 2;
   KinmapSummary with_filter, without_filter;
   const KinematicMaps a = BuildKinematicMaps(FakeArmSetups(true), "fake", "id", one, &with_filter);
-  const KinematicMaps b = BuildKinematicMaps(FakeArmSetups(false), "fake", "id", two, &without_filter);
+  const KinematicMaps b =
+      BuildKinematicMaps(FakeArmSetups(false), "fake", "id", two, &without_filter);
   ASSERT_EQ(a.pairs().size(), 3u);
   for (Arm arm : kBothArms) {
     for (int p = 0; p < 3; ++p) {
@@ -211,7 +212,8 @@ TEST(KinematicMapsTest, MirrorSymmetryDerivesTheRightArmConservatively) {
         X.linear() = pair.RotationAt(gamma);
         if (!ik.HasSolution(X)) continue;
         ++feasible;
-        ASSERT_TRUE(arc && arc->ContainsModulo(gamma)) << pair.name << " cell " << c << " " << gamma;
+        ASSERT_TRUE(arc && arc->ContainsModulo(gamma))
+            << pair.name << " cell " << c << " " << gamma;
       }
     }
   }

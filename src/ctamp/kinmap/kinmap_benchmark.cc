@@ -23,19 +23,25 @@ const RobotModel& Robot() {
 // One pair of the default robot at 5 cm / 0.1 rad, with 1 or 2 threads: cells/s is the figure
 // that scales to the full build (12 tested pairs x 2 arms).
 void BM_BuildOnePairDefaultRobot(benchmark::State& state) {
-  const KinmapOptions options{.resolution = 0.05, .angle_step = 0.1, .pairs = {"top/Oz1"},
-                              .threads = static_cast<int>(state.range(0)), .progress = false};
+  const KinmapOptions options{.resolution = 0.05,
+                              .angle_step = 0.1,
+                              .pairs = {"top/Oz1"},
+                              .threads = static_cast<int>(state.range(0)),
+                              .progress = false};
   KinmapSummary summary;
   for (auto _ : state) {
     benchmark::DoNotOptimize(BuildKinematicMaps(Robot(), options, &summary));
   }
-  state.counters["cells_per_s"] =
-      benchmark::Counter(static_cast<double>(summary.cell_tests) * state.iterations(),
-                         benchmark::Counter::kIsRate);
+  state.counters["cells_per_s"] = benchmark::Counter(
+      static_cast<double>(summary.cell_tests) * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["ik_calls_per_s"] = benchmark::Counter(
       static_cast<double>(summary.ik_calls) * state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_BuildOnePairDefaultRobot)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BuildOnePairDefaultRobot)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // One exact existence test of the default robot's analytic IK on poses of the top/Oz1 map.
 void BM_AnalyticIkHasSolution(benchmark::State& state) {
@@ -46,7 +52,8 @@ void BM_AnalyticIkHasSolution(benchmark::State& state) {
   std::vector<Eigen::Isometry3d> poses(1024, Eigen::Isometry3d::Identity());
   for (auto& X : poses) {
     X.linear() = pair.RotationAt(-3.14 + 6.28 * unit(rng));
-    X.translation() = Eigen::Vector3d(0.2 + 0.7 * unit(rng), -0.3 + 0.9 * unit(rng), 0.8 + 0.8 * unit(rng));
+    X.translation() =
+        Eigen::Vector3d(0.2 + 0.7 * unit(rng), -0.3 + 0.9 * unit(rng), 0.8 + 0.8 * unit(rng));
   }
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(ik->HasSolution(poses[i++ & 1023]));
@@ -54,9 +61,12 @@ void BM_AnalyticIkHasSolution(benchmark::State& state) {
 BENCHMARK(BM_AnalyticIkHasSolution);
 
 const KinematicMaps& FakeMaps() {
-  static const KinematicMaps maps = BuildKinematicMaps(
-      FakeArmSetups(true), "fake", "id",
-      {.resolution = 0.05, .angle_step = 0.2, .pairs = {"top/Oz1"}, .threads = 2, .progress = false});
+  static const KinematicMaps maps = BuildKinematicMaps(FakeArmSetups(true), "fake", "id",
+                                                       {.resolution = 0.05,
+                                                        .angle_step = 0.2,
+                                                        .pairs = {"top/Oz1"},
+                                                        .threads = 2,
+                                                        .progress = false});
   return maps;
 }
 
@@ -73,7 +83,8 @@ void BM_Linearize(benchmark::State& state) {
     b.hi = c.array() + edge / 2;
   }
   std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(maps.Linearize(Arm::kLeft, "top/Oz1", boxes[i++ & 1023]));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(maps.Linearize(Arm::kLeft, "top/Oz1", boxes[i++ & 1023]));
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_Linearize)->Arg(20)->Arg(100)->Arg(300)->Arg(1000);

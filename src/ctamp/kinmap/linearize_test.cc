@@ -22,8 +22,8 @@ constexpr double kH = 0.05;
 double Field(const Eigen::Vector3d& r) { return 1.0 + 2.0 * r.x() - 1.5 * r.y() + 0.5 * r.z(); }
 
 KinematicMaps SyntheticMaps(double wiggle) {
-  MapGrid grid{.resolution = kH, .origin = Eigen::Vector3i::Zero(),
-               .size = Eigen::Vector3i(20, 20, 20)};
+  MapGrid grid{
+      .resolution = kH, .origin = Eigen::Vector3i::Zero(), .size = Eigen::Vector3i(20, 20, 20)};
   KinematicMap m;
   const int n = grid.CellCount();
   m.reachable.assign(n, 0);
@@ -113,9 +113,11 @@ TEST(LinearizeTest, IsConservativeOnRandomBoxesInsideAcrossAndOutside) {
 TEST(LinearizeTest, BoxOutsideTheWorkspaceIsInfeasible) {
   const KinematicMaps maps = SyntheticMaps(0.0);
   // Inside the grid but outside the reachable ball, and outside the grid altogether.
-  EXPECT_FALSE(maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({0.0, 0.0, 0.0}, {0.1, 0.1, 0.1})).feasible);
+  EXPECT_FALSE(
+      maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({0.0, 0.0, 0.0}, {0.1, 0.1, 0.1})).feasible);
   EXPECT_FALSE(maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({3, 3, 3}, {4, 4, 4})).feasible);
-  EXPECT_FALSE(maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({-2, 0.4, 0.4}, {-1, 0.6, 0.6})).feasible);
+  EXPECT_FALSE(
+      maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({-2, 0.4, 0.4}, {-1, 0.6, 0.6})).feasible);
 }
 
 TEST(LinearizeTest, BoxAcrossTheEdgeOfTheGridUsesTheCellsInside) {
@@ -160,7 +162,8 @@ TEST(LinearizeTest, LargeBoxesGetConstantBounds) {
   const ArmMaps& am = maps.arm(Arm::kLeft);
   for (int c = 0; c < am.grid.CellCount(); ++c) {
     const Eigen::Vector3d r = am.grid.Centre(c);
-    if (!am.maps[0].reachable[c] || (r.array() < 0.275).any() || (r.array() > 0.725).any()) continue;
+    if (!am.maps[0].reachable[c] || (r.array() < 0.275).any() || (r.array() > 0.725).any())
+      continue;
     lo = std::min(lo, am.maps[0].gamma_min[c]);
     hi = std::max(hi, am.maps[0].gamma_max[c]);
   }
@@ -179,8 +182,10 @@ TEST(LinearizeTest, DilationBoundsTheNeighbouringCellsAndOneAngleStep) {
   const LinearBounds dilated = maps.Linearize(Arm::kLeft, "top/Oz1", point);
   ASSERT_TRUE(raw.feasible && dilated.feasible);
   const Eigen::Vector3d p(0.5, 0.5, 0.5);
-  EXPECT_LE(dilated.n_lo.dot(p) + dilated.m_lo, raw.n_lo.dot(p) + raw.m_lo - maps.angle_step() + 1e-9);
-  EXPECT_GE(dilated.n_hi.dot(p) + dilated.m_hi, raw.n_hi.dot(p) + raw.m_hi + maps.angle_step() - 1e-9);
+  EXPECT_LE(dilated.n_lo.dot(p) + dilated.m_lo,
+            raw.n_lo.dot(p) + raw.m_lo - maps.angle_step() + 1e-9);
+  EXPECT_GE(dilated.n_hi.dot(p) + dilated.m_hi,
+            raw.n_hi.dot(p) + raw.m_hi + maps.angle_step() - 1e-9);
   // Every neighbouring cell's values hold at the point.
   const MapGrid& grid = maps.arm(Arm::kLeft).grid;
   const KinematicMap& map = maps.map(Arm::kLeft, 0);
@@ -208,18 +213,23 @@ TEST(LinearizeTest, RejectsBadInput) {
   EXPECT_THROW(maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({nan, 0.4, 0.4}, {0.5, 0.5, 0.5})),
                InputError);
   // An empty box holds no TCP position.
-  EXPECT_FALSE(maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({0.5, 0.4, 0.4}, {0.4, 0.5, 0.5})).feasible);
+  EXPECT_FALSE(
+      maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({0.5, 0.4, 0.4}, {0.4, 0.5, 0.5})).feasible);
   // Unbounded boxes are clamped to the grid.
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({-inf, -inf, -inf}, {inf, inf, inf})).feasible);
+  EXPECT_TRUE(
+      maps.Linearize(Arm::kLeft, "top/Oz1", MakeBox({-inf, -inf, -inf}, {inf, inf, inf})).feasible);
 }
 
 // On a built map: TCP positions anywhere in a random grasp-size box, at a reachable cell's arc
 // value, satisfy the planes (the map read as constant over each cell).
 TEST(LinearizeTest, BoundsCellValuesOfABuiltMap) {
-  const KinematicMaps maps = BuildKinematicMaps(
-      FakeArmSetups(true), "fake", "id",
-      {.resolution = 0.1, .angle_step = 0.3, .pairs = {"side/Oz1"}, .threads = 2, .progress = false});
+  const KinematicMaps maps = BuildKinematicMaps(FakeArmSetups(true), "fake", "id",
+                                                {.resolution = 0.1,
+                                                 .angle_step = 0.3,
+                                                 .pairs = {"side/Oz1"},
+                                                 .threads = 2,
+                                                 .progress = false});
   const ArmMaps& am = maps.arm(Arm::kRight);
   const KinematicMap& m = am.maps[0];
   std::mt19937_64 rng(2);
@@ -228,8 +238,9 @@ TEST(LinearizeTest, BoundsCellValuesOfABuiltMap) {
   for (int trial = 0; trial < 3000; ++trial) {
     const int c = static_cast<int>(unit(rng) * am.grid.CellCount());
     if (!m.reachable[c]) continue;
-    const Eigen::Vector3d r = am.grid.Centre(c) + Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5,
-                                                                  unit(rng) - 0.5) * 0.1;
+    const Eigen::Vector3d r =
+        am.grid.Centre(c) +
+        Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5) * 0.1;
     Eigen::Vector3d size(0.02 + 0.08 * unit(rng), 0.02 + 0.08 * unit(rng), 0.02 + 0.08 * unit(rng));
     Box3 box;
     box.lo = r - size.cwiseProduct(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));

@@ -207,10 +207,10 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
   std::uint32_t version;
   std::memcpy(&version, data.data() + 8, sizeof(version));
   if (version != kKinmapFormatVersion) {
-    throw InputError(file, 0, "version",
-                     "format version " + std::to_string(version) +
-                         " not supported (this ctamp reads version " +
-                         std::to_string(kKinmapFormatVersion) + "); rebuild with `ctamp kinmap build`");
+    throw InputError(
+        file, 0, "version",
+        "format version " + std::to_string(version) + " not supported (this ctamp reads version " +
+            std::to_string(kKinmapFormatVersion) + "); rebuild with `ctamp kinmap build`");
   }
   std::uint64_t declared;
   std::memcpy(&declared, data.data() + 12, sizeof(declared));
@@ -270,7 +270,8 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
     for (int d = 0; d < 3; ++d) a.grid.origin[d] = r.Get<std::int32_t>("grid.origin");
     for (int d = 0; d < 3; ++d) {
       a.grid.size[d] = r.Get<std::int32_t>("grid.size");
-      if (a.grid.size[d] < 1 || a.grid.size[d] > kMaxCellsPerAxis) r.Fail("grid.size", "out of range");
+      if (a.grid.size[d] < 1 || a.grid.size[d] > kMaxCellsPerAxis)
+        r.Fail("grid.size", "out of range");
     }
     const std::int64_t cells = std::int64_t{a.grid.size[0]} * a.grid.size[1] * a.grid.size[2];
     if (cells > kMaxCellsPerGrid) {

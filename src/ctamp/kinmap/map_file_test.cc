@@ -17,10 +17,13 @@ namespace {
 namespace fs = std::filesystem;
 
 const KinematicMaps& Maps() {
-  static const KinematicMaps maps = BuildKinematicMaps(
-      FakeArmSetups(true), "fake_robot", "0123456789abcdef",
-      {.resolution = 0.1, .angle_step = 0.3, .pairs = {"top/Oz1", "pour"}, .threads = 2,
-       .progress = false});
+  static const KinematicMaps maps =
+      BuildKinematicMaps(FakeArmSetups(true), "fake_robot", "0123456789abcdef",
+                         {.resolution = 0.1,
+                          .angle_step = 0.3,
+                          .pairs = {"top/Oz1", "pour"},
+                          .threads = 2,
+                          .progress = false});
   return maps;
 }
 
@@ -28,8 +31,9 @@ class MapFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("ctamp_map_file_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+           ("ctamp_map_file_test_" +
+            std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     path_ = dir_ / "maps.ctkm";
@@ -41,7 +45,8 @@ class MapFileTest : public ::testing::Test {
 
   fs::path Write(const std::string& name, const std::string& bytes) {
     const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(p, std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     return p;
   }
   // The message of the InputError Load throws, or "" when it loads.
@@ -94,7 +99,8 @@ TEST_F(MapFileTest, RoundTripKeepsEverything) {
   const fs::path again = dir_ / "again.ctkm";
   loaded.Save(again);
   std::ifstream in(again, std::ios::binary);
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()), bytes_);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()),
+            bytes_);
 }
 
 TEST_F(MapFileTest, ParseOfTheFileBytesEqualsLoad) {
@@ -145,7 +151,8 @@ TEST_F(MapFileTest, RefusesAnyFlippedByte) {
     bad[i] = static_cast<char>(bad[i] ^ 0x10);
     const std::string error = LoadError(Write("flip.ctkm", bad));
     ASSERT_NE(error, "") << "byte " << i;
-    if (i >= 20) EXPECT_NE(error.find("checksum mismatch"), std::string::npos) << i << ": " << error;
+    if (i >= 20)
+      EXPECT_NE(error.find("checksum mismatch"), std::string::npos) << i << ": " << error;
   }
 }
 

@@ -20,8 +20,8 @@ std::vector<MapPair> AllMapPairs() {
   std::vector<MapPair> pairs;
   for (GraspType g : kAllGraspTypes) {
     for (Orientation o : kAllOrientations) {
-      pairs.push_back({.name = MapPairName(g, o), .R_p = TcpTemplateFrame(g, o),
-                       .axis = ReferenceAxis(o)});
+      pairs.push_back(
+          {.name = MapPairName(g, o), .R_p = TcpTemplateFrame(g, o), .axis = ReferenceAxis(o)});
     }
   }
   pairs.push_back({.name = std::string(kPourPairName),

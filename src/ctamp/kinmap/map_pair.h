@@ -14,7 +14,7 @@ namespace ctamp {
 
 /// One map pair. The TCP orientation at angle gamma is Rotation(axis, gamma) * R_p.
 struct MapPair {
-  std::string name;  ///< MapPairName(g, o), or kPourPairName
+  std::string name;                                   ///< MapPairName(g, o), or kPourPairName
   Eigen::Matrix3d R_p = Eigen::Matrix3d::Identity();  ///< TCP template frame, world
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();    ///< unit reference axis, world
 

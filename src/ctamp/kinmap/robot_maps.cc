@@ -137,8 +137,7 @@ KinematicMaps LoadOrBuildMaps(const RobotModel& robot, const KinmapOptions& opti
                    e.what());
     }
   } else {
-    std::fprintf(stderr,
-                 "ctamp: no kinematic maps for robot %s at %s; building them (done once)\n",
+    std::fprintf(stderr, "ctamp: no kinematic maps for robot %s at %s; building them (done once)\n",
                  robot.name().c_str(), path.string().c_str());
   }
   KinmapOptions all = options;

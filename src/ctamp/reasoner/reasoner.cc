@@ -10,8 +10,8 @@ std::unique_ptr<RobotSetup> LoadRobotSetup(const std::filesystem::path& urdf,
                                            const std::filesystem::path& profile,
                                            const std::filesystem::path& maps_file,
                                            const KinmapOptions& kinmap_options) {
-  RobotModel robot = urdf.empty() && profile.empty() ? RobotModel::LoadDefault()
-                                                     : RobotModel::Load(urdf, profile);
+  RobotModel robot =
+      urdf.empty() && profile.empty() ? RobotModel::LoadDefault() : RobotModel::Load(urdf, profile);
   KinematicMaps maps = LoadOrBuildMaps(robot, kinmap_options, maps_file);
   auto setup = std::make_unique<RobotSetup>(
       RobotSetup{.robot = std::move(robot), .maps = std::move(maps), .ik = {}});

@@ -58,8 +58,10 @@ class TaskTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(TaskTest, DfsAndSafBothSolveWithValidPlans) {
   const Task task = LoadTask(GetParam());
-  const SolveReport dfs = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kDfs));
-  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  const SolveReport dfs =
+      SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kDfs));
+  const SolveReport saf =
+      SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
   ASSERT_EQ(dfs.result.summary.outcome, SearchOutcome::kSolved) << dfs.result.summary.BriefReport();
   ASSERT_EQ(saf.result.summary.outcome, SearchOutcome::kSolved) << saf.result.summary.BriefReport();
   ExpectValidPlan(task, dfs.result);
@@ -74,7 +76,8 @@ INSTANTIATE_TEST_SUITE_P(PaperTasks, TaskTest,
 
 TEST(ReasonerTest, StackedCupsEndUpOnEachOther) {
   const Task task = LoadTask("stacking");
-  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  const SolveReport saf =
+      SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
   ASSERT_EQ(saf.result.summary.outcome, SearchOutcome::kSolved);
   const WorldState& end = saf.result.steps.back().after;
   const int cup1 = task.scene.FindObjectIndex("cup1");
@@ -84,7 +87,8 @@ TEST(ReasonerTest, StackedCupsEndUpOnEachOther) {
   EXPECT_TRUE(end.X_WO[cup2].translation().isApprox(
       end.X_WO[cup1].translation() + Eigen::Vector3d(0, 0, h), 1e-9));
   EXPECT_TRUE(end.X_WO[cup3].translation().isApprox(
-      end.X_WO[cup2].translation() + Eigen::Vector3d(0, 0, task.scene.objects[cup2].stack_height), 1e-9));
+      end.X_WO[cup2].translation() + Eigen::Vector3d(0, 0, task.scene.objects[cup2].stack_height),
+      1e-9));
   // Same orientation (§V-D, equation (3)).
   EXPECT_TRUE(end.X_WO[cup3].linear().isApprox(end.X_WO[cup1].linear(), 1e-9));
 }
@@ -93,7 +97,8 @@ TEST(ReasonerTest, SafRejectsAnUnreachableCupWithoutSearchAndNamesTheCulprit) {
   Task task = LoadTask("pick_place");
   // cup2 far beyond the left arm's reach, at the far right end of the table.
   OverrideObjectPose(&task.scene, "cup2", Eigen::Vector4d(1.10, -0.7, 0.80, 0.0));
-  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  const SolveReport saf =
+      SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
   EXPECT_EQ(saf.result.summary.outcome, SearchOutcome::kRejected);
   EXPECT_EQ(saf.result.summary.configs, 0);
   EXPECT_EQ(saf.result.summary.culprit_action, 3);  // pick left_hand top Oz1 cup2
@@ -104,9 +109,10 @@ TEST(ReasonerTest, SafBlamesTheFinalGoalsWhenEveryPrefixOfActionsIsConsistent) {
   // The cups are stacked with equal orientations, so cup3 cannot end at another angle than cup1.
   std::ifstream in(task.sequence.file);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  task.sequence = ParseSequence(text + "final cup1 0\nfinal cup3 1.0\n", task.sequence.file,
-                                task.scene);
-  const SolveReport saf = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  task.sequence =
+      ParseSequence(text + "final cup1 0\nfinal cup3 1.0\n", task.sequence.file, task.scene);
+  const SolveReport saf =
+      SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
   EXPECT_EQ(saf.result.summary.outcome, SearchOutcome::kRejected);
   EXPECT_EQ(saf.result.summary.configs, 0);
   EXPECT_EQ(saf.result.summary.culprit_action, 0);
@@ -115,8 +121,10 @@ TEST(ReasonerTest, SafBlamesTheFinalGoalsWhenEveryPrefixOfActionsIsConsistent) {
 
 TEST(ReasonerTest, SameInputsAndSeedGiveTheSameSolution) {
   const Task task = LoadTask("stacking");
-  const SolveReport a = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
-  const SolveReport b = SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  const SolveReport a =
+      SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
+  const SolveReport b =
+      SolveSequence(SharedSetup(), task.scene, task.sequence, Options(Algorithm::kSaf));
   ASSERT_EQ(a.result.steps.size(), b.result.steps.size());
   for (std::size_t i = 0; i < a.result.steps.size(); ++i) {
     EXPECT_EQ(a.result.steps[i].instance, b.result.steps[i].instance);

@@ -46,9 +46,8 @@ const Poses& TestPoses() {
     const Eigen::Vector3d S = g.X_WC.translation();
     while (p.limit_fail.size() < 1000 || p.out_of_reach.size() < 1000) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.linear() =
-          Eigen::Quaterniond(Eigen::Vector4d(s(rng), s(rng), s(rng), s(rng)).normalized())
-              .toRotationMatrix();
+      X.linear() = Eigen::Quaterniond(Eigen::Vector4d(s(rng), s(rng), s(rng), s(rng)).normalized())
+                       .toRotationMatrix();
       X.translation() = S + 1.2 * Eigen::Vector3d(s(rng), s(rng), s(rng));
       const double wrist = (g.X_WC.inverse() * X * g.X_7T.inverse()).translation().norm();
       if (wrist > g.d_se + g.d_ew + 0.05) {

@@ -102,9 +102,9 @@ std::optional<JointVector> NumericIk::SolveClosest(const Eigen::Isometry3d& X_WT
 }
 
 std::vector<JointVector> NumericIk::AlternativeSolutions(const Eigen::Isometry3d& X_WT,
-                                                        const JointVector& q_near,
-                                                        const JointVector& closest,
-                                                        int count) const {
+                                                         const JointVector& q_near,
+                                                         const JointVector& closest,
+                                                         int count) const {
   std::vector<JointVector> found;
   for (const JointVector& s : starts_) {
     if (std::optional<JointVector> q = Descend(X_WT, s)) found.push_back(*q);

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <initializer_list>
@@ -119,8 +119,7 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
 bool Finite(const urdf::Pose& p) {
   return std::isfinite(p.position.x) && std::isfinite(p.position.y) &&
          std::isfinite(p.position.z) && std::isfinite(p.rotation.x) &&
-         std::isfinite(p.rotation.y) && std::isfinite(p.rotation.z) &&
-         std::isfinite(p.rotation.w);
+         std::isfinite(p.rotation.y) && std::isfinite(p.rotation.z) && std::isfinite(p.rotation.w);
 }
 
 // R = cos q I + sin q [a]x + (1 - cos q) a a^T, written out: this runs in every FK call.
@@ -419,9 +418,9 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
       k = robot.links_[k].parent;
     }
     if (k != base) {
-      throw InputError(pfile, ap.line, where + ".tip_link",
-                       "link '" + ap.tip_link + "' is not below base link '" + ap.base_link +
-                           "' in " + ufile);
+      throw InputError(
+          pfile, ap.line, where + ".tip_link",
+          "link '" + ap.tip_link + "' is not below base link '" + ap.base_link + "' in " + ufile);
     }
     std::reverse(path.begin(), path.end());
     std::vector<int> joints;  // the links whose parent joint is one of the arm's joints
@@ -568,8 +567,7 @@ Eigen::Isometry3d RobotModel::TcpPose(Arm a, const JointVector& q) const {
   return FlangePose(a, q) * arms_[Index(a)].X_FT;
 }
 
-void RobotModel::JointAxes(Arm a, const JointVector& q,
-                           std::array<Eigen::Vector3d, kArmDofs>* p_WJ,
+void RobotModel::JointAxes(Arm a, const JointVector& q, std::array<Eigen::Vector3d, kArmDofs>* p_WJ,
                            std::array<Eigen::Vector3d, kArmDofs>* axis_W) const {
   const ArmFk& fk = fk_[Index(a)];
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

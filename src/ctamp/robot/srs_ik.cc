@@ -37,9 +37,9 @@ inline double FastAtan2(double y, double x) {
                    Q4 = 1.945506571482613964425e2;
   const double ax = std::abs(x), ay = std::abs(y);
   const double big = std::max(ax, ay);
-  if (!(big > 0)) return std::atan2(y, x);  // zeros (and NaN) as the library does
+  if (!(big > 0)) return std::atan2(y, x);      // zeros (and NaN) as the library does
   double t = std::min(ax, ay) / big, base = 0;  // atan(t), t in [0, 1]
-  if (t > 0.66) {  // atan(t) = pi/4 + atan((t - 1) / (t + 1))
+  if (t > 0.66) {                               // atan(t) = pi/4 + atan((t - 1) / (t + 1))
     t = (t - 1) / (t + 1);
     base = 0.25 * kPi;
   }
@@ -288,12 +288,11 @@ bool AnalyticSrsIk::WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* 
   return true;
 }
 
-bool AnalyticSrsIk::MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d& p_CW,
-                               int elbow, Branch* b) const {
+bool AnalyticSrsIk::MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d& p_CW, int elbow,
+                               Branch* b) const {
   const double d = p_CW.norm();
   if (d < 1e-12) return false;
-  const double c4 =
-      (d * d - g_.d_se * g_.d_se - g_.d_ew * g_.d_ew) / (2.0 * g_.d_se * g_.d_ew);
+  const double c4 = (d * d - g_.d_se * g_.d_se - g_.d_ew * g_.d_ew) / (2.0 * g_.d_se * g_.d_ew);
   const double cos4 = Clamp1(c4);
   const double q4 = elbow * std::acos(cos4);
   if (!InLimits(q4, lo_[3], hi_[3])) return false;
@@ -353,8 +352,8 @@ int AnalyticSrsIk::CriticalAngles(const Branch& b, double* out, int groups) cons
       if (hi_[j1] - lo_[j1] >= kTwoPi) break;
       const double s = end == 0 ? sin_lo_[j1] : sin_hi_[j1],
                    c = end == 0 ? cos_lo_[j1] : cos_hi_[j1];
-      n += AddRoots(s * A(0, 2) - c * A(1, 2), s * B(0, 2) - c * B(1, 2),
-                    s * C(0, 2) - c * C(1, 2), out + n);
+      n += AddRoots(s * A(0, 2) - c * A(1, 2), s * B(0, 2) - c * B(1, 2), s * C(0, 2) - c * C(1, 2),
+                    out + n);
     }
     for (int end = 0; end < 2; ++end) {
       if (hi_[j3] - lo_[j3] >= kTwoPi) break;
@@ -535,9 +534,12 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   for (int elbow : {1, -1}) {
     if (!MakeBranch(R07, p_CW, elbow, &b)) continue;
     int n = CriticalAngles(b, crit, 1);
-    const int ns = FeasibleSegments(crit, n, [&](double psi) {
-      return GroupBits(b.As * std::sin(psi) + b.Bs * std::cos(psi) + b.Cs, 0) != 0;
-    }, shoulder);
+    const int ns = FeasibleSegments(
+        crit, n,
+        [&](double psi) {
+          return GroupBits(b.As * std::sin(psi) + b.Bs * std::cos(psi) + b.Cs, 0) != 0;
+        },
+        shoulder);
     if (ns > 0) {
       // Wrist arcs one by one, stopping at the first that meets a shoulder arc.
       n = CriticalAngles(b, crit, 2);
@@ -563,9 +565,9 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
 // Inlined into its two callers, so that the group (a constant there) selects the matrices and
 // joints at compile time.
 [[gnu::always_inline]] inline int AnalyticSrsIk::GroupAt(const Branch& b, int grp, double s,
-                                                         double c,
-                           const JointVector& q_near, double (*q)[3], double* cost,
-                           double* slope, int only) const {
+                                                         double c, const JointVector& q_near,
+                                                         double (*q)[3], double* cost,
+                                                         double* slope, int only) const {
   const ArmChain& chain = robot_.arm(arm_);
   const int j1 = grp == 0 ? 0 : 4;
   const Eigen::Matrix3d& A = grp == 0 ? b.As : b.Aw;
@@ -589,15 +591,15 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
         }
       }
       double a[3];
-      if (!GroupAngles(R, v % 2 == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1],
-                       g_.sign[j1] * q_near[j1], g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
+      if (!GroupAngles(R, v % 2 == 0 ? 1.0 : -1.0, &lo_[j1], &hi_[j1], g_.sign[j1] * q_near[j1],
+                       g_.sign[j1 + 2] * q_near[j1 + 2], a)) {
         continue;
       }
       bool ok = true;
       for (int t = 0; t < 3 && ok; ++t) {
         const int i = j1 + t;
-        ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper,
-                      q_near[i], &q[v][t]);
+        ok = WrapNear(g_.sign[i] * a[t], chain.joints[i].lower, chain.joints[i].upper, q_near[i],
+                      &q[v][t]);
       }
       if (!ok) continue;
       valid |= 1 << v;
@@ -634,18 +636,17 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   for (int t = 0; t < 3; ++t) {
     const int i = j1 + t;
     const double rate2 = 2.0 * g_.sign[i] * rate[t];
-    const int h_only =
-        only < 0 ? -1 : ((t == twin_joint && only >= 2) ? 1 - only % 2 : only % 2);
+    const int h_only = only < 0 ? -1 : ((t == twin_joint && only >= 2) ? 1 - only % 2 : only % 2);
 #pragma GCC unroll 2
     for (int h = 0; h < 2; ++h) {
       if (h_only >= 0 && h != h_only) continue;
       // 2 e sign rate, rounded once as before (the factors 2 and sign are exact).
       const double a = t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi;
-      ok[t][h] = narrow_[i] ? WrapNearNarrow(g_.sign[i] * a, chain.joints[i].lower,
-                                             chain.joints[i].upper, lo_slack_[i],
-                                             hi_slack_[i], &wrapped[t][h])
-                            : WrapNear(g_.sign[i] * a, chain.joints[i].lower,
-                                       chain.joints[i].upper, q_near[i], &wrapped[t][h]);
+      ok[t][h] = narrow_[i]
+                     ? WrapNearNarrow(g_.sign[i] * a, chain.joints[i].lower, chain.joints[i].upper,
+                                      lo_slack_[i], hi_slack_[i], &wrapped[t][h])
+                     : WrapNear(g_.sign[i] * a, chain.joints[i].lower, chain.joints[i].upper,
+                                q_near[i], &wrapped[t][h]);
       const double e = wrapped[t][h] - q_near[i];
       e2[t][h] = e * e;
       de2[t][h] = e * (t == 1 && h == 1 ? -rate2 : rate2);
@@ -709,9 +710,9 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
 // Inlined into its two callers in SolveClosest: the grid's (all combinations) and the
 // refinement's (one).
 [[gnu::always_inline]] inline int AnalyticSrsIk::CostsAt(const Branch& b, double s, double c,
-                                                         const JointVector& q_near,
-                                                         double* cost, double* slope,
-                                                         double (*q)[4][3], int only) const {
+                                                         const JointVector& q_near, double* cost,
+                                                         double* slope, double (*q)[4][3],
+                                                         int only) const {
   // Per group and variant: the cost of its three joints and its slope; the combinations add
   // up.
   double gc[2][4], gs[2][4];
@@ -804,13 +805,13 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   double elbow_q4[2] = {0, 0}, elbow_cost[2] = {kInf, kInf};
   for (int e = 0; e < 2; ++e) {
     if (e == 1 && b.q4 == 0.0) break;  // the twins are the branch itself at psi + pi
-    if (WrapNear(g_.sign[3] * (e == 0 ? b.q4 : -b.q4), chain.joints[3].lower,
-                 chain.joints[3].upper, q_near[3], &elbow_q4[e])) {
+    if (WrapNear(g_.sign[3] * (e == 0 ? b.q4 : -b.q4), chain.joints[3].lower, chain.joints[3].upper,
+                 q_near[3], &elbow_q4[e])) {
       elbow_cost[e] = (elbow_q4[e] - q_near[3]) * (elbow_q4[e] - q_near[3]);
     }
   }
-  const Eigen::Matrix3d R03_near = Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) *
-                                   Rz(g_.sign[2] * q_near[2]);
+  const Eigen::Matrix3d R03_near =
+      Rz(g_.sign[0] * q_near[0]) * Ry(g_.sign[1] * q_near[1]) * Rz(g_.sign[2] * q_near[2]);
 
   double best_cost = kInf;
   JointVector best_q = q_near;
@@ -1152,9 +1153,9 @@ std::vector<ArmAngleSolution> AnalyticSrsIk::SampledSolutions(const Eigen::Isome
 }
 
 std::vector<JointVector> AnalyticSrsIk::AlternativeSolutions(const Eigen::Isometry3d& X_WT,
-                                                            const JointVector& q_near,
-                                                            const JointVector& closest,
-                                                            int count) const {
+                                                             const JointVector& q_near,
+                                                             const JointVector& closest,
+                                                             int count) const {
   std::vector<JointVector> candidates;
   for (const ArmAngleSolution& s : SampledSolutions(X_WT, 24)) candidates.push_back(s.q);
   return PickDistinctSolutions(std::move(candidates), q_near, closest, count);

@@ -89,8 +89,7 @@ class AnalyticSrsIk final : public IkSolver {
   std::vector<ArmAngleInterval> FeasibleIntervals(const Eigen::Isometry3d& X_WT) const;
   /// All solutions within limits at psi = -pi + 2 pi k / samples, k = 0..samples-1, for every
   /// branch (at most 8 per psi).
-  std::vector<ArmAngleSolution> SampledSolutions(const Eigen::Isometry3d& X_WT,
-                                                 int samples) const;
+  std::vector<ArmAngleSolution> SampledSolutions(const Eigen::Isometry3d& X_WT, int samples) const;
 
   const SrsGeometry& geometry() const { return g_; }
 
@@ -109,7 +108,8 @@ class AnalyticSrsIk final : public IkSolver {
   // groups in the mask (1 shoulder, 2 wrist); at most 14 per group.
   int CriticalAngles(const Branch& b, double* out, int groups = 3) const;
   // Canonical wrist target; false when the wrist is out of reach for both elbow signs.
-  bool WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* R07, Eigen::Vector3d* p_CW) const;
+  bool WristTarget(const Eigen::Isometry3d& X_WT, Eigen::Matrix3d* R07,
+                   Eigen::Vector3d* p_CW) const;
   // URDF joint angles at psi of the eight combinations 4 * (elbow twin) + 2 * (shoulder < 0) +
   // (wrist < 0), wrapped into the limits nearest q_near: 0-3 on the branch, 4-7 their elbow
   // twins (q3 + pi, -q4, q5 - pi: the same pose on the other elbow sign). Returns the bit mask
@@ -137,25 +137,25 @@ class AnalyticSrsIk final : public IkSolver {
   // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
   // the existence test, which runs them a few dozen times per pose.
   struct OuterLimit {
-    bool all = true;             // the limits span a full turn
+    bool all = true;                 // the limits span a full turn
     double cm = 1, sm = 0, ch = -1;  // cos, sin of the limits' middle; cos of half their width
   };
   struct MiddleLimit {
-    bool exact = true;        // false: the feasible part of [0, pi] is not one interval
+    bool exact = true;           // false: the feasible part of [0, pi] is not one interval
     double z_lo = -1, z_hi = 1;  // acos(z) is within the limits iff z_lo <= z <= z_hi
   };
 
   const RobotModel& robot_;
   Arm arm_;
   SrsGeometry g_;
-  std::array<double, kArmDofs> lo_, hi_;  // canonical limits
+  std::array<double, kArmDofs> lo_, hi_;                            // canonical limits
   std::array<double, kArmDofs> cos_lo_, sin_lo_, cos_hi_, sin_hi_;  // of lo_, hi_ (CriticalAngles)
   // URDF limits less and plus WrapNear's slack; narrow_: they span less than a turn less it.
   std::array<double, kArmDofs> lo_slack_, hi_slack_;
   std::array<bool, kArmDofs> narrow_;
-  std::array<OuterLimit, kArmDofs> outer_;          // of joints 1, 3, 5, 7 (indices 0, 2, 4, 6)
+  std::array<OuterLimit, kArmDofs> outer_;  // of joints 1, 3, 5, 7 (indices 0, 2, 4, 6)
   std::array<std::array<MiddleLimit, 2>, kArmDofs> middle_;  // of joints 2, 6: +acos, -acos
-  double d2_min_ = 0, d2_max_ = 0;        // squared wrist distance range over the q4 limits
+  double d2_min_ = 0, d2_max_ = 0;  // squared wrist distance range over the q4 limits
 };
 
 }  // namespace ctamp

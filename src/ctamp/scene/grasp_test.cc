@@ -56,8 +56,7 @@ TEST(GraspTest, MatchesTheTcpTemplateFrameRotatedAboutTheReferenceAxis) {
       const Eigen::Isometry3d X_WT = X_WO * GraspTransform(Cup(), g, theta);
       const Eigen::Matrix3d expected =
           Rotation(ReferenceAxis(o), gamma + theta) * TcpTemplateFrame(g, o);
-      EXPECT_TRUE(X_WT.linear().isApprox(expected, 1e-12))
-          << ToString(o) << " " << ToString(g);
+      EXPECT_TRUE(X_WT.linear().isApprox(expected, 1e-12)) << ToString(o) << " " << ToString(g);
     }
   }
 }

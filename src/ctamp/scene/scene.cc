@@ -194,8 +194,8 @@ Location ParseLocation(const Reader& r, const YAML::Node& key, const YAML::Node&
     const double top = body->X_WB.translation().z() + body->size.z() / 2;
     if (p.size() == 3 && std::abs(p[2] - top) > kSurfaceTolerance) {
       r.Fail(pos, path + ".position",
-             "z = " + Num(p[2]) + " is not on the top of body '" + body->name + "' (z = " +
-                 Num(top) + ")");
+             "z = " + Num(p[2]) + " is not on the top of body '" + body->name +
+                 "' (z = " + Num(top) + ")");
     }
     p_WL.z() = top;
   } else {
@@ -249,7 +249,8 @@ MovableObject ParseObject(const Reader& r, const YAML::Node& key, const YAML::No
               {"kind", "radius", "height", "grasps", "stackable", "stack_height",
                "stack_same_orientation", "location", "orientation", "pose", "pour"});
   obj.kind = "object";
-  if (const YAML::Node k = r.Child(key, node, path, "kind", false)) obj.kind = r.String(k, path + ".kind");
+  if (const YAML::Node k = r.Child(key, node, path, "kind", false))
+    obj.kind = r.String(k, path + ".kind");
   obj.radius = r.Positive(r.Child(key, node, path, "radius", true), path + ".radius");
   obj.height = r.Positive(r.Child(key, node, path, "height", true), path + ".height");
 
@@ -307,7 +308,8 @@ MovableObject ParseObject(const Reader& r, const YAML::Node& key, const YAML::No
   obj.initial_angle = r.Yaw(pose, ppath);
   // The rectangle bounds the object's position (its origin), as the placement constraint
   // C_P of §V-C does.
-  const Eigen::Vector3d p_LO = loc->X_WL.inverse() * Eigen::Vector3d(x, y, loc->X_WL.translation().z());
+  const Eigen::Vector3d p_LO =
+      loc->X_WL.inverse() * Eigen::Vector3d(x, y, loc->X_WL.translation().z());
   if (std::abs(p_LO.x()) > loc->half_size.x() + 1e-9 ||
       std::abs(p_LO.y()) > loc->half_size.y() + 1e-9) {
     r.Fail(pose, ppath,

@@ -75,9 +75,7 @@ struct MovableObject {
   /// Present for objects that can pour into another (a bottle).
   std::optional<PourParams> pour;
 
-  const std::optional<GraspParams>& grasp(GraspType g) const {
-    return grasps[static_cast<int>(g)];
-  }
+  const std::optional<GraspParams>& grasp(GraspType g) const { return grasps[static_cast<int>(g)]; }
 };
 
 /// A loaded scene.

@@ -123,8 +123,8 @@ TEST(SceneTest, ComputesObjectPosesFromLocationOrientationAndYaw) {
   // The location's yaw turns its rectangle: its x axis is the world's y.
   const Location& table = *scene.FindLocation("table");
   EXPECT_TRUE(table.half_size.isApprox(Eigen::Vector2d(0.25, 0.5)));
-  EXPECT_TRUE((table.X_WL * Eigen::Vector3d(0.25, 0, 0))
-                  .isApprox(Eigen::Vector3d(0.6, 0.25, 0.8), 1e-12));
+  EXPECT_TRUE(
+      (table.X_WL * Eigen::Vector3d(0.25, 0, 0)).isApprox(Eigen::Vector3d(0.6, 0.25, 0.8), 1e-12));
   // The same pose just outside the turned rectangle is refused.
   std::string outside = kMinimal;
   outside.replace(outside.find("x: 0.9, y: 0.2"), 14, "x: 0.9, y: 0.3");
@@ -154,9 +154,8 @@ TEST(SceneTest, OverrideObjectPoseKeepsTheOrientation) {
 }
 
 TEST(SceneTest, ReadsInitialArmConfigurations) {
-  const Scene scene = ParseScene(std::string(kMinimal) +
-                                     "initial_q:\n  right: [0, 0.1, 0, -0.5, 0, 0.2, 0]\n",
-                                 "q.yaml");
+  const Scene scene = ParseScene(
+      std::string(kMinimal) + "initial_q:\n  right: [0, 0.1, 0, -0.5, 0, 0.2, 0]\n", "q.yaml");
   EXPECT_TRUE(scene.initial_q[0].isZero());
   EXPECT_DOUBLE_EQ(scene.initial_q[1][3], -0.5);
   try {

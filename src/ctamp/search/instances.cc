@@ -144,9 +144,10 @@ FinalAngles ResolveFinalAngles(const Scene& scene, const Sequence& sequence) {
     }
     const MovableObject& object = scene.objects[ObjectIndex(scene, f.object)];
     if (AngleDistance(object.initial_angle, f.angle) > kAngleTolerance) {
-      out.unmet.push_back(fmt::format("{} (line {}): it never moves and stands at {:.6g} rad, "
-                                      "the goal is {:.6g}",
-                                      f.object, f.line, object.initial_angle, f.angle));
+      out.unmet.push_back(
+          fmt::format("{} (line {}): it never moves and stands at {:.6g} rad, "
+                      "the goal is {:.6g}",
+                      f.object, f.line, object.initial_angle, f.angle));
     }
   }
   return out;
@@ -230,7 +231,8 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
       double theta = final_angle ? *final_angle : SampleAngle(k, shift);
       if (below.stack_same_orientation) {
         theta = state.angle[b];
-        if (final_angle && AngleDistance(theta, *final_angle) > kAngleTolerance) return std::nullopt;
+        if (final_angle && AngleDistance(theta, *final_angle) > kAngleTolerance)
+          return std::nullopt;
       }
       instance.sampled = {theta};
       const Eigen::Vector3d p =

@@ -29,10 +29,10 @@ struct SearchOptions;
 /// the next instances (coarse orientation and angle of every object, the angle of each grasp)
 /// and, for SAF, which network variables hold each object's current pose and each grasp.
 struct SymbolicGeometricState {
-  WorldState world;  ///< X_WO of held objects is kept up to date too
-  std::vector<Orientation> orientation;  ///< per object
-  std::vector<double> angle;             ///< per object: gamma about its reference axis
-  std::vector<std::string> object_names;  ///< per object, as in the scene
+  WorldState world;                         ///< X_WO of held objects is kept up to date too
+  std::vector<Orientation> orientation;     ///< per object
+  std::vector<double> angle;                ///< per object: gamma about its reference axis
+  std::vector<std::string> object_names;    ///< per object, as in the scene
   std::array<double, 2> grasp_angle{0, 0};  ///< per arm: theta of the current grasp
 
   /// SAF bookkeeping: per object the indices of (x, y, z, gamma) of its current pose.
@@ -54,9 +54,9 @@ SymbolicGeometricState InitialState(const Scene& scene, const std::array<JointVe
 /// One geometric instance a_k of an action.
 struct Instance {
   ActionKind kind = ActionKind::kPick;
-  int index = 0;                 ///< k
-  int object = -1;               ///< the manipulated object's index in the scene
-  std::vector<double> sampled;   ///< θ | x, y, θ | x, y, z, θ | x, y, z | nothing
+  int index = 0;                ///< k
+  int object = -1;              ///< the manipulated object's index in the scene
+  std::vector<double> sampled;  ///< θ | x, y, θ | x, y, z, θ | x, y, z | nothing
   /// The TCP pose to reach (unused when to_home).
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
   /// move_away: the arm goes to its home configuration.

@@ -76,8 +76,8 @@ TEST(FinalAnglesTest, TheLastPlaceLikeActionOfAnObjectCarriesItsGoal) {
 TEST(FinalAnglesTest, AGoalAnUnmovedObjectMissesIsUnmet) {
   const Scene scene = testing_scenes::TwoCupScene();
   const Sequence sequence = ParseSequence(
-      "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\nfinal cup2 0.5\n",
-      "t.txt", scene);
+      "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\nfinal cup2 0.5\n", "t.txt",
+      scene);
   const FinalAngles finals = ResolveFinalAngles(scene, sequence);
   ASSERT_EQ(finals.unmet.size(), 1u);
   EXPECT_NE(finals.unmet[0].find("cup2 (line 3)"), std::string::npos) << finals.unmet[0];

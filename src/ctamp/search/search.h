@@ -147,10 +147,10 @@ struct SearchSummary {
 
 /// One instantiated action of a solution.
 struct PlanStep {
-  int action = 0;                ///< index into Sequence::actions
+  int action = 0;  ///< index into Sequence::actions
   Arm arm = Arm::kLeft;
-  int instance = 0;              ///< k, the index of the geometric instance a_k
-  std::vector<double> sampled;   ///< its sampled values (θ | x, y, θ | x, y, z, θ | x, y, z)
+  int instance = 0;             ///< k, the index of the geometric instance a_k
+  std::vector<double> sampled;  ///< its sampled values (θ | x, y, θ | x, y, z, θ | x, y, z)
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  ///< the TCP pose reached
   JointVector q = JointVector::Zero();                     ///< the arm's configuration
   std::vector<JointVector> path;  ///< from the arm's previous configuration to q

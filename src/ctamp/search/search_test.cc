@@ -25,7 +25,8 @@ constexpr double kPi = std::numbers::pi;
 class FakeIk final : public IkSolver {
  public:
   using Rule = std::function<bool(const Eigen::Isometry3d&)>;
-  explicit FakeIk(Rule rule = [](const Eigen::Isometry3d&) { return true; }) : rule_(std::move(rule)) {}
+  explicit FakeIk(Rule rule = [](const Eigen::Isometry3d&) { return true; })
+      : rule_(std::move(rule)) {}
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override { return rule_(X_WT); }
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
                                           const JointVector&) const override {
@@ -55,7 +56,8 @@ class FakeIk final : public IkSolver {
 class FakeCollision final : public CollisionChecker {
  public:
   using Rule = std::function<bool(const WorldState&)>;
-  explicit FakeCollision(Rule rule = [](const WorldState&) { return false; }) : rule_(std::move(rule)) {}
+  explicit FakeCollision(Rule rule = [](const WorldState&) { return false; })
+      : rule_(std::move(rule)) {}
   bool InCollision(const WorldState& state) const override { return rule_(state); }
 
  private:
@@ -66,7 +68,8 @@ class FakeCollision final : public CollisionChecker {
 class FakeBounds final : public KinematicBounds {
  public:
   using Rule = std::function<bool(Arm, const Box3&)>;
-  explicit FakeBounds(Rule feasible = [](Arm, const Box3&) { return true; }) : feasible_(std::move(feasible)) {}
+  explicit FakeBounds(Rule feasible = [](Arm, const Box3&) { return true; })
+      : feasible_(std::move(feasible)) {}
   LinearBounds Linearize(Arm arm, std::string_view, const Box3& box) const override {
     LinearBounds b;
     b.feasible = feasible_(arm, box);
@@ -87,7 +90,8 @@ struct Fixture {
   FakePathPlanner planner;
   SearchProblem problem;
 
-  Fixture(const std::string& text, FakeIk::Rule ik_rule = {}, FakeCollision::Rule collision_rule = {},
+  Fixture(const std::string& text, FakeIk::Rule ik_rule = {},
+          FakeCollision::Rule collision_rule = {},
           FakePathPlanner::Rule path_rule = FakePathPlanner::SolveAll())
       : ik(ik_rule ? ik_rule : [](const Eigen::Isometry3d&) { return true; }),
         collision(collision_rule ? collision_rule : [](const WorldState&) { return false; }),
@@ -106,7 +110,8 @@ struct Fixture {
 };
 
 SearchOptions DfsOptions(int picks, int places) {
-  return SearchOptions{.algorithm = Algorithm::kDfs, .pick_samples = picks, .place_samples = places};
+  return SearchOptions{
+      .algorithm = Algorithm::kDfs, .pick_samples = picks, .place_samples = places};
 }
 
 // DFS and SAF on the fixture's problem with the same options; SAF with the sequence's network
@@ -198,7 +203,9 @@ TEST(SearchTest, TriesOtherIkSolutionsBeforeRejectingACollidingSample) {
 
 TEST(SearchTest, TheInstanceSeedReordersTheInstancesOfEveryAction) {
   // Only places with y > 0.2 are reachable: the unshifted order finds one at instance 2.
-  Fixture f(kPickPlace, [](const Eigen::Isometry3d& X) { return X.translation().y() > 0.2 || X.translation().x() == 0.6; });
+  Fixture f(kPickPlace, [](const Eigen::Isometry3d& X) {
+    return X.translation().y() > 0.2 || X.translation().x() == 0.6;
+  });
   const SearchResult plain = Search(f.problem, DfsOptions(3, 50));
   ASSERT_EQ(plain.summary.outcome, SearchOutcome::kSolved);
   SearchOptions options = DfsOptions(3, 50);
@@ -219,7 +226,9 @@ TEST(SearchTest, TheInstanceSeedReordersTheInstancesOfEveryAction) {
 
 TEST(SearchTest, ExhaustsTheSearchSpaceChronologically) {
   // Every place configuration collides: DFS tries each place instance under each grasp.
-  Fixture f(kPickPlace, {}, [](const WorldState& w) { return w.held[0] == -1 && w.released[0] == 0 && w.X_WO[0].translation().x() != 0.6; });
+  Fixture f(kPickPlace, {}, [](const WorldState& w) {
+    return w.held[0] == -1 && w.released[0] == 0 && w.X_WO[0].translation().x() != 0.6;
+  });
   const SearchResult result = Search(f.problem, DfsOptions(3, 4));
   EXPECT_EQ(result.summary.outcome, SearchOutcome::kRejected);
   EXPECT_EQ(result.summary.samples, 3 + 3 * 4);
@@ -342,7 +351,8 @@ TEST(SearchTest, RejectsAFinalGoalOfAnObjectThatNeverMovesWithoutSearch) {
 
 TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
   // The right arm cannot reach y < 0.1, so cup2 must be placed at y >= 0.1 for the second
-  // pick (the first placement samples lie at y < 0.1). DFS learns it from IK failures after each placement; SAF's filter knows it.
+  // pick (the first placement samples lie at y < 0.1). DFS learns it from IK failures after each
+  // placement; SAF's filter knows it.
   Fixture f(
       "pick left_hand top Oz1 cup2\n"
       "place left_hand top table Oz1 cup2\n"
@@ -361,7 +371,6 @@ TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
   EXPECT_LT(saf.summary.configs, dfs.summary.configs);
   EXPECT_GE(saf.steps[1].after.X_WO[1].translation().y(), 0.1 - 0.011);
 }
-
 
 // SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more
 // configurations, and returns DFS's solution (DESIGN.md, history-independent randomness): on
@@ -396,7 +405,8 @@ TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
     SCOPED_TRACE(seed);
     EXPECT_EQ(dfs.summary.outcome, saf.summary.outcome);
     EXPECT_LE(saf.summary.configs, dfs.summary.configs);
-    if (dfs.summary.outcome == SearchOutcome::kSolved && saf.summary.outcome == SearchOutcome::kSolved) {
+    if (dfs.summary.outcome == SearchOutcome::kSolved &&
+        saf.summary.outcome == SearchOutcome::kSolved) {
       ++solved;
       ASSERT_EQ(dfs.steps.size(), saf.steps.size());
       for (std::size_t i = 0; i < dfs.steps.size(); ++i) {

@@ -24,7 +24,8 @@ enum class ActionKind {
   kPickRegrasp,   ///< pick_regrasp SIDE GRASP ORIENT OBJ   (take an object held by the other hand)
   kPlaceRegrasp,  ///< place_regrasp SIDE GRASP ORIENT OBJ  (hold it in the air for a hand-over)
   kMoveAway,      ///< move_away SIDE
-  kPourPrepare,   ///< pour_prepare SIDE GRASP TARGET OBJ  (held OBJ upright at TARGET's pouring pose)
+  kPourPrepare,   ///< pour_prepare SIDE GRASP TARGET OBJ  (held OBJ upright at TARGET's pouring
+                  ///< pose)
   kPour,          ///< pour SIDE GRASP TARGET OBJ          (rotate 90° about the pour axis)
 };
 

@@ -181,8 +181,7 @@ TEST(SequenceTest, MessagesSayWhatIsWrong) {
 // it used to pass the emptiness check with no token and index an empty vector.
 TEST(SequenceTest, ALineOfFormFeedsIsBlank) {
   const Scene& scene = ShippedScene("pick_place");
-  const Sequence seq =
-      ParseSequence("\f\n\v \f\npick left_hand top Oz1 cup1\n", "ff.txt", scene);
+  const Sequence seq = ParseSequence("\f\n\v \f\npick left_hand top Oz1 cup1\n", "ff.txt", scene);
   ASSERT_EQ(seq.actions.size(), 1u);
   EXPECT_EQ(seq.actions[0].line, 3);
   const fs::path fuzz = fs::path(CTAMP_TEST_DATA_DIR) / "bad" / "fuzz" / "sequence";
