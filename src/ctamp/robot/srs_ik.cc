@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "ctamp/common/error.h"
 
@@ -26,15 +31,80 @@ inline double Wrap(double a) {
   return a - kPi;  // [-pi, pi)
 }
 
+// Two doubles in one SSE2 register (GCC's vector extension; arithmetic and comparisons work
+// lane by lane, a comparison giving a lane of all ones where true): the search's evaluation
+// computes the shoulder group in one lane and the wrist group in the other (GroupPairAt).
+using Pair = double __attribute__((vector_size(16)));
+using PairMask = std::int64_t __attribute__((vector_size(16)));
+
+inline Pair Load(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <typename Mask>
+inline Pair Select(Mask m, Pair a, Pair b) {
+  return m ? a : b;
+}
+// Bit 0 for lane 0, bit 1 for lane 1, set where the mask is.
+template <typename Mask>
+inline int Bits(Mask m) {
+#if defined(__SSE2__)
+  return _mm_movemask_pd((__m128d)m);
+#else
+  return (m[0] != 0) | ((m[1] != 0) << 1);
+#endif
+}
+// a > b ? a : b and a < b ? a : b, lane by lane.
+inline Pair Max(Pair a, Pair b) {
+#if defined(__SSE2__)
+  return (Pair)_mm_max_pd((__m128d)a, (__m128d)b);
+#else
+  return Select(a > b, a, b);
+#endif
+}
+inline Pair Min(Pair a, Pair b) {
+#if defined(__SSE2__)
+  return (Pair)_mm_min_pd((__m128d)a, (__m128d)b);
+#else
+  return Select(a < b, a, b);
+#endif
+}
+inline Pair Sqrt(Pair x) {
+#if defined(__SSE2__)
+  return (Pair)_mm_sqrt_pd((__m128d)x);
+#else
+  return Pair{std::sqrt(x[0]), std::sqrt(x[1])};
+#endif
+}
+constexpr PairMask kSignBits = {std::numeric_limits<std::int64_t>::min(),
+                                std::numeric_limits<std::int64_t>::min()};
+inline Pair Abs(Pair x) { return (Pair)((PairMask)x & ~kSignBits); }
+inline Pair CopySign(Pair x, Pair y) {
+  return (Pair)(((PairMask)x & ~kSignBits) | ((PairMask)y & kSignBits));
+}
+// Lane 0 of a, lane 1 of b; of lane bits (as Bits), bit 0 of a and bit 1 of b.
+inline Pair Mix(Pair a, Pair b) { return __builtin_shuffle(a, b, PairMask{0, 3}); }
+inline int Mix(int a, int b) { return (a & 1) | (b & 2); }
+
 // atan2 by the rational approximation of Cephes' atan (S. L. Moshier): within 5e-16 of
 // std::atan2, and faster, in the evaluation that the search runs a few dozen times per call.
-inline double FastAtan2(double y, double x) {
+// The rational part, atan(t) for t in [-0.34, 0.66] after the reduction; T is double or Pair.
+template <typename T>
+inline T AtanRational(T t) {
   constexpr double P0 = -8.750608600031904122785e-1, P1 = -1.615753718733365076637e1,
                    P2 = -7.500855792314704667340e1, P3 = -1.228866684490136173410e2,
                    P4 = -6.485021904942025371773e1;
   constexpr double Q0 = 2.485846490142306297962e1, Q1 = 1.650270098316988542046e2,
                    Q2 = 4.328810604912902668951e2, Q3 = 4.853903996359136964868e2,
                    Q4 = 1.945506571482613964425e2;
+  const T z = t * t;
+  const T p = (((P0 * z + P1) * z + P2) * z + P3) * z + P4;
+  const T q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
+  return t + t * (z * p / q);
+}
+
+inline double FastAtan2(double y, double x) {
   const double ax = std::abs(x), ay = std::abs(y);
   const double big = std::max(ax, ay);
   if (!(big > 0)) return std::atan2(y, x);  // zeros (and NaN) as the library does
@@ -43,39 +113,68 @@ inline double FastAtan2(double y, double x) {
     t = (t - 1) / (t + 1);
     base = 0.25 * kPi;
   }
-  const double z = t * t;
-  const double p = (((P0 * z + P1) * z + P2) * z + P3) * z + P4;
-  const double q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
-  double r = base + (t + t * (z * p / q));
+  double r = base + AtanRational(t);
   if (ay > ax) r = 0.5 * kPi - r;
   if (x < 0) r = kPi - r;
   return std::copysign(r, y);
+}
+
+// FastAtan2 on both lanes by the same operations, so with the same results, the branches as
+// selections; y and x must not both be zero in a lane.
+inline Pair FastAtan2(Pair y, Pair x) {
+  const Pair ax = Abs(x), ay = Abs(y);
+  const Pair big = Max(ay, ax), small = Min(ay, ax);  // std::max(ax, ay), std::min(ax, ay)
+  Pair t = small / big;
+  const auto reduce = t > 0.66;
+  t = Select(reduce, (t - 1) / (t + 1), t);
+  Pair r = Select(reduce, Pair{} + 0.25 * kPi, Pair{}) + AtanRational(t);
+  r = Select(ay > ax, 0.5 * kPi - r, r);
+  r = Select(x < 0, kPi - r, r);
+  return CopySign(r, y);
 }
 
 // acos by Cephes' rational approximation of asin (S. L. Moshier): acos(x) = pi/2 - asin(x) for
 // |x| <= 1/2, else 2 asin(sqrt((1 - |x|) / 2)) (subtracted from pi for x < 0), so that asin is
 // only needed on [0, 1/2], where a + a z P(z) / Q(z), z = a^2, is within 1.2e-18 relatively.
 // Within a few ulp of std::acos and about half its cost; for x in [-1, 1].
-inline double FastAcos(double x) {
+// The rational part, asin(a) for a in [0, 1/2]; T is double or Pair.
+template <typename T>
+inline T AsinRational(T a) {
   constexpr double P0 = -8.198089802484824371615e0, P1 = 1.956261983317594739197e1,
                    P2 = -1.626247967210700244449e1, P3 = 5.444622390564711410273e0,
                    P4 = -6.019598008014123785661e-1, P5 = 4.253011369004428248960e-3;
   constexpr double Q0 = -4.918853881490881290097e1, Q1 = 1.395105614657485689735e2,
                    Q2 = -1.471791292232726029859e2, Q3 = 7.049610280856842141659e1,
                    Q4 = -1.474091372988853791896e1;
-  constexpr double kPio4 = 0.25 * kPi, kMoreBits = 6.123233995736765886130e-17;  // pi/2 - 2 kPio4
+  const T z = a * a;
+  const T p = ((((P5 * z + P4) * z + P3) * z + P2) * z + P1) * z + P0;
+  const T q = ((((z + Q4) * z + Q3) * z + Q2) * z + Q1) * z + Q0;
+  return a + a * (z * p / q);
+}
+
+constexpr double kPio4 = 0.25 * kPi, kMoreBits = 6.123233995736765886130e-17;  // pi/2 - 2 kPio4
+
+inline double FastAcos(double x) {
   const double ax = std::abs(x);
   const bool outer = ax > 0.5;
   const double a = outer ? std::sqrt(0.5 - 0.5 * ax) : ax;  // in [0, 1/2]
-  const double z = a * a;
-  const double p = ((((P5 * z + P4) * z + P3) * z + P2) * z + P1) * z + P0;
-  const double q = ((((z + Q4) * z + Q3) * z + Q2) * z + Q1) * z + Q0;
-  const double asin_a = a + a * (z * p / q);
+  const double asin_a = AsinRational(a);
   if (outer) return x > 0 ? 2.0 * asin_a : kPi - 2.0 * asin_a;
   return ((kPio4 - std::copysign(asin_a, x)) + kMoreBits) + kPio4;
 }
 
+// FastAcos on both lanes by the same operations (the square root of 0.5 - 0.5 |x| >= 1/4 is
+// harmless where it is not used).
+inline Pair FastAcos(Pair x) {
+  const Pair ax = Abs(x);
+  const auto outer = ax > 0.5;
+  const Pair asin_a = AsinRational(Select(outer, Sqrt(0.5 - 0.5 * ax), ax));
+  return Select(outer, Select(x > 0, 2.0 * asin_a, kPi - 2.0 * asin_a),
+                ((kPio4 - CopySign(asin_a, x)) + kMoreBits) + kPio4);
+}
+
 inline double Clamp1(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
+inline Pair Clamp1(Pair x) { return Min(Pair{} + 1.0, Max(Pair{} - 1.0, x)); }
 
 // True when some representative angle + 2 pi k lies in [lo, hi].
 inline bool InLimits(double angle, double lo, double hi) {
@@ -170,6 +269,22 @@ struct AnalyticSrsIk::Branch {
   int elbow = 1;
   double q4 = 0;  // canonical
   Eigen::Matrix3d As, Bs, Cs, Aw, Bw, Cw;
+  // The entries (0, 2), (1, 2), (2, 0), (2, 1), (2, 2) that decide the angles, for
+  // GroupPairAt: per entry, A, B and C with the shoulder's and the wrist's side by side.
+  double pair[5][3][2];
+};
+
+// The angles of CostsAt's combinations, as GroupPairAt (paired) or GroupAt gave them.
+struct AnalyticSrsIk::EvalAngles {
+  bool paired = false;
+  double w[3][2][2];  // [joint][angle][group]
+  double q[2][4][3];  // [group][variant][joint]
+  // The shoulder (group 0) or wrist (1) joint t of variant v = 2 * twin + k.
+  double At(int group, int v, int t) const {
+    if (!paired) return q[group][v][t];
+    const int k = v % 2, twin_joint = group == 0 ? 2 : 0;  // as GroupAt
+    return w[t][(t == twin_joint && v >= 2) ? 1 - k : k][group];
+  }
 };
 
 std::optional<SrsGeometry> DetectSrsGeometry(const RobotModel& robot, Arm a, double tolerance) {
@@ -263,6 +378,17 @@ AnalyticSrsIk::AnalyticSrsIk(const RobotModel& robot, Arm a, const SrsGeometry& 
       }
     }
   }
+  for (int t = 0; t < 3; ++t) {
+    for (int lane = 0; lane < 2; ++lane) {
+      const int i = 4 * lane + t;
+      pair_[t].lower[lane] = chain.joints[i].lower;
+      pair_[t].upper[lane] = chain.joints[i].upper;
+      pair_[t].lo_slack[lane] = lo_slack_[i];
+      pair_[t].hi_slack[lane] = hi_slack_[i];
+      pair_[t].sign[lane] = g_.sign[i];
+    }
+  }
+  pair_narrow_ = narrow_[0] && narrow_[1] && narrow_[2] && narrow_[4] && narrow_[5] && narrow_[6];
   // Range of cos(q4) over the elbow limits, hence of the squared wrist distance.
   double c_max = std::max(std::cos(lo_[3]), std::cos(hi_[3]));
   double c_min = std::min(std::cos(lo_[3]), std::cos(hi_[3]));
@@ -325,6 +451,14 @@ bool AnalyticSrsIk::MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d
   b->Aw = R4t * b->As.transpose() * R07;
   b->Bw = R4t * b->Bs.transpose() * R07;
   b->Cw = R4t * b->Cs.transpose() * R07;
+  constexpr int kRow[5] = {0, 1, 2, 2, 2}, kCol[5] = {2, 2, 0, 1, 2};
+  for (int k = 0; k < 5; ++k) {
+    const int r = kRow[k], c = kCol[k];
+    const double entries[3][2] = {{b->As(r, c), b->Aw(r, c)},
+                                  {b->Bs(r, c), b->Bw(r, c)},
+                                  {b->Cs(r, c), b->Cw(r, c)}};
+    std::memcpy(b->pair[k], entries, sizeof entries);
+  }
   return true;
 }
 
@@ -675,6 +809,76 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   return valid;
 }
 
+bool AnalyticSrsIk::GroupPairAt(const Branch& b, double s, double c, const JointVector& q_near,
+                                double (*w)[2][2], double (*cost)[4], double (*slope)[4],
+                                int* valid) const {
+  if (!pair_narrow_) return false;
+  constexpr Pair kTurn = {kTwoPi, kTwoPi};
+  // GroupAt's non-singular case, operation for operation (the same results), without its
+  // branches: the entries of R(psi) = A sin + B cos + C and of R' = A cos - B sin.
+  Pair r[5], d[5];
+#pragma GCC unroll 5
+  for (int k = 0; k < 5; ++k) {
+    const Pair A = Load(b.pair[k][0]), B = Load(b.pair[k][1]), C = Load(b.pair[k][2]);
+    r[k] = A * s + B * c + C;
+    d[k] = A * c - B * s;
+  }
+  const Pair sin2 = r[0] * r[0] + r[1] * r[1], sin2_3 = r[2] * r[2] + r[3] * r[3];
+  // GroupAt's singular case, and atan2(0, 0) (never seen), are GroupAt's.
+  if (Bits(sin2 < 1e-14) != 0 || Bits(sin2_3 > 0) != 3) return false;
+  const Pair plus[3] = {FastAtan2(r[1], r[0]), FastAcos(Clamp1(r[4])), FastAtan2(r[3], -r[2])};
+  const Pair rate[3] = {(r[0] * d[1] - r[1] * d[0]) / sin2, -d[4] / Sqrt(sin2),
+                        (r[3] * d[2] - r[2] * d[3]) / sin2_3};
+  Pair e2[3][2], de2[3][2];
+  int ok[3][2];  // lane bits
+#pragma GCC unroll 3
+  for (int t = 0; t < 3; ++t) {
+    const PairLimits& l = pair_[t];
+    const Pair sign = Load(l.sign), lo = Load(l.lower), hi = Load(l.upper),
+               lo_s = Load(l.lo_slack), hi_s = Load(l.hi_slack);
+    const Pair near = {q_near[t], q_near[4 + t]};
+    const Pair rate2 = 2.0 * sign * rate[t];
+#pragma GCC unroll 2
+    for (int h = 0; h < 2; ++h) {
+      // WrapNearNarrow: its loops run while a lane needs them, subtracting 2 pi or -2 pi
+      // where the mask is set and 0 (exactly a) elsewhere.
+      Pair a = sign * (t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi);
+      for (auto m = a > hi_s; Bits(m) != 0; m = a > hi_s) a -= (Pair)(m & (PairMask)kTurn);
+      for (auto m = a < lo_s; Bits(m) != 0; m = a < lo_s) a -= (Pair)(m & (PairMask)-kTurn);
+      ok[t][h] = 3 & ~Bits(a > hi_s);
+      const Pair wrapped = Max(lo, Min(hi, a));
+      std::memcpy(w[t][h], &wrapped, sizeof w[t][h]);
+      const Pair e = wrapped - near;
+      e2[t][h] = e * e;
+      de2[t][h] = e * (t == 1 && h == 1 ? -rate2 : rate2);
+    }
+  }
+  valid[0] = valid[1] = 0;
+#pragma GCC unroll 4
+  for (int v = 0; v < 4; ++v) {
+    const int k = v % 2;
+    // Joint t's angle h of the variant in both lanes: the elbow twin (v >= 2) takes the other
+    // angle of joint 3 (shoulder, t = 2) and of joint 5 (wrist, t = 0).
+    const auto pick = [&](const auto& x, int t) {
+      if (v < 2 || t == 1) return x[t][k];
+      return t == 0 ? Mix(x[0][k], x[0][1 - k]) : Mix(x[2][1 - k], x[2][k]);
+    };
+    const int bits = pick(ok, 0) & pick(ok, 1) & pick(ok, 2);
+    valid[0] |= (bits & 1) << v;
+    valid[1] |= (bits >> 1) << v;
+    const Pair sum = pick(e2, 0) + pick(e2, 1) + pick(e2, 2);
+    Pair sum_slope = {};  // from zero as GroupAt (the sign of a zero slope)
+    sum_slope += pick(de2, 0);
+    sum_slope += pick(de2, 1);
+    sum_slope += pick(de2, 2);
+    for (int lane = 0; lane < 2; ++lane) {
+      cost[lane][v] = sum[lane];
+      slope[lane][v] = sum_slope[lane];
+    }
+  }
+  return true;
+}
+
 int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q_near,
                                std::array<JointVector, 8>* q) const {
   const double s = std::sin(psi), c = std::cos(psi);
@@ -711,7 +915,8 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
 [[gnu::always_inline]] inline int AnalyticSrsIk::CostsAt(const Branch& b, double s, double c,
                                                          const JointVector& q_near,
                                                          double* cost, double* slope,
-                                                         double (*q)[4][3], int only) const {
+                                                         EvalAngles* angles,
+                                                         int only) const {
   // Per group and variant: the cost of its three joints and its slope; the combinations add
   // up.
   double gc[2][4], gs[2][4];
@@ -719,10 +924,15 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
   // With `only`, the one combination's variants (as below).
   const int only_s = only < 0 ? -1 : 2 * (only / 4) + (only / 2) % 2,
             only_w = only < 0 ? -1 : 2 * (only / 4) + only % 2;
-  valid[0] = GroupAt(b, 0, s, c, q_near, q[0], gc[0], gs[0], only_s);
-  if (valid[0] == 0) return 0;
-  valid[1] = GroupAt(b, 1, s, c, q_near, q[1], gc[1], gs[1], only_w);
-  if (valid[1] == 0) return 0;
+  angles->paired = GroupPairAt(b, s, c, q_near, angles->w, gc, gs, valid);
+  if (angles->paired) {
+    if (valid[0] == 0 || valid[1] == 0) return 0;
+  } else {
+    valid[0] = GroupAt(b, 0, s, c, q_near, angles->q[0], gc[0], gs[0], only_s);
+    if (valid[0] == 0) return 0;
+    valid[1] = GroupAt(b, 1, s, c, q_near, angles->q[1], gc[1], gs[1], only_w);
+    if (valid[1] == 0) return 0;
+  }
   int mask = 0;
   for (int combo = 0; combo < 8; ++combo) {
     if (only >= 0 && combo != only) continue;
@@ -814,25 +1024,30 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
 
   double best_cost = kInf;
   JointVector best_q = q_near;
-  double cost[8], slope[8], angles[2][4][3];
+  double cost[8], slope[8];
+  EvalAngles angles;
+  // Keeps a combination of the last CostsAt (angles) with the cost `total` when it is the best.
+  const auto keep = [&](int combo, double total) {
+    if (!(total < best_cost)) return;
+    best_cost = total;
+    const int e = combo / 4, si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;  // as CostsAt
+    for (int t = 0; t < 3; ++t) {
+      best_q[t] = angles.At(0, si, t);
+      best_q[4 + t] = angles.At(1, wi, t);
+    }
+    best_q[3] = elbow_q4[e];
+  };
+  // The combinations whose elbow angle is within its limits.
+  const int elbow_ok = (elbow_cost[0] < kInf ? 0x0f : 0) | (elbow_cost[1] < kInf ? 0xf0 : 0);
   // The cost point of a combination from the last CostsAt (mask, angles), keeping the best.
   const auto point = [&](int mask, int combo, double psi) {
-    const int e = combo / 4;
-    if (!(mask & (1 << combo)) || elbow_cost[e] == kInf) return CostPoint{psi, false, kInf, 0.0};
-    const CostPoint p{psi, true, cost[combo] + elbow_cost[e], slope[combo]};
-    if (p.cost < best_cost) {
-      best_cost = p.cost;
-      const int si = 2 * e + (combo / 2) % 2, wi = 2 * e + combo % 2;  // as in CostsAt
-      for (int t = 0; t < 3; ++t) {
-        best_q[t] = angles[0][si][t];
-        best_q[4 + t] = angles[1][wi][t];
-      }
-      best_q[3] = elbow_q4[e];
-    }
+    if (!(mask & elbow_ok & (1 << combo))) return CostPoint{psi, false, kInf, 0.0};
+    const CostPoint p{psi, true, cost[combo] + elbow_cost[combo / 4], slope[combo]};
+    keep(combo, p.cost);
     return p;
   };
   const auto eval = [&](int combo, double psi) {
-    return point(CostsAt(b, std::sin(psi), std::cos(psi), q_near, cost, slope, angles, combo),
+    return point(CostsAt(b, std::sin(psi), std::cos(psi), q_near, cost, slope, &angles, combo),
                  combo, psi);
   };
   // The sorted critical angles (limit crossings; those of the twins are among them, as the
@@ -853,29 +1068,36 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   };
   // The arm angle where a combination, feasible at `from`, first leaves its limits on the way
   // to `to`: the nearest critical angle beyond which the exact test fails.
-  // crit + 2 pi k, k = -1..2, in increasing order (crit spans less than a turn), for the
-  // nearest one beyond a point.
-  double shifted[4 * std::size(crit)];
-  int n_shifted = -1;
-  const auto limit_crossing = [&](int combo, double from, double to, double* out) {
-    if (n_crit < 0) n_crit = CriticalAngles(b, crit);
-    if (n_shifted < 0) {
-      n_shifted = 0;
-      for (int k = -1; k <= 2; ++k) {
-        for (int i = 0; i < n_crit; ++i) shifted[n_shifted++] = crit[i] + kTwoPi * k;
+  // Entry j of crit + 2 pi k, k = -1..2, in increasing order (crit spans less than a turn),
+  // for the nearest one beyond a point; formed where the binary search looks.
+  const auto shifted = [&](int j) { return crit[j % n_crit] + kTwoPi * (j / n_crit - 1); };
+  // The first entry above `at` (strictly), or not below it (std::upper_bound, lower_bound).
+  const auto first_beyond = [&](double at, bool strictly) {
+    int lo = 0, hi = 4 * n_crit;
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      const double v = shifted(mid);
+      if (strictly ? v > at : !(v < at)) {
+        hi = mid;
+      } else {
+        lo = mid + 1;
       }
     }
+    return lo;
+  };
+  const auto limit_crossing = [&](int combo, double from, double to, double* out) {
+    if (n_crit < 0) n_crit = CriticalAngles(b, crit);
     const double dir = to > from ? 1.0 : -1.0;
     double at = from;
     for (;;) {
       // The nearest shifted angle strictly beyond `at` and before `to`, else `to`.
       double next = to;
       if (dir > 0) {
-        const double* r = std::upper_bound(shifted, shifted + n_shifted, at);
-        if (r != shifted + n_shifted && *r < to) next = *r;
+        const int j = first_beyond(at, true);
+        if (j < 4 * n_crit && shifted(j) < to) next = shifted(j);
       } else {
-        const double* r = std::lower_bound(shifted, shifted + n_shifted, at);
-        if (r != shifted && *(r - 1) > to) next = *(r - 1);
+        const int j = first_beyond(at, false);
+        if (j > 0 && shifted(j - 1) > to) next = shifted(j - 1);
       }
       if (next == to) return false;
       if (!within_limits(combo, next + 1e-9 * dir)) {
@@ -942,20 +1164,27 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
   // neighbours.
   const auto sample = [&](const double* psi, const double* sine, const double* cosine, int n,
                           bool circular) {
-    std::array<std::array<CostPoint, 8>, 12> run;
     // Per sample, bit masks over the combinations: feasible, descending, ascending. The basins
-    // between neighbours follow from them without a branch per combination.
+    // between neighbours follow from them without a branch per combination; the costs and
+    // slopes (total, rate) are set for the feasible ones only.
     int feasible[12], down[12], up[12];
+    double total[12][8], rate[12][8];
     for (int k = 0; k < n; ++k) {
-      const int mask = CostsAt(b, sine[k], cosine[k], q_near, cost, slope, angles, -1);
-      feasible[k] = down[k] = up[k] = 0;
-      for (int combo = 0; combo < 8; ++combo) {
-        const CostPoint& p = run[k][combo] = point(mask, combo, psi[k]);
-        feasible[k] |= p.feasible << combo;
-        down[k] |= (p.feasible && p.slope < 0) << combo;
-        up[k] |= (p.feasible && p.slope > 0) << combo;
+      feasible[k] = CostsAt(b, sine[k], cosine[k], q_near, cost, slope, &angles, -1) & elbow_ok;
+      down[k] = up[k] = 0;
+      for (int rest = feasible[k]; rest != 0; rest &= rest - 1) {
+        const int combo = __builtin_ctz(rest);
+        total[k][combo] = cost[combo] + elbow_cost[combo / 4];
+        rate[k][combo] = slope[combo];
+        down[k] |= (slope[combo] < 0) << combo;
+        up[k] |= (slope[combo] > 0) << combo;
+        keep(combo, total[k][combo]);
       }
     }
+    const auto at = [&](int k, int combo) {
+      if (!(feasible[k] & (1 << combo))) return CostPoint{psi[k], false, kInf, 0.0};
+      return CostPoint{psi[k], true, total[k][combo], rate[k][combo]};
+    };
     for (int k = 0; k + 1 < n || (circular && k < n); ++k) {
       const int l = k + 1 < n ? k + 1 : 0;
       // A slope sign change, or a descent into an infeasible neighbour.
@@ -963,8 +1192,8 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
       const int basins = interior | (down[k] & ~feasible[l]) | (~feasible[k] & up[l]);
       for (int rest = basins & 0xff; rest != 0; rest &= rest - 1) {
         const int combo = __builtin_ctz(rest);
-        const CostPoint& x = run[k][combo];
-        CostPoint y = run[l][combo];
+        const CostPoint x = at(k, combo);
+        CostPoint y = at(l, combo);
         if (l == 0) y.psi += kTwoPi;
         if (interior & (1 << combo)) {
           // The depth of the interpolant's minimum (the minimum of the samples if rounding

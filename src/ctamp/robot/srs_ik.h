@@ -119,11 +119,12 @@ class AnalyticSrsIk final : public IkSolver {
   // The search's evaluation at the arm angle with sine s and cosine c: per combination (index
   // as SolutionsAt) the cost |q - q_near|^2 of the shoulder and wrist joints and its
   // derivative by psi, without
-  // forming the joint vectors; q[group] as GroupAt. Returns the bit mask of the combinations
+  // forming the joint vectors, and their angles. Returns the bit mask of the combinations
   // within the limits. With only >= 0, just that combination (the refinement's, which follows
   // one): the other entries are left unset and their bits clear.
+  struct EvalAngles;
   int CostsAt(const Branch& b, double s, double c, const JointVector& q_near, double* cost,
-              double* slope, double (*q)[4][3], int only) const;
+              double* slope, EvalAngles* angles, int only) const;
   // URDF angles q[v] of one group (0 shoulder, 1 wrist) at the arm angle with sine s and
   // cosine c, for the variants v = 2 * twin + k of sign k (0 +, 1 -) and the elbow twin
   // (joint 3 or 5 turned by pi), wrapped near q_near; with cost and slope, also the cost
@@ -132,6 +133,13 @@ class AnalyticSrsIk final : public IkSolver {
   // variant alone (the others are not computed).
   int GroupAt(const Branch& b, int grp, double s, double c, const JointVector& q_near,
               double (*q)[3], double* cost, double* slope, int only = -1) const;
+  // GroupAt of both groups at once, with cost and slope, all variants: the shoulder in one
+  // lane of SSE2's double pairs and the wrist in the other. valid[group] as GroupAt's result;
+  // the angles as w[t][h][group], joint t's angle h (GroupAt's wrapped[t][h]). False, with
+  // nothing set, where a group is singular (GroupAt's special case) or a joint's limits are
+  // not narrow: then GroupAt does it.
+  bool GroupPairAt(const Branch& b, double s, double c, const JointVector& q_near,
+                   double (*w)[2][2], double (*cost)[4], double (*slope)[4], int* valid) const;
 
   // The limits of the outer (z) joints of a z-y-z group, tested on the vector whose atan2 is
   // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
@@ -153,6 +161,13 @@ class AnalyticSrsIk final : public IkSolver {
   // URDF limits less and plus WrapNear's slack; narrow_: they span less than a turn less it.
   std::array<double, kArmDofs> lo_slack_, hi_slack_;
   std::array<bool, kArmDofs> narrow_;
+  // GroupPairAt's per-joint constants: for joint t of a group, the shoulder's (t) and the
+  // wrist's (4 + t) side by side; pair_narrow_: all six joints are narrow_.
+  struct PairLimits {
+    double lower[2], upper[2], lo_slack[2], hi_slack[2], sign[2];
+  };
+  std::array<PairLimits, 3> pair_;
+  bool pair_narrow_ = false;
   std::array<OuterLimit, kArmDofs> outer_;          // of joints 1, 3, 5, 7 (indices 0, 2, 4, 6)
   std::array<std::array<MiddleLimit, 2>, kArmDofs> middle_;  // of joints 2, 6: +acos, -acos
   double d2_min_ = 0, d2_max_ = 0;        // squared wrist distance range over the q4 limits
