@@ -811,7 +811,7 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
 
 bool AnalyticSrsIk::GroupPairAt(const Branch& b, double s, double c, const JointVector& q_near,
                                 double (*w)[2][2], double (*cost)[4], double (*slope)[4],
-                                int* valid) const {
+                                int* valid, int only_s, int only_w) const {
   if (!pair_narrow_) return false;
   constexpr Pair kTurn = {kTwoPi, kTwoPi};
   // GroupAt's non-singular case, operation for operation (the same results), without its
@@ -829,24 +829,62 @@ bool AnalyticSrsIk::GroupPairAt(const Branch& b, double s, double c, const Joint
   const Pair plus[3] = {FastAtan2(r[1], r[0]), FastAcos(Clamp1(r[4])), FastAtan2(r[3], -r[2])};
   const Pair rate[3] = {(r[0] * d[1] - r[1] * d[0]) / sin2, -d[4] / Sqrt(sin2),
                         (r[3] * d[2] - r[2] * d[3]) / sin2_3};
+  // WrapNearNarrow of joint t's angles: its loops run while a lane needs them, subtracting
+  // 2 pi or -2 pi where the mask is set and 0 (exactly a) elsewhere. `within`: the lane bits
+  // of the angles within the limits.
+  const auto wrap = [&](int t, Pair a, int* within) {
+    const PairLimits& l = pair_[t];
+    const Pair lo_s = Load(l.lo_slack), hi_s = Load(l.hi_slack);
+    for (auto m = a > hi_s; Bits(m) != 0; m = a > hi_s) a -= (Pair)(m & (PairMask)kTurn);
+    for (auto m = a < lo_s; Bits(m) != 0; m = a < lo_s) a -= (Pair)(m & (PairMask)-kTurn);
+    *within = 3 & ~Bits(a > hi_s);
+    return Max(Load(l.lower), Min(Load(l.upper), a));
+  };
+  if (only_s >= 0) {
+    // The refinement's one combination: variant only_s of the shoulder and only_w of the
+    // wrist, with joint t's angle h per lane as `pick` below has it, the rest as there.
+    const int v[2] = {only_s, only_w};
+    int bits = 3;
+    Pair sum = {}, sum_slope = {};
+#pragma GCC unroll 3
+    for (int t = 0; t < 3; ++t) {
+      int h[2];
+      for (int lane = 0; lane < 2; ++lane) {
+        const int k = v[lane] % 2;
+        h[lane] = (t == (lane == 0 ? 2 : 0) && v[lane] >= 2) ? 1 - k : k;
+      }
+      const Pair sign = Load(pair_[t].sign);
+      const Pair flip = {h[0] == 0 ? 1.0 : -1.0, h[1] == 0 ? 1.0 : -1.0};  // exact negations
+      int within = 0;
+      const Pair wrapped = wrap(
+          t, sign * (t == 1 ? plus[1] * flip : plus[t] + Pair{h[0] * kPi, h[1] * kPi}), &within);
+      bits &= within;
+      w[t][h[0]][0] = wrapped[0];
+      w[t][h[1]][1] = wrapped[1];
+      const Pair e = wrapped - Pair{q_near[t], q_near[4 + t]};
+      const Pair rate2 = 2.0 * sign * rate[t];
+      sum += e * e;
+      sum_slope += e * (t == 1 ? rate2 * flip : rate2);
+    }
+    valid[0] = (bits & 1) << v[0];
+    valid[1] = ((bits >> 1) & 1) << v[1];
+    for (int lane = 0; lane < 2; ++lane) {
+      cost[lane][v[lane]] = sum[lane];
+      slope[lane][v[lane]] = sum_slope[lane];
+    }
+    return true;
+  }
   Pair e2[3][2], de2[3][2];
   int ok[3][2];  // lane bits
 #pragma GCC unroll 3
   for (int t = 0; t < 3; ++t) {
-    const PairLimits& l = pair_[t];
-    const Pair sign = Load(l.sign), lo = Load(l.lower), hi = Load(l.upper),
-               lo_s = Load(l.lo_slack), hi_s = Load(l.hi_slack);
+    const Pair sign = Load(pair_[t].sign);
     const Pair near = {q_near[t], q_near[4 + t]};
     const Pair rate2 = 2.0 * sign * rate[t];
 #pragma GCC unroll 2
     for (int h = 0; h < 2; ++h) {
-      // WrapNearNarrow: its loops run while a lane needs them, subtracting 2 pi or -2 pi
-      // where the mask is set and 0 (exactly a) elsewhere.
-      Pair a = sign * (t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi);
-      for (auto m = a > hi_s; Bits(m) != 0; m = a > hi_s) a -= (Pair)(m & (PairMask)kTurn);
-      for (auto m = a < lo_s; Bits(m) != 0; m = a < lo_s) a -= (Pair)(m & (PairMask)-kTurn);
-      ok[t][h] = 3 & ~Bits(a > hi_s);
-      const Pair wrapped = Max(lo, Min(hi, a));
+      const Pair wrapped =
+          wrap(t, sign * (t == 1 ? (h == 0 ? plus[1] : -plus[1]) : plus[t] + h * kPi), &ok[t][h]);
       std::memcpy(w[t][h], &wrapped, sizeof w[t][h]);
       const Pair e = wrapped - near;
       e2[t][h] = e * e;
@@ -924,7 +962,7 @@ int AnalyticSrsIk::SolutionsAt(const Branch& b, double psi, const JointVector& q
   // With `only`, the one combination's variants (as below).
   const int only_s = only < 0 ? -1 : 2 * (only / 4) + (only / 2) % 2,
             only_w = only < 0 ? -1 : 2 * (only / 4) + only % 2;
-  angles->paired = GroupPairAt(b, s, c, q_near, angles->w, gc, gs, valid);
+  angles->paired = GroupPairAt(b, s, c, q_near, angles->w, gc, gs, valid, only_s, only_w);
   if (angles->paired) {
     if (valid[0] == 0 || valid[1] == 0) return 0;
   } else {
@@ -1172,8 +1210,9 @@ std::optional<JointVector> AnalyticSrsIk::SolveClosest(const Eigen::Isometry3d& 
     for (int k = 0; k < n; ++k) {
       feasible[k] = CostsAt(b, sine[k], cosine[k], q_near, cost, slope, &angles, -1) & elbow_ok;
       down[k] = up[k] = 0;
-      for (int rest = feasible[k]; rest != 0; rest &= rest - 1) {
-        const int combo = __builtin_ctz(rest);
+#pragma GCC unroll 8
+      for (int combo = 0; combo < 8; ++combo) {
+        if (!(feasible[k] & (1 << combo))) continue;
         total[k][combo] = cost[combo] + elbow_cost[combo / 4];
         rate[k][combo] = slope[combo];
         down[k] |= (slope[combo] < 0) << combo;

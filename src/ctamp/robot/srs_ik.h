@@ -133,13 +133,15 @@ class AnalyticSrsIk final : public IkSolver {
   // variant alone (the others are not computed).
   int GroupAt(const Branch& b, int grp, double s, double c, const JointVector& q_near,
               double (*q)[3], double* cost, double* slope, int only = -1) const;
-  // GroupAt of both groups at once, with cost and slope, all variants: the shoulder in one
-  // lane of SSE2's double pairs and the wrist in the other. valid[group] as GroupAt's result;
-  // the angles as w[t][h][group], joint t's angle h (GroupAt's wrapped[t][h]). False, with
-  // nothing set, where a group is singular (GroupAt's special case) or a joint's limits are
-  // not narrow: then GroupAt does it.
+  // GroupAt of both groups at once, with cost and slope: the shoulder in one lane of SSE2's
+  // double pairs and the wrist in the other. valid[group] as GroupAt's result; the angles as
+  // w[t][h][group], joint t's angle h (GroupAt's wrapped[t][h]). With only_s >= 0, just the
+  // shoulder's variant only_s and the wrist's only_w. False, with nothing set, where a group
+  // is singular (GroupAt's special case) or a joint's limits are not narrow: then GroupAt
+  // does it.
   bool GroupPairAt(const Branch& b, double s, double c, const JointVector& q_near,
-                   double (*w)[2][2], double (*cost)[4], double (*slope)[4], int* valid) const;
+                   double (*w)[2][2], double (*cost)[4], double (*slope)[4], int* valid,
+                   int only_s, int only_w) const;
 
   // The limits of the outer (z) joints of a z-y-z group, tested on the vector whose atan2 is
   // the angle, and of its middle (y) joint acos(z), tested on z: no inverse trigonometry in
