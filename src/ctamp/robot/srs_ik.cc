@@ -84,7 +84,13 @@ inline Pair CopySign(Pair x, Pair y) {
   return (Pair)(((PairMask)x & ~kSignBits) | ((PairMask)y & kSignBits));
 }
 // Lane 0 of a, lane 1 of b; of lane bits (as Bits), bit 0 of a and bit 1 of b.
-inline Pair Mix(Pair a, Pair b) { return __builtin_shuffle(a, b, PairMask{0, 3}); }
+inline Pair Mix(Pair a, Pair b) {
+#if defined(__SSE2__)
+  return (Pair)_mm_move_sd((__m128d)b, (__m128d)a);
+#else
+  return Pair{a[0], b[1]};
+#endif
+}
 inline int Mix(int a, int b) { return (a & 1) | (b & 2); }
 
 // atan2 by the rational approximation of Cephes' atan (S. L. Moshier): within 5e-16 of
