@@ -394,7 +394,11 @@ AnalyticSrsIk::AnalyticSrsIk(const RobotModel& robot, Arm a, const SrsGeometry& 
       pair_[t].sign[lane] = g_.sign[i];
     }
   }
-  pair_narrow_ = narrow_[0] && narrow_[1] && narrow_[2] && narrow_[4] && narrow_[5] && narrow_[6];
+  // GroupPairAt's single wrapping step: see there.
+  pair_narrow_ = true;
+  for (int i : {0, 1, 2, 4, 5, 6}) {
+    pair_narrow_ = pair_narrow_ && narrow_[i] && lo_slack_[i] < 0 && hi_slack_[i] > 0;
+  }
   // Range of cos(q4) over the elbow limits, hence of the squared wrist distance.
   double c_max = std::max(std::cos(lo_[3]), std::cos(hi_[3]));
   double c_min = std::min(std::cos(lo_[3]), std::cos(hi_[3]));
@@ -835,14 +839,16 @@ bool AnalyticSrsIk::GroupPairAt(const Branch& b, double s, double c, const Joint
   const Pair plus[3] = {FastAtan2(r[1], r[0]), FastAcos(Clamp1(r[4])), FastAtan2(r[3], -r[2])};
   const Pair rate[3] = {(r[0] * d[1] - r[1] * d[0]) / sin2, -d[4] / Sqrt(sin2),
                         (r[3] * d[2] - r[2] * d[3]) / sin2_3};
-  // WrapNearNarrow of joint t's angles: its loops run while a lane needs them, subtracting
-  // 2 pi or -2 pi where the mask is set and 0 (exactly a) elsewhere. `within`: the lane bits
-  // of the angles within the limits.
+  // WrapNearNarrow of joint t's angles, without a branch: the angles are atan2 or acos, plus
+  // at most pi, times the sign, so within [-2 pi, 2 pi], and the slack limits contain 0
+  // (pair_narrow_), so each of its loops runs at most once. The step subtracts 2 pi or -2 pi
+  // where the mask is set and 0 (exactly a) elsewhere. `within`: the lane bits of the angles
+  // within the limits.
   const auto wrap = [&](int t, Pair a, int* within) {
     const PairLimits& l = pair_[t];
     const Pair lo_s = Load(l.lo_slack), hi_s = Load(l.hi_slack);
-    for (auto m = a > hi_s; Bits(m) != 0; m = a > hi_s) a -= (Pair)(m & (PairMask)kTurn);
-    for (auto m = a < lo_s; Bits(m) != 0; m = a < lo_s) a -= (Pair)(m & (PairMask)-kTurn);
+    a -= (Pair)((a > hi_s) & (PairMask)kTurn);
+    a -= (Pair)((a < lo_s) & (PairMask)-kTurn);
     *within = 3 & ~Bits(a > hi_s);
     return Max(Load(l.lower), Min(Load(l.upper), a));
   };

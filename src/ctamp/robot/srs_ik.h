@@ -164,7 +164,8 @@ class AnalyticSrsIk final : public IkSolver {
   std::array<double, kArmDofs> lo_slack_, hi_slack_;
   std::array<bool, kArmDofs> narrow_;
   // GroupPairAt's per-joint constants: for joint t of a group, the shoulder's (t) and the
-  // wrist's (4 + t) side by side; pair_narrow_: all six joints are narrow_.
+  // wrist's (4 + t) side by side; pair_narrow_: all six joints are narrow_, and their slack
+  // limits contain 0.
   struct PairLimits {
     double lower[2], upper[2], lo_slack[2], hi_slack[2], sign[2];
   };
