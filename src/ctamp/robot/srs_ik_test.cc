@@ -2,11 +2,25 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
 #include <random>
+#include <string>
+#include <vector>
+
+#include "ctamp/common/data_dir.h"
 
 namespace ctamp {
 namespace {
+
+std::string Text(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
 
 double RotationError(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A.transpose() * B).angle();
@@ -211,6 +225,62 @@ TEST_F(SrsIkTest, SolveClosestPrefersTheNearBranch) {
   const std::optional<JointVector> b = ik.SolveClosest(X, near);
   ASSERT_TRUE(b.has_value());
   EXPECT_LT((*b)[3], 0);
+}
+
+// The closest solution against a dense scan of the arm angle (3600 angles, every branch) on
+// 300 random poses: on the default arms, whose limits let SolveClosest evaluate both joint
+// groups as SSE2 pairs, and on a copy whose joints 1 and 5 turn a full circle, where it takes
+// the scalar path (GroupAt). The search settles in another local minimum now and then (98% and
+// 99% of these poses are within 1e-3 rad of the scan); the share of those within 1e-3 rad, and
+// the median excess over the scan, in *median.
+double ClosenessShare(const RobotModel& robot, double* median) {
+  const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, Arm::kLeft);
+  EXPECT_TRUE(g.has_value());
+  const AnalyticSrsIk ik(robot, Arm::kLeft, *g);
+  const ArmChain& c = robot.arm(Arm::kLeft);
+  const JointVector near = 0.5 * (c.LowerLimits() + c.UpperLimits());
+  std::mt19937 rng(11);
+  constexpr int kPoses = 300;
+  int close = 0;
+  std::vector<double> excess;
+  for (int k = 0; k < kPoses; ++k) {
+    const Eigen::Isometry3d X = robot.TcpPose(Arm::kLeft, c.RandomWithinLimits(&rng));
+    const std::optional<JointVector> q = ik.SolveClosest(X, near);
+    EXPECT_TRUE(q.has_value());
+    if (!q) continue;
+    EXPECT_LT((robot.TcpPose(Arm::kLeft, *q).translation() - X.translation()).norm(), 1e-9);
+    double dense = std::numeric_limits<double>::infinity();
+    for (const ArmAngleSolution& s : ik.SampledSolutions(X, 3600)) {
+      dense = std::min(dense, (s.q - near).norm());
+    }
+    const double d = (*q - near).norm() - dense;
+    excess.push_back(d);
+    close += d < 1e-3;
+  }
+  std::sort(excess.begin(), excess.end());
+  *median = excess[excess.size() / 2];
+  return static_cast<double>(close) / kPoses;
+}
+
+TEST_F(SrsIkTest, SolveClosestIsAsCloseAsADenseScanOnMostPoses) {
+  double median = 0;
+  const double share = ClosenessShare(robot(), &median);
+  EXPECT_GT(share, 0.93);
+  EXPECT_LT(median, 1e-6);
+  // The same arms with joints 1 and 5 unlimited within a turn.
+  const std::filesystem::path dir = DataDir() / "robots";
+  std::string text = Text(dir / "justin_torso.urdf");
+  for (const std::string joint : {"left_arm_joint1", "left_arm_joint5"}) {
+    const std::size_t at = text.find("<limit lower=", text.find("\"" + joint + "\""));
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t end = text.find("effort=", at);
+    text.replace(at, end - at, "<limit lower=\"-3.14159265358979\" upper=\"3.14159265358979\" ");
+  }
+  const RobotModel wide =
+      RobotModel::Parse(text, "wide.urdf", Text(dir / "justin_torso.profile.yaml"), "profile");
+  const double wide_share = ClosenessShare(wide, &median);
+  EXPECT_GT(wide_share, 0.93);
+  EXPECT_LT(median, 1e-6);
 }
 
 }  // namespace
