@@ -35,6 +35,20 @@ expect 0 "side/Oz1" -- "$ctamp" kinmap info "$maps"
 [[ $(json_get "$tmp/info.json" "d['pairs'][0]['reachable_cells']['left'] > 0") == True ]] ||
   fail "info --json: reachable cells"
 
+# Without FILE, info, export, plot and check take the cached maps of the default robot (the
+# file solve uses); an empty cache is one error naming the file and how to make it.
+expect 2 "kinmap build" -- "$ctamp" kinmap info
+expect 2 "no kinematic maps of robot justin_torso" -- "$ctamp" kinmap export --arm left --pair top/Oz1
+"$ctamp" robot info --json >"$tmp/robot.json" || fail "robot info --json"
+cached=$CTAMP_CACHE_DIR/kinmap-justin_torso-$(json_get "$tmp/robot.json" "d['identity']")-r0.0500-a0.1000.ctkm
+mkdir -p "$CTAMP_CACHE_DIR" && cp "$maps" "$cached"
+expect 0 "file: *$cached" -- "$ctamp" kinmap info
+expect 0 "" -- "$ctamp" kinmap export --arm left --pair top/Oz1 --csv "$tmp/default.csv"
+"$ctamp" kinmap export "$maps" --arm left --pair top/Oz1 --csv "$tmp/named.csv" &&
+  cmp -s "$tmp/default.csv" "$tmp/named.csv" || fail "export without FILE differs from the cached file's"
+expect 0 "" -- "$ctamp" kinmap check --samples 200 --seed 5
+rm -f "$cached"
+
 "$ctamp" kinmap check "$maps" --samples 3000 --seed 5 --json >"$tmp/check.json"
 rc=$?
 [[ $rc -eq 0 || $rc -eq 1 ]] || fail "check exited $rc"

@@ -24,6 +24,17 @@ json_check "'pour' in [o for o in j['objects'] if o['name'] == 'bottle'][0]"
 expect_exit 0 scene check "$src/data/scenes/stacking.yaml" --angles 12 --json
 json_check "j['angles'] == 12 and all(o['reach']['left']['top']['reachable'] <= 12 for o in j['objects'])"
 
+# A shipped scene by name (as the README's tour runs it), from any folder: the same report as
+# its file; a name that is neither a file nor a shipped scene is one error, exit 2.
+(cd "$tmp" && "$ctamp" scene check stacking --angles 12 --json >"$tmp/by_name" 2>"$tmp/err") ||
+  fail "scene check stacking (a shipped name) failed: $(head -1 "$tmp/err")"
+json_check "$tmp/by_name" "j['scene'] == 'stacking' and j['file'].endswith('scenes/stacking.yaml')"
+expect_exit 0 scene check "$src/data/scenes/stacking.yaml" --angles 12 --json
+python3 -c "import json,sys; a=json.load(open('$tmp/by_name')); b=json.load(open('$tmp/out')); sys.exit(0 if a['objects'] == b['objects'] else 1)" ||
+  fail "scene check by name and by file disagree"
+expect_exit 2 scene check no_such_scene
+expect_err "no_such_scene"
+
 # Text output lists the objects and the verdict.
 expect_exit 0 scene check "$src/data/scenes/pick_place.yaml"
 grep -q "initial state: collision free" "$tmp/out" || fail "no collision verdict in the text output"

@@ -160,9 +160,29 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
+// The map file of a command: FILE, or when it is omitted the cache file that `solve` and
+// `kinmap build` use for the robot (the default robot without one) at the default resolution
+// (MapCachePath).
+std::string MapFileArg(const std::string& file, const RobotModel* robot_or_default = nullptr) {
+  if (!file.empty()) return file;
+  std::optional<RobotModel> default_robot;
+  const RobotModel& robot =
+      robot_or_default ? *robot_or_default : default_robot.emplace(RobotModel::LoadDefault());
+  const std::filesystem::path path = MapCachePath(robot, KinmapOptions{});
+  if (!std::filesystem::exists(path)) {
+    throw InputError(path.string(), 0, "FILE",
+                     "no kinematic maps of robot " + robot.name() +
+                         " in the cache yet: `ctamp kinmap build` (or any solve) makes them, or "
+                         "name a map file");
+  }
+  return path.string();
+}
+
 }  // namespace
 
 void AddKinmapCommand(CLI::App& app) {
+  constexpr const char* kDefaultMapHelp =
+      "map file (default: the cached maps of the default robot)";
   CLI::App* kinmap = app.add_subcommand("kinmap", "build, inspect, check and plot kinematic maps");
   kinmap->require_subcommand(1);
 
@@ -223,14 +243,15 @@ void AddKinmapCommand(CLI::App& app) {
     auto* sub = kinmap->add_subcommand("info", "describe a map file");
     auto file = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
-    sub->add_option("FILE", *file, "map file")->required();
+    sub->add_option("FILE", *file, kDefaultMapHelp);
     sub->add_flag("--json", *json, "machine-readable output");
     SetAction(sub, [=] {
-      const KinematicMaps maps = KinematicMaps::Load(*file);
+      const std::string path = MapFileArg(*file);
+      const KinematicMaps maps = KinematicMaps::Load(path);
       if (*json) {
-        std::printf("%s\n", InfoJson(maps, *file).dump(2).c_str());
+        std::printf("%s\n", InfoJson(maps, path).dump(2).c_str());
       } else {
-        PrintInfo(maps, *file);
+        PrintInfo(maps, path);
       }
       return kExitOk;
     });
@@ -245,7 +266,7 @@ void AddKinmapCommand(CLI::App& app) {
     auto robot_files = std::make_shared<RobotFiles>();
     auto options = std::make_shared<CheckOptions>();
     auto json = std::make_shared<bool>(false);
-    sub->add_option("FILE", *file, "map file")->required();
+    sub->add_option("FILE", *file, "map file (default: the cached maps of the robot)");
     AddRobotOptions(sub, robot_files.get());
     sub->add_option("--samples", options->samples, "random poses at cell centres (and as many off)")
         ->capture_default_str();
@@ -255,7 +276,7 @@ void AddKinmapCommand(CLI::App& app) {
     sub->add_flag("--json", *json, "machine-readable output");
     SetAction(sub, [=] {
       const RobotModel robot = LoadRobotFiles(*robot_files);
-      const KinematicMaps maps = KinematicMaps::Load(*file, robot.identity());
+      const KinematicMaps maps = KinematicMaps::Load(MapFileArg(*file, &robot), robot.identity());
       const auto left = MakeIkSolver(robot, Arm::kLeft);
       const auto right = MakeIkSolver(robot, Arm::kRight);
       const CheckSummary s = CheckKinematicMaps(maps, {left.get(), right.get()}, *options);
@@ -281,13 +302,13 @@ void AddKinmapCommand(CLI::App& app) {
     auto arm = std::make_shared<std::string>();
     auto pair = std::make_shared<std::string>();
     auto csv = std::make_shared<std::string>();
-    sub->add_option("FILE", *file, "map file")->required();
+    sub->add_option("FILE", *file, kDefaultMapHelp);
     sub->add_option("--arm", *arm, "left or right")->required();
     sub->add_option("--pair", *pair, "map pair, e.g. top/Oz1 or pour")->required();
     sub->add_option("--csv", *csv, "output file (default: standard output)");
     SetAction(sub, [=] {
       const Arm a = ParseArmOption(*arm);
-      const KinematicMaps maps = KinematicMaps::Load(*file);
+      const KinematicMaps maps = KinematicMaps::Load(MapFileArg(*file));
       const int p = PairOrThrow(maps, *pair);
       std::FILE* out = stdout;
       if (!csv->empty()) {
@@ -310,7 +331,7 @@ void AddKinmapCommand(CLI::App& app) {
     auto pair = std::make_shared<std::string>();
     auto z = std::make_shared<double>(0.0);
     auto out = std::make_shared<std::string>();
-    sub->add_option("FILE", *file, "map file")->required();
+    sub->add_option("FILE", *file, kDefaultMapHelp);
     sub->add_option("--arm", *arm, "left or right")->required();
     sub->add_option("--pair", *pair, "map pair, e.g. top/Oz1 or pour")->required();
     sub->add_option("--z", *z, "height of the slice, metres (the layer of cells containing it)")
@@ -319,7 +340,7 @@ void AddKinmapCommand(CLI::App& app) {
     SetAction(sub, [=] {
       const Arm a = ParseArmOption(*arm);
       if (!std::isfinite(*z)) throw InputError("--z", 0, "z", "must be finite");
-      const KinematicMaps maps = KinematicMaps::Load(*file);
+      const KinematicMaps maps = KinematicMaps::Load(MapFileArg(*file));
       const int p = PairOrThrow(maps, *pair);
       const MapGrid& grid = maps.arm(a).grid;
       const int layer = static_cast<int>(std::floor(*z / grid.resolution + 0.5)) - grid.origin.z();

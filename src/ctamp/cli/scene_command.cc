@@ -53,8 +53,7 @@ int RunSceneCheck(const SceneCheckArgs& args) {
     throw InputError("--angles", 0, "angles", "must be between 1 and 3600");
   }
   const RobotModel robot = LoadRobotFiles(args.robot);
-  Scene scene = LoadScene(args.scene);
-  for (const std::string& o : args.object_poses) ApplyObjectOverride(&scene, o);
+  const Scene scene = LoadSceneArg(args.scene, args.object_poses);
 
   const FclCollisionWorld world(robot, scene);
   const WorldState initial = InitialWorldState(scene);
@@ -91,7 +90,7 @@ int RunSceneCheck(const SceneCheckArgs& args) {
   if (args.json) {
     nlohmann::json j;
     j["scene"] = scene.name;
-    j["file"] = args.scene;
+    j["file"] = scene.file.string();
     j["robot"] = robot.name();
     j["bodies"] = nlohmann::json::array();
     for (const FixedBody& b : scene.bodies) {
@@ -154,7 +153,8 @@ int RunSceneCheck(const SceneCheckArgs& args) {
     return free ? kExitOk : kExitNegative;
   }
 
-  std::string out = fmt::format("scene {} ({}), robot {}\n", scene.name, args.scene, robot.name());
+  std::string out =
+      fmt::format("scene {} ({}), robot {}\n", scene.name, scene.file.string(), robot.name());
   out += "bodies:\n";
   for (const FixedBody& b : scene.bodies) {
     const Eigen::Vector3d p = b.X_WB.translation();
@@ -225,7 +225,10 @@ void AddSceneCommand(CLI::App& app) {
       "Load a robot and a scene, list the scene, check the initial state for collisions and\n"
       "which objects each arm reaches in their initial pose. Exit 0 when the initial state is\n"
       "collision free, 1 when it is not, 2 on bad input.");
-  check->add_option("scene", args->scene, "scene YAML (docs/formats/scene.md)")->required();
+  check
+      ->add_option("scene", args->scene,
+                   "scene YAML (docs/formats/scene.md), or a shipped scene name")
+      ->required();
   AddRobotOptions(check, &args->robot);
   check->add_flag("--json", args->json, "machine-readable output");
   check->add_option("--angles", args->angles, "grasp angles sampled per grasp type (default 36)");
