@@ -178,6 +178,14 @@ inline Pair FastAcos(Pair x) {
                 ((kPio4 - CopySign(asin_a, x)) + kMoreBits) + kPio4);
 }
 
+// Which of joint t's two angles (0 or 1, as GroupAt's wrapped[t][h]) variant v = 2 * twin + k
+// of a group (0 shoulder, 1 wrist) takes: angle k, except that the elbow twin turns joint 3
+// (shoulder, t = 2) or joint 5 (wrist, t = 0) by pi, which is the other angle.
+constexpr int VariantAngle(int group, int v, int t) {
+  const int k = v % 2;
+  return (t == (group == 0 ? 2 : 0) && v >= 2) ? 1 - k : k;
+}
+
 inline double Clamp1(double x) { return x > 1.0 ? 1.0 : (x < -1.0 ? -1.0 : x); }
 inline Pair Clamp1(Pair x) { return Min(Pair{} + 1.0, Max(Pair{} - 1.0, x)); }
 
@@ -287,8 +295,7 @@ struct AnalyticSrsIk::EvalAngles {
   // The shoulder (group 0) or wrist (1) joint t of variant v = 2 * twin + k.
   double At(int group, int v, int t) const {
     if (!paired) return q[group][v][t];
-    const int k = v % 2, twin_joint = group == 0 ? 2 : 0;  // as GroupAt
-    return w[t][(t == twin_joint && v >= 2) ? 1 - k : k][group];
+    return w[t][VariantAngle(group, v, t)][group];
   }
 };
 
@@ -770,7 +777,6 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   // e2[t][h], de2[t][h]: its squared distance to q_near and the derivative by psi.
   // With `only`, just the angles of that variant. The loops are unrolled (GCC does not by
   // itself at -O3): with the indices constant the arrays stay in registers, about 6% of a call.
-  const int twin_joint = grp == 0 ? 2 : 0;
   // (Zeroed for the compiler, which cannot see that `only` reads only what it wrote.)
   double wrapped[3][2] = {}, e2[3][2] = {}, de2[3][2] = {};
   bool ok[3][2] = {};
@@ -778,7 +784,7 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
   for (int t = 0; t < 3; ++t) {
     const int i = j1 + t;
     const double rate2 = 2.0 * g_.sign[i] * rate[t];
-    const int h_only = only < 0 ? -1 : ((t == twin_joint && only >= 2) ? 1 - only % 2 : only % 2);
+    const int h_only = only < 0 ? -1 : VariantAngle(grp, only, t);
 #pragma GCC unroll 2
     for (int h = 0; h < 2; ++h) {
       if (h_only >= 0 && h != h_only) continue;
@@ -798,11 +804,10 @@ bool AnalyticSrsIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
 #pragma GCC unroll 4
   for (int v = 0; v < 4; ++v) {
     if (only >= 0 && v != only) continue;
-    const int k = v % 2;
     bool within = true;
     double sum = 0, sum_slope = 0;
     for (int t = 0; t < 3; ++t) {
-      const int h = (t == twin_joint && v >= 2) ? 1 - k : k;
+      const int h = VariantAngle(grp, v, t);
       within = within && ok[t][h];
       q[v][t] = wrapped[t][h];
       sum += e2[t][h];
@@ -859,11 +864,7 @@ bool AnalyticSrsIk::GroupPairAt(const Branch& b, double s, double c, const Joint
     Pair sum = {}, sum_slope = {};
 #pragma GCC unroll 3
     for (int t = 0; t < 3; ++t) {
-      int h[2];
-      for (int lane = 0; lane < 2; ++lane) {
-        const int k = v[lane] % 2;
-        h[lane] = (t == (lane == 0 ? 2 : 0) && v[lane] >= 2) ? 1 - k : k;
-      }
+      const int h[2] = {VariantAngle(0, v[0], t), VariantAngle(1, v[1], t)};
       const Pair sign = Load(pair_[t].sign);
       const Pair flip = {h[0] == 0 ? 1.0 : -1.0, h[1] == 0 ? 1.0 : -1.0};  // exact negations
       int within = 0;
@@ -906,8 +907,8 @@ bool AnalyticSrsIk::GroupPairAt(const Branch& b, double s, double c, const Joint
 #pragma GCC unroll 4
   for (int v = 0; v < 4; ++v) {
     const int k = v % 2;
-    // Joint t's angle h of the variant in both lanes: the elbow twin (v >= 2) takes the other
-    // angle of joint 3 (shoulder, t = 2) and of joint 5 (wrist, t = 0).
+    // Joint t's angle VariantAngle(group, v, t) in both lanes at once: the elbow twin (v >= 2)
+    // takes the other angle of joint 3 (shoulder, t = 2) and of joint 5 (wrist, t = 0).
     const auto pick = [&](const auto& x, int t) {
       if (v < 2 || t == 1) return x[t][k];
       return t == 0 ? Mix(x[0][k], x[0][1 - k]) : Mix(x[2][1 - k], x[2][k]);
