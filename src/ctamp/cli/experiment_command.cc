@@ -234,6 +234,9 @@ void AddExperimentCommand(CLI::App& app) {
                   "further IK solutions (other arm angles) tried when the closest collides "
                   "(0: the paper's greedy choice)")
       ->capture_default_str();
+  sub->add_flag("--no-lookahead{false}", args->options.search.lookahead,
+                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
+                "action has no instance inside the domains");
   sub->add_flag("--fixed-order{false}", args->options.shuffle_instances,
                 "every run draws the instances in the same order (the unshifted Halton "
                 "sequences) instead of one seeded by its seed");

@@ -165,6 +165,9 @@ void AddSolveCommand(CLI::App& app) {
                   "further IK solutions (other arm angles) tried when the closest collides "
                   "(0: the paper's greedy choice)")
       ->capture_default_str();
+  sub->add_flag("--no-lookahead{false}", args->search.lookahead,
+                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
+                "action has no instance inside the domains");
   sub->add_option("--object", args->objects,
                   "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
   sub->add_option("--maps", args->maps,

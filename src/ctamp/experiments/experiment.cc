@@ -245,6 +245,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["path_checks"] = o.path_checks;
   j["path_time_limit_s"] = o.search.path_time_limit_s;
   j["ik_alternatives"] = o.search.ik_alternatives;
+  j["lookahead"] = o.search.lookahead;
   j["shuffle_instances"] = o.shuffle_instances;
   j["wall_time_s"] = result.wall_time_s;
   j["samples_per_action"] = {{"pick", o.search.pick_samples},

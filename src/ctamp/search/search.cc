@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -159,6 +160,32 @@ class SearchRun {
     return problem_.collision->InCollision(transition.at_goal);
   }
 
+  // Line 6 of Algorithm 2 for one instance: appends to `inside` (when given) each domain of
+  // `domains`, lifted by the turns that fit, with the instance's values assigned. Returns
+  // whether the instance lies in at least one domain.
+  bool InsideDomains(const SymbolicGeometricState& state, const Instance& instance,
+                     const ActionVariables& vars, const DomainList& domains,
+                     DomainList* inside) const {
+    bool any = false;
+    for (const Domain& domain : domains) {
+      for (int turns = -kMaxTurns; turns <= kMaxTurns; ++turns) {
+        std::vector<std::pair<int, double>> values;
+        if (!AssignedValues(state, instance, vars, domain, turns, &values)) continue;
+        const bool fits = std::all_of(values.begin(), values.end(), [&](const auto& value) {
+          return value.second >= domain.lo[value.first] - options_.domain_tolerance &&
+                 value.second <= domain.hi[value.first] + options_.domain_tolerance;
+        });
+        if (!fits) continue;
+        any = true;
+        if (inside == nullptr) return true;
+        Domain assigned = domain;
+        for (const auto& [var, value] : values) assigned.lo[var] = assigned.hi[var] = value;
+        inside->push_back(std::move(assigned));
+      }
+    }
+    return any;
+  }
+
   // Lines 6-9 of Algorithm 2: the domain check of the instance's values and FilterDomainList
   // after assigning them. Returns false when the instance is pruned.
   bool CheckAndFilter(int depth, const Node& node, const Instance& instance, DomainList* next) {
@@ -168,24 +195,7 @@ class SearchRun {
       return true;
     }
     next->clear();
-    for (const Domain& domain : node.domains) {
-      for (int turns = -kMaxTurns; turns <= kMaxTurns; ++turns) {
-        std::vector<std::pair<int, double>> values;
-        if (!AssignedValues(node.state, instance, vars, domain, turns, &values)) continue;
-        bool inside = true;
-        for (const auto& [var, value] : values) {
-          if (value < domain.lo[var] - options_.domain_tolerance ||
-              value > domain.hi[var] + options_.domain_tolerance) {
-            inside = false;
-            break;
-          }
-        }
-        if (!inside) continue;
-        Domain assigned = domain;
-        for (const auto& [var, value] : values) assigned.lo[var] = assigned.hi[var] = value;
-        next->push_back(std::move(assigned));
-      }
-    }
+    InsideDomains(node.state, instance, vars, node.domains, next);
     if (next->empty()) {
       ++summary_.rejected_domain;
       Trace(depth, instance, "domain", "a sampled value lies outside every domain");
@@ -205,6 +215,30 @@ class SearchRun {
       return false;
     }
     return true;
+  }
+
+  // The look-ahead of SAF (ours, not the paper's; SearchOptions::lookahead): whether some
+  // instance of action `depth` lies inside the domains of the node reached before it. Its
+  // instances are a finite set fixed by the state (Table I's resolution), so when none lies
+  // inside, line 6 of Algorithm 2 would reject every one of them there: the branch is dead
+  // whatever IK, collisions or paths say, and pruning it now saves its configuration and path.
+  bool HasInstanceInside(int depth, const Node& node) const {
+    const Sequence& sequence = *problem_.sequence;
+    if (depth == static_cast<int>(sequence.actions.size())) return true;
+    const ActionVariables& vars = problem_.network->actions[depth];
+    if (!HasAssignedVariables(vars)) return true;
+    const Action& action = sequence.actions[depth];
+    const std::optional<double> final_angle = finals_.at_action[depth];
+    const int count = InstanceCount(*problem_.scene, node.state, action, options_, final_angle);
+    const InstanceShift shift = MakeInstanceShift(options_.instance_seed, depth);
+    for (int k = 0; k < count; ++k) {
+      const std::optional<Instance> instance =
+          MakeInstance(*problem_.scene, node.state, action, k, options_, shift, final_angle);
+      if (instance && InsideDomains(node.state, *instance, vars, node.domains, nullptr)) {
+        return true;
+      }
+    }
+    return false;
   }
 
   bool Expand(int depth, const Node& node) {
@@ -270,6 +304,15 @@ class SearchRun {
         continue;
       }
 
+      child.state = std::move(transition.after);
+      if (saf_) child.state.RecordAssignment(problem_.network->actions[depth], action);
+      if (saf_ && options_.lookahead && !HasInstanceInside(depth + 1, child)) {
+        ++summary_.rejected_filter;
+        Trace(depth, *instance, "filter",
+              "look-ahead: no instance of the next action lies inside the domains");
+        continue;
+      }
+
       if (options_.max_configs > 0 && summary_.configs >= options_.max_configs) {
         stop_ = Stop::kCutoff;
         return false;
@@ -298,8 +341,6 @@ class SearchRun {
       }
       Trace(depth, *instance, "accepted", "", path.planning_time_s);
 
-      child.state = transition.after;
-      if (saf_) child.state.RecordAssignment(problem_.network->actions[depth], action);
       steps_.push_back(PlanStep{.action = depth,
                                 .arm = arm,
                                 .instance = instance->index,

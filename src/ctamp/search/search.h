@@ -2,8 +2,9 @@
 
 // Geometric backtrack search (§VI-B): plain depth-first search (DFS, the paper's baseline)
 // and SearchAndFilter (SAF, Algorithm 2), which adds the domain check of each sampled
-// instance and FilterDomainList after assigning it. Both share one implementation, so that
-// the differences measured come from filtering alone (§VIII-B).
+// instance and FilterDomainList after assigning it, and (ours, SearchOptions::lookahead) the
+// test that the next action still has an instance inside the filtered domains. Both share one
+// implementation, so that the differences measured come from filtering alone (§VIII-B).
 
 #include <Eigen/Geometry>
 #include <array>
@@ -86,6 +87,12 @@ struct SearchOptions {
   Box3 regrasp_region{Eigen::Vector3d(0.35, -0.25, 0.95), Eigen::Vector3d(0.7, 0.25, 1.3)};
   /// Slack of the domain check of a sampled value (line 6 of Alg. 2).
   double domain_tolerance = 1e-6;
+  /// SAF only, ours (not in Algorithm 2): after an instance passes IK and collision, prune it
+  /// when no instance of the next action lies inside the filtered domains, instead of
+  /// exploring it (a configuration and a path) and then rejecting all of those instances at
+  /// line 6. Never changes the solution found, only the configurations spent; false gives
+  /// the paper's algorithm exactly.
+  bool lookahead = true;
   /// Options of FilterDomainList at every step (SAF only).
   FilterOptions filter;
   /// Let each filtering skip the LP components an earlier one of this search left at their

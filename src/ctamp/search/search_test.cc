@@ -372,6 +372,48 @@ TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
   EXPECT_GE(saf.steps[1].after.X_WO[1].translation().y(), 0.1 - 0.011);
 }
 
+// The look-ahead prunes an instance when no instance of the next action lies inside the
+// filtered domains: here the right TCP's angle must lie in [0.1, 0.3] (bounds, not IK), which
+// only a few placement angles of cup2 allow with the 3 grasp angles of the right pick. Without
+// the look-ahead SAF explores move_away after every other placement and then rejects all
+// three grasps at line 6; with it, move_away is pruned. Same solution, fewer configurations.
+TEST(SearchTest, SafLookAheadPrunesWhenTheNextActionHasNoInstanceInsideTheDomains) {
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "place left_hand top table Oz1 cup2\n"
+      "move_away left_hand\n"
+      "pick right_hand top Oz1 cup2\n");
+  class NarrowRight final : public KinematicBounds {
+   public:
+    LinearBounds Linearize(Arm arm, std::string_view, const Box3&) const override {
+      LinearBounds b;
+      b.feasible = true;
+      b.m_lo = arm == Arm::kRight ? 0.1 : -4 * kPi;
+      b.m_hi = arm == Arm::kRight ? 0.3 : 4 * kPi;
+      return b;
+    }
+  } bounds;
+  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+  f.problem.network = &network;
+  f.problem.bounds = &bounds;
+  SearchOptions options = DfsOptions(3, 40);
+  options.algorithm = Algorithm::kSaf;
+  options.lookahead = false;
+  const SearchResult plain = Search(f.problem, options);
+  options.lookahead = true;
+  const SearchResult ahead = Search(f.problem, options);
+  ASSERT_EQ(plain.summary.outcome, SearchOutcome::kSolved) << plain.summary.BriefReport();
+  ASSERT_EQ(ahead.summary.outcome, SearchOutcome::kSolved) << ahead.summary.BriefReport();
+  ASSERT_EQ(plain.steps.size(), ahead.steps.size());
+  for (std::size_t i = 0; i < plain.steps.size(); ++i) {
+    EXPECT_EQ(plain.steps[i].instance, ahead.steps[i].instance);
+  }
+  EXPECT_GT(plain.summary.rejected_domain, 0);
+  EXPECT_LT(ahead.summary.rejected_domain, plain.summary.rejected_domain);
+  EXPECT_GT(ahead.summary.rejected_filter, plain.summary.rejected_filter);
+  EXPECT_LT(ahead.summary.configs, plain.summary.configs);
+}
+
 // SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more
 // configurations, and returns DFS's solution (DESIGN.md, history-independent randomness): on
 // random reachability regions and random path failures that depend only on the two
