@@ -54,11 +54,11 @@ strip() { cut -d, -f1-6,11,12 "$1"; }
 diff <(strip "$tmp/stacking/runs.csv") <(strip "$tmp/stacking-1/runs.csv") >/dev/null ||
   fail "stacking: rows differ between --jobs 2 and --jobs 1 with the same seed"
 
-# The instance order (seeded per run unless --fixed-order) and IK alternatives are recorded.
-expect_exit 0 experiment stacking --out "$tmp/stacking-fixed" "${small[@]}" --fixed-order --ik-alternatives 4 --no-plot
-check_dir "$tmp/stacking-fixed" stacking
-json_check "$tmp/stacking-fixed/summary.json" "j['shuffle_instances'] is False and j['ik_alternatives'] == 4"
-json_check "$tmp/stacking/summary.json" "j['shuffle_instances'] is True and j['ik_alternatives'] == 0"
+# The instance order (fixed unless --seeded-order), IK alternatives and look-ahead are recorded.
+expect_exit 0 experiment stacking --out "$tmp/stacking-seeded" "${small[@]}" --seeded-order --ik-alternatives 4 --no-lookahead --no-plot
+check_dir "$tmp/stacking-seeded" stacking
+json_check "$tmp/stacking-seeded/summary.json" "j['shuffle_instances'] is True and j['ik_alternatives'] == 4 and j['lookahead'] is False"
+json_check "$tmp/stacking/summary.json" "j['shuffle_instances'] is False and j['ik_alternatives'] == 0 and j['lookahead'] is True"
 expect_exit 2 experiment stacking --out "$tmp/x" --ik-alternatives -1
 
 # Plots, when matplotlib is present.

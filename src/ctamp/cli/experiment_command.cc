@@ -237,9 +237,9 @@ void AddExperimentCommand(CLI::App& app) {
   sub->add_flag("--no-lookahead{false}", args->options.search.lookahead,
                 "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
                 "action has no instance inside the domains");
-  sub->add_flag("--fixed-order{false}", args->options.shuffle_instances,
-                "every run draws the instances in the same order (the unshifted Halton "
-                "sequences) instead of one seeded by its seed");
+  sub->add_flag("--seeded-order", args->options.shuffle_instances,
+                "run r draws every action's instances in an order seeded by seed + r instead of "
+                "the paper's fixed (unshifted Van der Corput / Halton) order");
   sub->add_option("--repeats", args->scaling.repeats, "filter-scaling: timed repeats (median)")
       ->capture_default_str();
   sub->add_option("--max-actions", args->scaling.max_actions, "filter-scaling: longest sequence")

@@ -37,10 +37,12 @@ struct ExperimentOptions {
   /// machine's speed or load, so the same seed gives the same runs anywhere. 0: time only.
   /// >= 0. The time limit search.path_time_limit_s still applies as a safety net.
   std::int64_t path_checks = 200000;
-  /// Run r also seeds the order of the instances of every action with seed + r
-  /// (SearchOptions::instance_seed), as the paper's random sampling: otherwise every run
-  /// would try the same placements first, the centre of each region. The same for DFS and SAF.
-  bool shuffle_instances = true;
+  /// false (default): every run draws each action's instances in the same, unshifted
+  /// low-discrepancy order (instance seed 0), as the paper's "deterministic uniform sampling
+  /// procedure based on Van der Corput sequences" (§III-A); runs differ in their objects'
+  /// poses only. true: run r also seeds that order with seed + r
+  /// (SearchOptions::instance_seed). The same for DFS and SAF.
+  bool shuffle_instances = false;
   /// Search options other than algorithm, seed, max_configs and time_limit_s (sample counts of
   /// Table I, path budget, filter). Smoothing is off by default: the paper's times exclude it
   /// and the experiment compares searches.

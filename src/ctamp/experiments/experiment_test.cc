@@ -178,11 +178,12 @@ TEST_P(ExperimentRunTest, SameSeedGivesSameRecordsWithAnyNumberOfJobs) {
   }
 }
 
-TEST_F(ExperimentRunTest, EachRunSeedsItsInstanceOrderUnlessTheOrderIsFixed) {
+TEST_F(ExperimentRunTest, TheInstanceOrderIsFixedUnlessEachRunSeedsIt) {
   ExperimentOptions o = SmallOptions(1);
-  const ExperimentResult shuffled = RunExperiment(*setup_, ExperimentKind::kPickPlace, o);
-  o.shuffle_instances = false;
+  EXPECT_FALSE(o.shuffle_instances);  // the paper's deterministic order by default
   const ExperimentResult fixed = RunExperiment(*setup_, ExperimentKind::kPickPlace, o);
+  o.shuffle_instances = true;
+  const ExperimentResult shuffled = RunExperiment(*setup_, ExperimentKind::kPickPlace, o);
   EXPECT_EQ(SummaryJson(shuffled)["shuffle_instances"], true);
   EXPECT_EQ(SummaryJson(fixed)["shuffle_instances"], false);
   ASSERT_EQ(shuffled.records.size(), fixed.records.size());

@@ -44,7 +44,7 @@ Eigen::VectorXd HaltonPoint(std::uint64_t index, int dims);
 std::vector<Eigen::VectorXd> Halton(int n, int dims, const SequenceOptions& options = {});
 
 /// n angles in [-pi, pi) in Van der Corput (base 2) order, so that the first few already
-/// spread: 0, -pi/2, pi/2, -3pi/4, ... For the θ of pick and stack (Table I: 10).
+/// spread: 0, -pi/2, pi/2, -3pi/4, ... For the θ of pick and stack (Table I: 10; SearchOptions).
 /// @throws InputError when n < 0 or offset + n overflows.
 std::vector<double> SampleAngles(int n, const SequenceOptions& options = {});
 

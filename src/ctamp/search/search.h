@@ -50,8 +50,10 @@ std::string_view ToString(SearchOutcome o);
 struct SearchOptions {
   /// DFS or SAF.
   Algorithm algorithm = Algorithm::kSaf;
-  /// Instances of pick and pick_regrasp: grasp angles θ (Table I: 10).
-  int pick_samples = 10;
+  /// Instances of pick and pick_regrasp: grasp angles θ. Table I gives 10 as an order of
+  /// magnitude; 36 (about 10° apart, near the maps' 0.1 rad) because 10 loses solutions on
+  /// side grasps, whose feasible angles at a stack span less than 36° (docs/RESULTS.md).
+  int pick_samples = 36;
   /// Instances of stack when orientations need not match: θ (Table I: 10). With
   /// stack_same_orientation the pose is determined and there is one instance.
   int stack_samples = 10;
