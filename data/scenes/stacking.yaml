@@ -1,9 +1,11 @@
 # Stacking cups (§VIII, Experiment 2, Fig. 14): move one cup on the table, then stack the two
 # others on it with the same orientation (the cups have handles). The cups are grasped from the
 # side (as Justin does in Fig. 1), high enough (delta 0.08) for the hand to clear the rim of the
-# cup below, and nest only 2 cm (stack_height 0.07). Kinematically constrained: a side grasp
-# fixes the approach direction, which the left arm can take only in a narrow range towards the
-# far side of the table, so the first cup's pose decides whether the stacks are reachable.
+# cup below, and nest only 2 cm (stack_height 0.07). The pile is built in `stack_area`, a
+# 20 x 40 cm area at the far left of the table, where the left arm stacks near full extension
+# as Justin does in Fig. 1. Kinematically constrained: a side grasp fixes the approach
+# direction, which the left arm can take there only in a narrow range, so the first cup's pose
+# decides whether the stacks are reachable.
 # Format: docs/formats/scene.md. Units: metres, radians.
 name: stacking
 bodies:
@@ -18,6 +20,10 @@ locations:
     body: table
     position: [0.80, 0.00]
     size: [0.62, 1.52]
+  stack_area:
+    body: table
+    position: [0.95, 0.25]
+    size: [0.20, 0.40]
   tray:
     body: tray
     position: [0.70, -0.45]

@@ -45,7 +45,7 @@ done
 expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps" --json
 json_check "$tmp/out" "j['outcome'] == 'rejected' and j['configs'] == 0 and j['culprit_action'] == 0 and j['culprit_finals']"
 expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps"
-grep -q "culprit: the final goals (lines 11, 12)" "$tmp/out" || fail "text output lacks the final-goal culprit"
+grep -q "culprit: the final goals (lines 12, 13)" "$tmp/out" || fail "text output lacks the final-goal culprit"
 { grep -v cup3 "$src/data/sequences/stacking.txt"; echo "final cup3 2.0"; } >"$tmp/unmoved.txt"
 for algorithm in saf dfs; do
   expect_exit 1 solve --scene stacking --sequence "$tmp/unmoved.txt" --algorithm $algorithm --maps "$maps" --json

@@ -29,10 +29,21 @@ double ToClp(double v) {
 constexpr std::size_t kMaxPooled = 64;
 thread_local std::vector<std::unique_ptr<ClpSimplex>> t_simplex_pool;
 
+// CLP draws from its model's random number generator (perturbation, tie-breaks) and that
+// state survives loadProblem, so a reused ClpSimplex would solve a degenerate LP along another
+// path than a new one, and the filter's bounds would depend on what the thread solved before
+// (by the bound tolerance; reasoner/load_test found it). A reused one gets a new one's
+// generator back.
+const CoinThreadRandom& FreshGenerator() {
+  static const CoinThreadRandom generator = ClpSimplex().mutableRandomNumberGenerator();
+  return generator;
+}
+
 std::unique_ptr<ClpSimplex> TakeSimplex() {
   if (!t_simplex_pool.empty()) {
     std::unique_ptr<ClpSimplex> s = std::move(t_simplex_pool.back());
     t_simplex_pool.pop_back();
+    s->mutableRandomNumberGenerator() = FreshGenerator();
     return s;
   }
   auto s = std::make_unique<ClpSimplex>();
