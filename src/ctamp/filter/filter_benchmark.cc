@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -173,12 +174,13 @@ const char* VariantName(int v) {
   return kNames[v];
 }
 
-// A search step: action 1's TCP (a pick) fixed at the centre of its filtered box.
-Domain SearchStep(const ConstraintNetwork& net, const Domain& filtered) {
+// A search step: action 1's TCP (a pick) fixed at a point of its filtered box, by default the
+// centre (`at` 0.5 of each interval).
+Domain SearchStep(const ConstraintNetwork& net, const Domain& filtered, double at = 0.5) {
   Domain d = filtered;
   for (int v : net.actions.at(0).tcp) {
-    const double mid = 0.5 * (d.lo[v] + d.hi[v]);
-    d.lo[v] = d.hi[v] = mid;
+    const double point = d.lo[v] + at * (d.hi[v] - d.lo[v]);
+    d.lo[v] = d.hi[v] = point;
   }
   return d;
 }
@@ -275,7 +277,23 @@ void StackingSequence(benchmark::State& state) {
       state.SkipWithError("initial filtering inconsistent");
       return;
     }
-    start = {SearchStep(net, start[0])};
+    // The first step that is consistent (a search step that fails at once would time only
+    // the inconsistency exit): the centre of the first surviving domain's box, else a
+    // quarter or three quarters along it, else the next domain.
+    std::optional<Domain> step;
+    for (const Domain& d : start) {
+      for (const double at : {0.5, 0.25, 0.75}) {
+        DomainList probe{SearchStep(net, d, at)};
+        if (!step && FilterDomainList(net, map, options, &probe).consistent()) {
+          step = SearchStep(net, d, at);
+        }
+      }
+    }
+    if (!step) {
+      state.SkipWithError("no consistent search step");
+      return;
+    }
+    start = {*step};
   }
   FilterSummary last;
   for (auto _ : state) {
