@@ -280,15 +280,17 @@ void StackingSequence(benchmark::State& state) {
     // The first step that is consistent (a search step that fails at once would time only
     // the inconsistency exit): the centre of the first surviving domain's box, else a
     // quarter or three quarters along it, else the next domain.
-    std::optional<Domain> step;
-    for (const Domain& d : start) {
-      for (const double at : {0.5, 0.25, 0.75}) {
-        DomainList probe{SearchStep(net, d, at)};
-        if (!step && FilterDomainList(net, map, options, &probe).consistent()) {
-          step = SearchStep(net, d, at);
+    const auto first_consistent_step = [&]() -> std::optional<Domain> {
+      for (const Domain& d : start) {
+        for (const double at : {0.5, 0.25, 0.75}) {
+          const Domain step = SearchStep(net, d, at);
+          DomainList probe{step};
+          if (FilterDomainList(net, map, options, &probe).consistent()) return step;
         }
       }
-    }
+      return std::nullopt;
+    };
+    const std::optional<Domain> step = first_consistent_step();
     if (!step) {
       state.SkipWithError("no consistent search step");
       return;

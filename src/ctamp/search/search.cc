@@ -217,23 +217,30 @@ class SearchRun {
     return true;
   }
 
+  // The instances of action `depth` drawn from `state` (Table I's counts, the run's order;
+  // nullopt where instance k does not exist), for the search and its look-ahead alike.
+  int CountInstances(int depth, const SymbolicGeometricState& state) const {
+    return InstanceCount(*problem_.scene, state, problem_.sequence->actions[depth], options_,
+                         finals_.at_action[depth]);
+  }
+  std::optional<Instance> DrawInstance(int depth, const SymbolicGeometricState& state,
+                                       int k) const {
+    return MakeInstance(*problem_.scene, state, problem_.sequence->actions[depth], k, options_,
+                        MakeInstanceShift(options_.instance_seed, depth), finals_.at_action[depth]);
+  }
+
   // The look-ahead of SAF (ours, not the paper's; SearchOptions::lookahead): whether some
   // instance of action `depth` lies inside the domains of the node reached before it. Its
   // instances are a finite set fixed by the state (Table I's resolution), so when none lies
   // inside, line 6 of Algorithm 2 would reject every one of them there: the branch is dead
   // whatever IK, collisions or paths say, and pruning it now saves its configuration and path.
   bool HasInstanceInside(int depth, const Node& node) const {
-    const Sequence& sequence = *problem_.sequence;
-    if (depth == static_cast<int>(sequence.actions.size())) return true;
+    if (depth == static_cast<int>(problem_.sequence->actions.size())) return true;
     const ActionVariables& vars = problem_.network->actions[depth];
     if (!HasAssignedVariables(vars)) return true;
-    const Action& action = sequence.actions[depth];
-    const std::optional<double> final_angle = finals_.at_action[depth];
-    const int count = InstanceCount(*problem_.scene, node.state, action, options_, final_angle);
-    const InstanceShift shift = MakeInstanceShift(options_.instance_seed, depth);
+    const int count = CountInstances(depth, node.state);
     for (int k = 0; k < count; ++k) {
-      const std::optional<Instance> instance =
-          MakeInstance(*problem_.scene, node.state, action, k, options_, shift, final_angle);
+      const std::optional<Instance> instance = DrawInstance(depth, node.state, k);
       if (instance && InsideDomains(node.state, *instance, vars, node.domains, nullptr)) {
         return true;
       }
@@ -246,13 +253,10 @@ class SearchRun {
     if (depth == static_cast<int>(sequence.actions.size())) return true;
     const Action& action = sequence.actions[depth];
     const Arm arm = action.arm;
-    const std::optional<double> final_angle = finals_.at_action[depth];
-    const int count = InstanceCount(*problem_.scene, node.state, action, options_, final_angle);
-    const InstanceShift shift = MakeInstanceShift(options_.instance_seed, depth);
+    const int count = CountInstances(depth, node.state);
     for (int k = 0; k < count; ++k) {
       if (OutOfTime()) return false;
-      const std::optional<Instance> instance =
-          MakeInstance(*problem_.scene, node.state, action, k, options_, shift, final_angle);
+      const std::optional<Instance> instance = DrawInstance(depth, node.state, k);
       if (!instance) continue;
       ++summary_.samples;
 
