@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end test of `ctamp experiment`: bad options exit 2; small runs of every experiment write
 # a well-formed runs.csv and summary.json without false rejections; the same seed gives the same
-# rows (times aside) with 1 or 2 jobs; filter-scaling writes its CSV; plots when matplotlib works.
+# rows (times aside) with 1 or 2 jobs and from `all`; filter-scaling writes its CSV; the progress
+# bar appears on a terminal only; plots when matplotlib works.
 # Usage: bash experiment_test.sh <ctamp binary> <source dir>
 set -u
 ctamp=$1
@@ -60,6 +61,26 @@ check_dir "$tmp/stacking-seeded" stacking
 json_check "$tmp/stacking-seeded/summary.json" "j['shuffle_instances'] is True and j['ik_alternatives'] == 4 and j['lookahead'] is False"
 json_check "$tmp/stacking/summary.json" "j['shuffle_instances'] is False and j['ik_alternatives'] == 0 and j['lookahead'] is True"
 expect_exit 2 experiment stacking --out "$tmp/x" --ik-alternatives -1
+
+# `all`: the six experiments into their folders (the same rows as one by one), then
+# filter-scaling.
+expect_exit 0 experiment all --out "$tmp/all" "${small[@]}" --jobs 2 --no-plot --max-actions 2 --repeats 1
+for name in pick-place stacking fill-glass reject-pick-place reject-stacking reject-fill-glass; do
+  check_dir "$tmp/all/$name" "$name"
+  diff <(strip "$tmp/$name/runs.csv") <(strip "$tmp/all/$name/runs.csv") >/dev/null ||
+    fail "all: $name rows differ from the experiment run alone"
+done
+[ -s "$tmp/all/filter-scaling/filter_scaling.csv" ] || fail "all: no filter-scaling CSV"
+
+# The progress bar: drawn when stderr is a terminal (script(1), from Debian's essential
+# bsdutils, gives the command one), never into a file.
+tty_args="experiment pick-place --out $tmp/tty --runs 2 --seed 5 --place-samples 40 --max-configs 40 --no-plot"
+expect_exit 0 $tty_args
+grep -q $'\r' "$tmp/err" && fail "progress bar written to a file"
+if command -v script >/dev/null; then
+  script -qec "'$ctamp' $tty_args" /dev/null >"$tmp/tty.out" 2>&1 || fail "experiment under script(1) failed"
+  grep -q "experiment pick-place \[.*100% 4/4" "$tmp/tty.out" || fail "no progress bar on a terminal"
+fi
 
 # Plots, when matplotlib is present.
 py=python3
