@@ -77,8 +77,8 @@ struct Problem {
   std::string name;
   std::string domain;
   std::vector<TypedName> objects;
-  std::vector<Atom> init;           ///< ground atoms
-  std::vector<Conjunction> goal;    ///< DNF over ground literals
+  std::vector<Atom> init;         ///< ground atoms
+  std::vector<Conjunction> goal;  ///< DNF over ground literals
 };
 
 /// Parses a domain. @throws InputError(file, line, "column C: ...", what) for a syntax error
@@ -124,15 +124,29 @@ struct GroundGoal {
 /// plans read as the files do.
 struct GroundTask {
   std::vector<std::string> atoms;
-  std::vector<int> init;  ///< the atoms true initially, sorted
+  std::vector<int> init;         ///< the atoms true initially, sorted
   std::vector<GroundGoal> goal;  ///< disjunction; empty: unsatisfiable
   std::vector<GroundAction> actions;
 };
 
+/// What grounding did: counts for tests and reports.
+struct GroundSummary {
+  int static_predicates = 0;       ///< predicates no action changes, evaluated while grounding
+  long long bindings_visited = 0;  ///< partial bindings tried, one per (parameter, object) step
+  int unreachable_actions = 0;     ///< ground actions dropped by the reachability check
+};
+
 /// Grounds a problem: every action schema instantiated with every type-correct binding whose
 /// static preconditions (predicates no action changes) and equalities hold in the initial
-/// state; each precondition disjunct becomes its own ground action. Duplicates are removed.
-GroundTask Ground(const Domain& domain, const Problem& problem);
+/// state; each precondition disjunct becomes its own ground action. Bindings are built parameter
+/// by parameter, each static literal checked as soon as its parameters are bound, so that the
+/// work follows the static facts rather than the cross product of the parameters' objects.
+/// Static atoms are decided here and are not in GroundTask::atoms. Ground actions whose
+/// preconditions cannot all become true, even ignoring deletes, are dropped, and so are the atoms
+/// that can never hold (a negative precondition or goal on one is true, a positive one drops the
+/// action or goal disjunct). Duplicates are removed. Actions are ordered by schema, then by their
+/// arguments in declaration order (the domain's constants, then the problem's objects).
+GroundTask Ground(const Domain& domain, const Problem& problem, GroundSummary* summary = nullptr);
 
 /// One step of a plan file.
 struct PlanStep {

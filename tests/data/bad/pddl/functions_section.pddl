@@ -1,0 +1,4 @@
+(define (domain blocksworld)
+  (:requirements :strips)
+  (:predicates (clear ?x))
+  (:functions (total-cost)))

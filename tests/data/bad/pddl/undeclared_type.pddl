@@ -1,0 +1,4 @@
+(define (domain blocksworld)
+  (:requirements :strips :typing)
+  (:types block)
+  (:predicates (on ?x - block ?y - blok)))

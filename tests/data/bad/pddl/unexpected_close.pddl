@@ -1,0 +1,4 @@
+(define (domain blocksworld)
+  (:requirements :strips)
+  (:predicates (clear ?x)))
+  (:action noop :parameters () :effect ()))

@@ -1,0 +1,3 @@
+(define (domain blocksworld)
+  (:requirements :strips :typing :conditional-effects)
+  (:predicates (clear ?x)))
