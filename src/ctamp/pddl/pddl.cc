@@ -39,6 +39,13 @@ bool IsName(std::string_view s) {
   return std::all_of(s.begin() + 1, s.end(), IsNameChar);
 }
 
+// Words that open a formula: a predicate of that name could never be written in one.
+bool IsReserved(std::string_view s) {
+  return s == "and" || s == "or" || s == "not" || s == "imply" ||
+         std::find(std::begin(kUnsupportedHeads), std::end(kUnsupportedHeads), s) !=
+             std::end(kUnsupportedHeads);
+}
+
 bool IsVariable(std::string_view s) { return s.size() > 1 && s[0] == '?' && IsName(s.substr(1)); }
 
 template <class Range>
@@ -284,6 +291,9 @@ class Reader {
       if (!p.is_list || p.items.empty())
         Fail(p, "expected (predicate ?param ...), found " + Brief(p));
       RequireName(p.items[0], "predicate name");
+      if (IsReserved(p.items[0].atom)) {
+        Fail(p.items[0], "'" + p.items[0].atom + "' is a reserved word, not a predicate name");
+      }
       PredicateDecl decl;
       decl.name = p.items[0].atom;
       decl.line = p.line;

@@ -81,14 +81,23 @@ struct Problem {
   std::vector<Conjunction> goal;  ///< DNF over ground literals
 };
 
-/// Parses a domain. @throws InputError(file, line, "column C: ...", what) for a syntax error
-/// (an unclosed parenthesis names where it opened), an unsupported requirement or construct,
-/// an undeclared type or predicate, a predicate used with the wrong number of arguments, or an
-/// unbound variable.
+/// Parses a domain (docs/formats/pddl.md). Sections may come in any order. An object or
+/// constant argument must be of the predicate's parameter type, and so must a variable in an
+/// effect; in a precondition a variable may be of a wider type (the atom is then false for the
+/// objects outside the predicate's type). Preconditions are normalised to DNF, repeated literals
+/// and disjuncts kept once. @throws InputError(file, line, "column C", what) for a syntax error
+/// (an unclosed parenthesis names where it opened, an unexpected ')'), an unsupported
+/// requirement (the message lists the supported ones) or construct (`forall`, `when`,
+/// `:functions`...: named), an undeclared type, predicate or constant, a predicate used with the
+/// wrong number of arguments, an argument of the wrong type, an unbound variable, a name
+/// declared twice, or a precondition of more than 4096 disjuncts.
 Domain ParseDomain(std::string_view text, const std::filesystem::path& file);
 
-/// Parses a problem against its domain. @throws InputError as ParseDomain, and for a problem of
-/// another domain, an undeclared object, or an argument of the wrong type.
+/// Parses a problem against its domain: objects may repeat a domain constant with its type;
+/// repeated init atoms are kept once; the goal is normalised to DNF over ground literals.
+/// @throws InputError as ParseDomain, and for a problem of another domain, a missing `:domain`
+/// or `:goal`, an undeclared object, an argument of the wrong type, a variable, or a `not` or
+/// `=` in `:init`.
 Problem ParseProblem(std::string_view text, const std::filesystem::path& file,
                      const Domain& domain);
 
@@ -97,7 +106,8 @@ Domain LoadDomain(const std::filesystem::path& file);
 Problem LoadProblem(const std::filesystem::path& file, const Domain& domain);
 
 /// The PDDL text of a domain or problem; ParseDomain(WriteDomain(d)) gives d back (up to
-/// lines and columns).
+/// lines, columns and file). Names are written as stored: a domain made in code round-trips
+/// when its names are lower-case PDDL names (the reader lower-cases).
 std::string WriteDomain(const Domain& domain);
 std::string WriteProblem(const Problem& problem);
 
@@ -105,10 +115,10 @@ std::string WriteProblem(const Problem& problem);
 struct GroundAction {
   std::string name;               ///< the schema's name
   std::vector<std::string> args;  ///< the objects bound to its parameters, in order
-  std::vector<int> pre;           ///< atoms (indices into GroundTask::atoms) that must hold
-  std::vector<int> pre_neg;       ///< atoms that must not hold
-  std::vector<int> add;
-  std::vector<int> del;
+  std::vector<int> pre;           ///< atoms (indices into GroundTask::atoms) that must hold, sorted
+  std::vector<int> pre_neg;       ///< atoms that must not hold, sorted
+  std::vector<int> add;           ///< sorted
+  std::vector<int> del;           ///< sorted, none of them in `add`
 };
 
 /// "(name arg1 arg2 ...)", the plan-file form of a ground action.
@@ -121,11 +131,13 @@ struct GroundGoal {
 };
 
 /// A propositional STRIPS task. Atoms are strings "(predicate arg...)" so that messages and
-/// plans read as the files do.
+/// plans read as the files do. Only atoms that can change and can hold are here (static atoms
+/// were decided while grounding, see Ground). An action applies in a state holding every `pre`
+/// and no `pre_neg` atom; it removes `del`, then adds `add` (the two are disjoint).
 struct GroundTask {
-  std::vector<std::string> atoms;
-  std::vector<int> init;         ///< the atoms true initially, sorted
-  std::vector<GroundGoal> goal;  ///< disjunction; empty: unsatisfiable
+  std::vector<std::string> atoms;  ///< sorted, so indices do not depend on the action order
+  std::vector<int> init;           ///< the atoms true initially, sorted
+  std::vector<GroundGoal> goal;    ///< disjunction; empty: unsatisfiable; {{}}: already true
   std::vector<GroundAction> actions;
 };
 

@@ -359,6 +359,8 @@ TEST(PddlTest, DomainErrorsNameTheConstruct) {
             "d.pddl:1: column 38: section ':predicates' given twice");
   EXPECT_THAT(DomainError("(define (domain d) (:predicates (p) (p ?x)))"),
               HasSubstr("column 38: predicate 'p' declared twice (first at line 1)"));
+  EXPECT_THAT(DomainError("(define (domain d) (:predicates (not ?x)))"),
+              HasSubstr("column 34: 'not' is a reserved word, not a predicate name"));
   EXPECT_THAT(DomainError("(define (domain d) (:derived (p) (q)))"),
               HasSubstr("column 21: unsupported construct ':derived'"));
   EXPECT_THAT(DomainError("(define (domain d) (:action a :parameters () :duration 3))"),
