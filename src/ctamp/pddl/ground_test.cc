@@ -303,10 +303,11 @@ TEST(GroundTest, ThirtyObjectsGroundByFollowingStaticFactsNotTheCrossProduct) {
   EXPECT_EQ(summary.unreachable_actions, 2 * 13 * 8 * 5);
   // at: 8 cups x 11 places in o1; holding: 2 arms x 8 cups x 2 grasps; empty 2; free 11.
   EXPECT_EQ(task.atoms.size(), 88u + 32 + 2 + 11);
-  // The cross product is 2 x 30^5 = 48.6 million bindings; binding parameter by parameter with
-  // the static literals checked early visits under 10 thousand.
-  EXPECT_LT(summary.bindings_visited, 10000);
-  EXPECT_GT(summary.bindings_visited, 2 * 30);
+  // The cross product is 2 x 30^5 = 48.6 million bindings. Bound one parameter at a time, each
+  // static literal checked as soon as it can be, a schema visits 30 arms (2 pass), 2 x 30
+  // places (13 pass reaches), 13 x 30 grasps (39 pass), 39 x 30 orientations (91 pass
+  // allows), 91 x 30 cups (728 pass): 4380.
+  EXPECT_EQ(summary.bindings_visited, 2 * (30 + 2 * 30 + 13 * 30 + 39 * 30 + 91 * 30));
   const GroundAction* pick = Find(task, "(pick left top o1 c1 l1)");
   ASSERT_NE(pick, nullptr);
   EXPECT_THAT(Atoms(task, pick->pre), ElementsAre("(at c1 l1 o1)", "(empty left)"));

@@ -275,9 +275,11 @@ class Reader {
     std::vector<TypedName> out = TypedList(section.items, 1, false, what);
     for (const TypedName& o : out) {
       RequireDeclaredType(types, o);
-      auto it = known->find(o.name);
-      if (it != known->end()) {
-        Fail(At(o), "'" + o.name + "' declared twice (as " + it->second + " and " + o.type + ")");
+      if (known->count(o.name)) {
+        const auto first = std::find_if(out.begin(), out.end(),
+                                        [&](const TypedName& x) { return x.name == o.name; });
+        Fail(At(o),
+             "'" + o.name + "' declared twice (first at line " + std::to_string(first->line) + ")");
       }
       (*known)[o.name] = o.type;
     }
