@@ -296,7 +296,8 @@ struct BadCase {
 TEST(PddlTest, BadFilesGiveTheirLineColumnAndCause) {
   const std::vector<BadCase> cases = {
       {"unclosed_action.pddl", "",
-       ":2: column 1: '(' opened here is never closed (the file ends at line 9)"},
+       ":2: column 1: '(' opened here is never closed (the file ends at line 9); perhaps the '(' "
+       "at line 7, column 19 lacks its ')': line 8 starts left of it"},
       {"unexpected_close.pddl", "", ":4: column 43: unexpected ')': it closes nothing"},
       {"unknown_requirement.pddl", "",
        ":2: column 34: unsupported requirement ':conditional-effects' (supported: :strips "

@@ -27,6 +27,10 @@ std::vector<SExpr> ReadSExprs(std::string_view text, const std::filesystem::path
   int line = 1;
   int column = 1;
   std::size_t i = 0;
+  // For the unclosed-parenthesis message: the innermost list (not a top-level one) still open
+  // when a later line starts left of it, which in an indented file is where a ')' is missing.
+  int suspect_line = 0, suspect_column = 0, suspect_seen_at = 0;
+  int last_token_line = 0;
   auto emit = [&](SExpr expr) {
     if (open.empty()) {
       top.push_back(std::move(expr));
@@ -36,6 +40,17 @@ std::vector<SExpr> ReadSExprs(std::string_view text, const std::filesystem::path
   };
   while (i < text.size()) {
     const char c = text[i];
+    if (!IsBlank(c) && c != ';' && line != last_token_line) {
+      last_token_line = line;
+      for (std::size_t k = open.size(); c != ')' && suspect_line == 0 && k > 1; --k) {
+        const SExpr& list = open[k - 1];
+        if (list.line < line && column < list.column) {
+          suspect_line = list.line;
+          suspect_column = list.column;
+          suspect_seen_at = line;
+        }
+      }
+    }
     if (c == '\n') {
       ++line;
       column = 1;
@@ -74,9 +89,15 @@ std::vector<SExpr> ReadSExprs(std::string_view text, const std::filesystem::path
   }
   if (!open.empty()) {
     const SExpr& unclosed = open.back();
-    throw InputError(
-        file.string(), unclosed.line, Column(unclosed.column),
-        "'(' opened here is never closed (the file ends at line " + std::to_string(line) + ")");
+    std::string hint;
+    if (suspect_line > 0) {
+      hint = "; perhaps the '(' at line " + std::to_string(suspect_line) + ", column " +
+             std::to_string(suspect_column) + " lacks its ')': line " +
+             std::to_string(suspect_seen_at) + " starts left of it";
+    }
+    throw InputError(file.string(), unclosed.line, Column(unclosed.column),
+                     "'(' opened here is never closed (the file ends at line " +
+                         std::to_string(line) + ")" + hint);
   }
   return top;
 }

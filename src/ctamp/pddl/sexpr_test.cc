@@ -62,6 +62,16 @@ TEST(SExprTest, NamesEndAtParenthesesAndComments) {
 TEST(SExprTest, UnclosedParenthesisIsReportedWhereItOpened) {
   EXPECT_EQ(ErrorOf("(define (domain d)\n  (:predicates (p ?x)\n  (:action a))\n"),
             "f.pddl:1: column 1: '(' opened here is never closed (the file ends at line 4)");
+  // In an indented file, a list still open when a later line starts left of it is named too.
+  EXPECT_EQ(ErrorOf("(define (domain d)\n"
+                    "  (:action a\n"
+                    "    :precondition (and (p)\n"
+                    "    :effect (q)))\n"),
+            "f.pddl:1: column 1: '(' opened here is never closed (the file ends at line 5); "
+            "perhaps the '(' at line 3, column 19 lacks its ')': line 4 starts left of it");
+  // Not for lines that start with ')' or continue to the right, nor for top-level lists.
+  EXPECT_EQ(ErrorOf("(a (b\n      c\n   )\n(d\n"),
+            "f.pddl:4: column 1: '(' opened here is never closed (the file ends at line 5)");
   // The innermost list still open is the one named.
   EXPECT_THAT(ErrorOf("(a)\n(b\n  (c d"), StartsWith("f.pddl:3: column 3: '(' opened here"));
 }
