@@ -3,11 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "ctamp/common/error.h"
+#include "ctamp/pddl/sexpr.h"
 
 namespace ctamp::pddl {
 namespace {
@@ -185,6 +188,75 @@ TEST(PddlTest, PreconditionsAreNormalisedToDisjunctiveNormalForm) {
                   "d.pddl");
   EXPECT_EQ(Text(e.actions[0].precondition), "-p ?x | -s");
   EXPECT_EQ(Text({e.actions[0].effect}), "s & -p ?x");
+}
+
+// A random formula over the propositions p0..p4 with and, or, not, imply, nested up to
+// `depth`.
+std::string RandomFormula(std::mt19937* rng, int depth) {
+  const int kind = depth == 0 ? 0 : std::uniform_int_distribution<int>(0, 4)(*rng);
+  if (kind == 0) return "(p" + std::to_string(std::uniform_int_distribution<int>(0, 4)(*rng)) + ")";
+  if (kind == 1) return "(not " + RandomFormula(rng, depth - 1) + ")";
+  if (kind == 2)
+    return "(imply " + RandomFormula(rng, depth - 1) + " " + RandomFormula(rng, depth - 1) + ")";
+  std::string out = kind == 3 ? "(and" : "(or";
+  const int n = std::uniform_int_distribution<int>(0, 3)(*rng);
+  for (int i = 0; i < n; ++i) out += " " + RandomFormula(rng, depth - 1);
+  return out + ")";
+}
+
+// The formula's truth under `value` (bit i: p_i), read straight from the text.
+bool Evaluate(const SExpr& f, unsigned value) {
+  const std::string& op = f.items[0].atom;
+  if (op == "not") return !Evaluate(f.items[1], value);
+  if (op == "imply") return !Evaluate(f.items[1], value) || Evaluate(f.items[2], value);
+  if (op == "and" || op == "or") {
+    bool all = true, any = false;
+    for (std::size_t i = 1; i < f.items.size(); ++i) {
+      const bool v = Evaluate(f.items[i], value);
+      all = all && v;
+      any = any || v;
+    }
+    return op == "and" ? all : any;
+  }
+  return (value >> (op[1] - '0')) & 1u;
+}
+
+bool Evaluate(const std::vector<Conjunction>& dnf, unsigned value) {
+  return std::any_of(dnf.begin(), dnf.end(), [&](const Conjunction& c) {
+    return std::all_of(c.begin(), c.end(), [&](const Literal& l) {
+      return (((value >> (l.atom.predicate[1] - '0')) & 1u) != 0) != l.negated;
+    });
+  });
+}
+
+TEST(PddlTest, NormalFormIsEquivalentToTheFormulaOnRandomFormulas) {
+  std::mt19937 rng(16);
+  int tautologies = 0, contradictions = 0, contingent = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::string formula = RandomFormula(&rng, 4);
+    const Domain d = ParseDomain(
+        "(define (domain r) (:predicates (p0) (p1) (p2) (p3) (p4))"
+        " (:action a :parameters () :precondition " +
+            formula + " :effect ()))",
+        "r.pddl");
+    const std::vector<Conjunction>& dnf = d.actions[0].precondition;
+    const SExpr text = ReadSExprs(formula, "f")[0];
+    int true_count = 0;
+    for (unsigned value = 0; value < 32; ++value) {
+      const bool expected = Evaluate(text, value);
+      ASSERT_EQ(Evaluate(dnf, value), expected) << formula << " under " << value;
+      true_count += expected;
+    }
+    tautologies += true_count == 32;
+    contradictions += true_count == 0;
+    contingent += true_count > 0 && true_count < 32;
+    // And the normal form survives writing.
+    ASSERT_TRUE(Same(ParseDomain(WriteDomain(d), "w.pddl"), d)) << formula;
+  }
+  // The property was exercised on all three kinds of formula.
+  EXPECT_GT(tautologies, 10);
+  EXPECT_GT(contradictions, 5);
+  EXPECT_GT(contingent, 100);
 }
 
 TEST(PddlTest, EmptyAndTrivialFormulas) {
