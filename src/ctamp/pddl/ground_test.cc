@@ -5,6 +5,8 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -313,6 +315,147 @@ TEST(GroundTest, ThirtyObjectsGroundByFollowingStaticFactsNotTheCrossProduct) {
   EXPECT_THAT(Atoms(task, pick->pre), ElementsAre("(at c1 l1 o1)", "(empty left)"));
   EXPECT_EQ(Find(task, "(pick right top o1 c1 l1)"), nullptr);  // the right arm misses l1
   EXPECT_EQ(Find(task, "(pick left side o1 c1 l1)"), nullptr);  // side grasps forbid o1
+}
+
+// The state space read straight from the schemas, without grounding: in each state, every
+// binding of every schema's parameters to objects of their types, each precondition disjunct
+// evaluated on the state (static atoms included) and equality. States are sets of atom texts.
+class LiftedSpace {
+ public:
+  LiftedSpace(const Domain& d, const Problem& p) : d_(d) {
+    for (const TypedName& t : d.types) parent_[t.name] = t.type;
+    objects_ = d.constants;
+    objects_.insert(objects_.end(), p.objects.begin(), p.objects.end());
+    for (const Atom& a : p.init) init_.insert(Text(a, {}));
+    goal_ = p.goal;
+  }
+
+  // Breadth-first: the number of reachable states and the length of a shortest plan (-1: none).
+  std::pair<int, int> Explore() const {
+    std::map<std::set<std::string>, int> depth = {{init_, 0}};
+    std::deque<std::set<std::string>> queue = {init_};
+    int shortest = -1;
+    while (!queue.empty()) {
+      const std::set<std::string> s = queue.front();
+      queue.pop_front();
+      if (shortest < 0 && Holds(goal_, s, {})) shortest = depth[s];
+      for (const ActionSchema& a : d_.actions) {
+        std::map<std::string, std::string> binding;
+        Bindings(a, 0, &binding, [&] {
+          if (!Holds(a.precondition, s, binding)) return;
+          std::set<std::string> next = s;
+          for (const Literal& l : a.effect) {
+            if (l.negated) next.erase(Text(l.atom, binding));
+          }
+          for (const Literal& l : a.effect) {
+            if (!l.negated) next.insert(Text(l.atom, binding));
+          }
+          if (depth.emplace(next, depth[s] + 1).second) queue.push_back(next);
+        });
+      }
+    }
+    return {static_cast<int>(depth.size()), shortest};
+  }
+
+ private:
+  static std::string Text(const Atom& a, const std::map<std::string, std::string>& binding) {
+    std::string out = "(" + a.predicate;
+    for (const std::string& x : a.args) out += " " + (binding.count(x) ? binding.at(x) : x);
+    return out + ")";
+  }
+
+  bool Holds(const std::vector<Conjunction>& dnf, const std::set<std::string>& s,
+             const std::map<std::string, std::string>& binding) const {
+    return std::any_of(dnf.begin(), dnf.end(), [&](const Conjunction& c) {
+      return std::all_of(c.begin(), c.end(), [&](const Literal& l) {
+        bool value;
+        if (l.atom.predicate == "=") {
+          auto arg = [&](const std::string& x) { return binding.count(x) ? binding.at(x) : x; };
+          value = arg(l.atom.args[0]) == arg(l.atom.args[1]);
+        } else {
+          value = s.count(Text(l.atom, binding)) > 0;
+        }
+        return value != l.negated;
+      });
+    });
+  }
+
+  bool IsA(std::string type, const std::string& ancestor) const {
+    while (true) {
+      if (type == ancestor) return true;
+      if (!parent_.count(type)) return false;
+      type = parent_.at(type);
+    }
+  }
+
+  template <class F>
+  void Bindings(const ActionSchema& a, std::size_t i, std::map<std::string, std::string>* binding,
+                const F& f) const {
+    if (i == a.params.size()) {
+      f();
+      return;
+    }
+    for (const TypedName& o : objects_) {
+      if (!IsA(o.type, a.params[i].type)) continue;
+      (*binding)[a.params[i].name] = o.name;
+      Bindings(a, i + 1, binding, f);
+    }
+  }
+
+  const Domain& d_;
+  std::map<std::string, std::string> parent_;
+  std::vector<TypedName> objects_;
+  std::set<std::string> init_;
+  std::vector<Conjunction> goal_;
+};
+
+// The number of states reachable in the ground task, and a shortest plan's length.
+std::pair<int, int> ExploreGround(const GroundTask& task) {
+  std::map<State, int> depth = {{task.init, 0}};
+  std::deque<State> queue = {task.init};
+  int shortest = -1;
+  while (!queue.empty()) {
+    const State s = queue.front();
+    queue.pop_front();
+    if (shortest < 0 && Satisfies(task, s)) shortest = depth[s];
+    for (const GroundAction& a : task.actions) {
+      if (!Applicable(a, s)) continue;
+      State next = Apply(a, s);
+      if (depth.emplace(next, depth[s] + 1).second) queue.push_back(std::move(next));
+    }
+  }
+  return {static_cast<int>(depth.size()), shortest};
+}
+
+TEST(GroundTest, GroundingKeepsTheStateSpaceOfRandomRoomProblems) {
+  const Domain d = LoadDomain(kPddl / "rooms_domain.pddl");
+  std::mt19937 rng(7);
+  const std::vector<std::string> places = {"hall", "r1", "r2", "r3", "r4"};
+  int solvable = 0, unsolvable = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::string init = " (at " + places[std::uniform_int_distribution<int>(0, 4)(rng)] + ")";
+    for (const std::string& a : places) {
+      for (const std::string& b : places) {
+        if (std::bernoulli_distribution(0.35)(rng)) init += " (door " + a + " " + b + ")";
+      }
+      if (a != "hall" && std::bernoulli_distribution(0.2)(rng)) init += " (lit " + a + ")";
+    }
+    const std::string room = places[std::uniform_int_distribution<int>(1, 4)(rng)];
+    const std::string other = places[std::uniform_int_distribution<int>(1, 4)(rng)];
+    const std::string goal = "(or (and (visited " + room + ") (not (lit " + other +
+                             "))) (and (at hall) (lit " + room + ") (lit " + other + ")))";
+    const Problem p = ParseProblem(
+        "(define (problem r) (:domain rooms) (:objects r1 r2 r3 r4 -"
+        " room) (:init" +
+            init + ") (:goal " + goal + "))",
+        "r.pddl", d);
+    const std::pair<int, int> lifted = LiftedSpace(d, p).Explore();
+    const std::pair<int, int> ground = ExploreGround(Ground(d, p));
+    ASSERT_EQ(ground, lifted) << init << " goal " << goal;
+    (lifted.second >= 0 ? solvable : unsolvable) += 1;
+  }
+  EXPECT_GT(solvable, 10);
+  EXPECT_GT(unsolvable, 3);
 }
 
 }  // namespace
