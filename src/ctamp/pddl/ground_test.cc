@@ -249,6 +249,18 @@ TEST(GroundTest, StaticAndEqualityGoalsAreDecidedAtGroundingTime) {
   EXPECT_EQ(ShortestPlanLength(f), 2);
 }
 
+TEST(GroundTest, ActionsWithoutParametersGroundOnce) {
+  const GroundTask task = GroundText(
+      "(define (domain z) (:constants a) (:predicates (on) (s ?x))"
+      " (:action switch :parameters () :precondition (and (not (on)) (s a)) :effect (on))"
+      " (:action never :parameters () :precondition (not (s a)) :effect (on)))",
+      "(define (problem p) (:domain z) (:init (s a)) (:goal (on)))");
+  ASSERT_EQ(task.actions.size(), 1u);  // never: its static precondition is false
+  EXPECT_EQ(PlanText(task.actions[0]), "(switch)");
+  EXPECT_THAT(Atoms(task, task.actions[0].pre_neg), ElementsAre("(on)"));
+  EXPECT_EQ(ShortestPlanLength(task), 1);
+}
+
 // A pick-and-place domain in the untyped STRIPS style, where unary static predicates stand for
 // types: with every parameter ranging over all 30 objects, the cross product is 30^5 per
 // schema; the grounder's work must follow the static facts instead.
