@@ -492,7 +492,6 @@ class Reader {
     RequireName(items[1], "action name");
     ActionSchema action;
     action.name = items[1].atom;
-    action.precondition = {{}};
     action.line = section.line;
     Scope scope{
         .params = &action.params, .objects = constants, .where = "action '" + action.name + "'"};

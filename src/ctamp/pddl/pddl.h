@@ -39,8 +39,8 @@ struct Literal {
 };
 
 /// A conjunction of literals. Preconditions and goals are disjunctions of them (DNF): the reader
-/// accepts `and`, `or` and `not` nested in any way and normalises; an empty disjunction is false,
-/// an empty conjunction true.
+/// accepts `and`, `or`, `not` and `imply` nested in any way and normalises; an empty disjunction
+/// is false, an empty conjunction true.
 using Conjunction = std::vector<Literal>;
 
 /// `(:predicates (name ?p - type ...))`.
@@ -55,7 +55,7 @@ struct PredicateDecl {
 struct ActionSchema {
   std::string name;
   std::vector<TypedName> params;
-  std::vector<Conjunction> precondition;  ///< DNF; {{}} when the action has none
+  std::vector<Conjunction> precondition{Conjunction{}};  ///< DNF; {{}} (true) when it has none
   Conjunction effect;
   int line = 0;
 };

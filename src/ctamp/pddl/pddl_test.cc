@@ -356,6 +356,11 @@ TEST(PddlTest, RoundTripKeepsDisjunctionsFalsehoodAndMixedTypedLists) {
   const std::string made = WriteDomain(code);
   EXPECT_THAT(made, HasSubstr("(:constants u - object v - block)"));
   EXPECT_TRUE(Same(ParseDomain(made, "w.pddl"), code)) << made;
+  // An action made in code is always applicable until given a precondition.
+  code.predicates = {PredicateDecl{.name = "ready"}};
+  code.actions.emplace_back().name = "go";
+  EXPECT_EQ(code.actions[0].precondition.size(), 1u);
+  EXPECT_TRUE(Same(ParseDomain(WriteDomain(code), "w.pddl"), code)) << WriteDomain(code);
 }
 
 struct BadCase {
