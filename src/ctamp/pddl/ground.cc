@@ -44,8 +44,7 @@ std::string AtomText(const std::string& predicate, const std::vector<std::string
 class Grounder {
  public:
   Grounder(const Domain& domain, const Problem& problem, GroundSummary* summary)
-      : domain_(domain), summary_(summary) {
-    for (const TypedName& t : domain.types) parent_[t.name] = t.type;
+      : domain_(domain), hierarchy_(domain), summary_(summary) {
     for (const TypedName& o : domain.constants) AddObject(o);
     for (const TypedName& o : problem.objects) AddObject(o);
     std::set<std::string> changed;
@@ -101,20 +100,10 @@ class Grounder {
     types_.push_back(o.type);
   }
 
-  bool IsA(std::string type, const std::string& ancestor) const {
-    for (std::size_t steps = 0; steps <= parent_.size() + 1; ++steps) {
-      if (type == ancestor) return true;
-      auto it = parent_.find(type);
-      if (it == parent_.end()) return false;
-      type = it->second;
-    }
-    return false;
-  }
-
   std::vector<int> ObjectsOfType(const std::string& type) const {
     std::vector<int> out;
     for (std::size_t o = 0; o < names_.size(); ++o) {
-      if (IsA(types_[o], type)) out.push_back(static_cast<int>(o));
+      if (hierarchy_.IsA(types_[o], type)) out.push_back(static_cast<int>(o));
     }
     return out;
   }
@@ -249,8 +238,8 @@ class Grounder {
   }
 
   const Domain& domain_;
+  const TypeHierarchy hierarchy_;
   GroundSummary* summary_;
-  std::map<std::string, std::string> parent_;
   std::vector<std::string> names_, types_;
   std::unordered_map<std::string, int> index_;
   std::set<std::string> static_;

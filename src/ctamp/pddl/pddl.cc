@@ -86,28 +86,6 @@ void AppendUnique(Conjunction conjunction, std::vector<Conjunction>* dnf) {
   dnf->push_back(std::move(conjunction));
 }
 
-/// The type hierarchy of a domain: each declared type's parent ("object" at the top).
-class TypeTable {
- public:
-  explicit TypeTable(const Domain& domain) {
-    for (const TypedName& t : domain.types) parent_[t.name] = t.type;
-  }
-  bool Declared(const std::string& type) const { return type == "object" || parent_.count(type); }
-  /// Whether `type` is `ancestor` or below it. Guarded against cycles (a domain made in code).
-  bool IsA(std::string type, const std::string& ancestor) const {
-    for (std::size_t steps = 0; steps <= parent_.size() + 1; ++steps) {
-      if (type == ancestor) return true;
-      auto it = parent_.find(type);
-      if (it == parent_.end()) return false;
-      type = it->second;
-    }
-    return false;
-  }
-
- private:
-  std::map<std::string, std::string> parent_;
-};
-
 /// What a formula's names may refer to: the action's parameters (none in a problem), and the
 /// objects (the domain's constants, with the problem's objects in a problem).
 struct Scope {
@@ -121,7 +99,7 @@ enum class Use { kCondition, kEffect, kInit };
 
 class Reader {
  public:
-  Reader(const std::filesystem::path& file) : file_(file) {}
+  explicit Reader(const std::filesystem::path& file) : file_(file) {}
 
   [[noreturn]] void Fail(const SExpr& at, const std::string& what) const {
     throw InputError(file_.string(), at.line, "column " + std::to_string(at.column), what);
@@ -232,7 +210,7 @@ class Reader {
     }
   }
 
-  void RequireDeclaredType(const TypeTable& types, const TypedName& n) const {
+  void RequireDeclaredType(const TypeHierarchy& types, const TypedName& n) const {
     if (!types.Declared(n.type)) {
       throw InputError(file_.string(), n.line, "column " + std::to_string(n.column),
                        "undeclared type '" + n.type + "' of '" + n.name + "'");
@@ -269,7 +247,7 @@ class Reader {
     return out;
   }
 
-  std::vector<TypedName> Objects(const SExpr& section, const TypeTable& types,
+  std::vector<TypedName> Objects(const SExpr& section, const TypeHierarchy& types,
                                  const std::string& what,
                                  std::map<std::string, std::string>* known) const {
     std::vector<TypedName> out = TypedList(section.items, 1, false, what);
@@ -286,7 +264,7 @@ class Reader {
     return out;
   }
 
-  std::vector<PredicateDecl> Predicates(const SExpr& section, const TypeTable& types) const {
+  std::vector<PredicateDecl> Predicates(const SExpr& section, const TypeHierarchy& types) const {
     std::vector<PredicateDecl> out;
     for (std::size_t k = 1; k < section.items.size(); ++k) {
       const SExpr& p = section.items[k];
@@ -312,7 +290,7 @@ class Reader {
   }
 
   std::vector<TypedName> Parameters(const std::vector<SExpr>& items, std::size_t begin,
-                                    const TypeTable& types) const {
+                                    const TypeHierarchy& types) const {
     std::vector<TypedName> params = TypedList(items, begin, true, "parameter");
     for (std::size_t i = 0; i < params.size(); ++i) {
       RequireDeclaredType(types, params[i]);
@@ -533,7 +511,7 @@ class Reader {
 
   const std::filesystem::path& file_;
   const std::vector<PredicateDecl>* predicates_ = nullptr;
-  const TypeTable* types_ = nullptr;
+  const TypeHierarchy* types_ = nullptr;
 };
 
 std::string ReadText(const std::filesystem::path& file, std::string_view kind) {
@@ -591,6 +569,24 @@ std::string WriteDnf(const std::vector<Conjunction>& dnf, const std::string& ind
 
 }  // namespace
 
+TypeHierarchy::TypeHierarchy(const Domain& domain) {
+  for (const TypedName& t : domain.types) parent_[t.name] = t.type;
+}
+
+bool TypeHierarchy::Declared(std::string_view type) const {
+  return type == "object" || parent_.find(type) != parent_.end();
+}
+
+bool TypeHierarchy::IsA(std::string_view type, std::string_view ancestor) const {
+  for (std::size_t steps = 0; steps <= parent_.size() + 1; ++steps) {
+    if (type == ancestor) return true;
+    auto it = parent_.find(type);
+    if (it == parent_.end()) return false;
+    type = it->second;
+  }
+  return false;
+}
+
 Domain ParseDomain(std::string_view text, const std::filesystem::path& file) {
   Reader reader(file);
   Domain domain;
@@ -612,7 +608,7 @@ Domain ParseDomain(std::string_view text, const std::filesystem::path& file) {
   if (once.count(":requirements"))
     domain.requirements = reader.Requirements(*once[":requirements"]);
   if (once.count(":types")) domain.types = reader.Types(*once[":types"]);
-  const TypeTable types(domain);
+  const TypeHierarchy types(domain);
   std::map<std::string, std::string> constants;
   if (once.count(":constants")) {
     domain.constants = reader.Objects(*once[":constants"], types, "constant", &constants);
@@ -658,7 +654,7 @@ Problem ParseProblem(std::string_view text, const std::filesystem::path& file,
                                 domain.file.string() + ") is '" + domain.name + "'");
   }
   if (once.count(":requirements")) (void)reader.Requirements(*once[":requirements"]);
-  const TypeTable types(domain);
+  const TypeHierarchy types(domain);
   Scope scope{.where = "the problem"};
   for (const TypedName& c : domain.constants) scope.objects[c.name] = c.type;
   if (once.count(":objects")) {

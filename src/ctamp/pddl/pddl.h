@@ -9,6 +9,8 @@
 // Names are case-insensitive in PDDL: the reader lower-cases every name it stores.
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -79,6 +81,19 @@ struct Problem {
   std::vector<TypedName> objects;
   std::vector<Atom> init;         ///< ground atoms
   std::vector<Conjunction> goal;  ///< DNF over ground literals
+};
+
+/// A domain's type hierarchy, built once for type tests (the reader and the grounder use it).
+class TypeHierarchy {
+ public:
+  explicit TypeHierarchy(const Domain& domain);
+  /// Whether `type` is `object` or declared in the domain's `:types`.
+  bool Declared(std::string_view type) const;
+  /// Whether `type` is `ancestor` or below it. Terminates on a cyclic hierarchy made in code.
+  bool IsA(std::string_view type, std::string_view ancestor) const;
+
+ private:
+  std::map<std::string, std::string, std::less<>> parent_;
 };
 
 /// Parses a domain (docs/formats/pddl.md). Sections may come in any order. An object or

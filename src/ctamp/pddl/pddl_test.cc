@@ -168,6 +168,23 @@ TEST(PddlTest, TypesFormAHierarchyDeclaredInAnyOrder) {
               HasSubstr("unsupported construct 'either'"));
 }
 
+TEST(PddlTest, TypeHierarchyAnswersSubtypeQuestions) {
+  const Domain d = LoadDomain(kPddl / "rooms_domain.pddl");
+  const TypeHierarchy types(d);
+  EXPECT_TRUE(types.IsA("room", "place"));
+  EXPECT_TRUE(types.IsA("room", "object"));
+  EXPECT_TRUE(types.IsA("place", "place"));
+  EXPECT_FALSE(types.IsA("place", "room"));
+  EXPECT_FALSE(types.IsA("room", "corridor"));
+  EXPECT_TRUE(types.Declared("object"));
+  EXPECT_TRUE(types.Declared("corridor"));
+  EXPECT_FALSE(types.Declared("kitchen"));
+  Domain cyclic;  // only code can make one; the reader refuses it
+  cyclic.types = {TypedName{.name = "a", .type = "b"}, TypedName{.name = "b", .type = "a"}};
+  EXPECT_FALSE(TypeHierarchy(cyclic).IsA("a", "object"));
+  EXPECT_TRUE(TypeHierarchy(cyclic).IsA("a", "b"));
+}
+
 TEST(PddlTest, PreconditionsAreNormalisedToDisjunctiveNormalForm) {
   const Domain d = ParseDomain(
       WithPredicates("  (:action a :parameters (?x - box ?y - thing)\n"
