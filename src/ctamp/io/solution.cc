@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "ctamp/common/atomic_file.h"
 #include "ctamp/common/error.h"
 
 namespace ctamp {
@@ -114,16 +115,7 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
 }
 
 void WriteJsonFile(const std::filesystem::path& file, const nlohmann::json& json) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(file.string(), 0, "", "cannot open for writing");
-    out << json.dump(2) << '\n';
-    if (!out) throw InputError(file.string(), 0, "", "write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw InputError(file.string(), 0, "", "cannot rename into place: " + ec.message());
+  WriteFileAtomically(file, json.dump(2) + "\n");
 }
 
 }  // namespace ctamp

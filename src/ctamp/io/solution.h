@@ -37,8 +37,8 @@ nlohmann::json SummaryCountsToJson(const SearchSummary& summary);
 /// the counts, and no steps.
 nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult& result);
 
-/// Writes `json` to `file` (pretty-printed, newline-terminated) through a temporary file
-/// renamed into place.
+/// Writes `json` to `file` (pretty-printed, newline-terminated) through WriteFileAtomically
+/// (common/atomic_file.h).
 /// @throws InputError when the file cannot be written.
 void WriteJsonFile(const std::filesystem::path& file, const nlohmann::json& json);
 

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "ctamp/collision/fcl_world.h"
+#include "ctamp/common/atomic_file.h"
 #include "ctamp/common/error.h"
 #include "ctamp/viz/viewer_bundle.h"
 
@@ -371,16 +372,7 @@ ViewerSummary WriteViewer(const std::filesystem::path& out, const ViewerInputs& 
   ViewerSummary summary;
   const std::string html = ViewerHtml(ViewerData(inputs, options, &summary));
   summary.html_bytes = html.size();
-  const std::filesystem::path tmp = out.string() + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary);
-    if (!file) throw InputError(out.string(), 0, "", "cannot open for writing");
-    file << html;
-    if (!file) throw InputError(out.string(), 0, "", "write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, out, ec);
-  if (ec) throw InputError(out.string(), 0, "", "cannot rename into place: " + ec.message());
+  WriteFileAtomically(out, html);
   return summary;
 }
 
