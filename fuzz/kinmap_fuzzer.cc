@@ -2,11 +2,15 @@
 // any bytes load or throw InputError; anything else (a crash, another exception, a huge
 // allocation) is a bug (docs/RELIABILITY.md, "Fuzzing").
 //
-// A mutated file almost never keeps its declared size and CRC-32 right, so the body parser
+// A mutated file almost never keeps its declared size and checksum right, so the body parser
 // behind them would hardly be reached: each input is also read a second time with the size
-// field and the checksum rewritten to match (docs/formats/kinmap.md).
+// field and the checksum (version 2: CRC-32, otherwise XXH3-64) rewritten to match
+// (docs/formats/kinmap.md).
 
 #include <zlib.h>
+
+#define XXH_INLINE_ALL
+#include <xxhash.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -18,8 +22,8 @@
 
 namespace {
 
-constexpr std::size_t kSizeOffset = 12;  // after the magic (8) and the version (4)
-constexpr std::size_t kChecksumBytes = 4;
+constexpr std::size_t kVersionOffset = 8;  // after the magic
+constexpr std::size_t kSizeOffset = 12;    // after the magic (8) and the version (4)
 
 void ParseOrInputError(const std::string& bytes) {
   try {
@@ -33,13 +37,21 @@ void ParseOrInputError(const std::string& bytes) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
   ParseOrInputError(bytes);
-  if (bytes.size() < kSizeOffset + sizeof(std::uint64_t) + kChecksumBytes) return 0;
+  std::uint32_t version = 0;
+  if (bytes.size() >= kSizeOffset) std::memcpy(&version, bytes.data() + kVersionOffset, 4);
+  const std::size_t checksum_bytes = version == 2 ? 4 : 8;
+  if (bytes.size() < kSizeOffset + sizeof(std::uint64_t) + checksum_bytes) return 0;
   const std::uint64_t total = bytes.size();
   std::memcpy(bytes.data() + kSizeOffset, &total, sizeof(total));
-  const std::size_t body = bytes.size() - kChecksumBytes;
-  const auto crc = static_cast<std::uint32_t>(
-      crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), body));
-  std::memcpy(bytes.data() + body, &crc, sizeof(crc));
+  const std::size_t body = bytes.size() - checksum_bytes;
+  if (version == 2) {
+    const auto crc = static_cast<std::uint32_t>(
+        crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), body));
+    std::memcpy(bytes.data() + body, &crc, sizeof(crc));
+  } else {
+    const std::uint64_t hash = XXH3_64bits(bytes.data(), body);
+    std::memcpy(bytes.data() + body, &hash, sizeof(hash));
+  }
   ParseOrInputError(bytes);
   return 0;
 }

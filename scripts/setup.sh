@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev liburdfdom-dev libfcl-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   coinor-libclp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
+  libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev libxxhash-dev
   python3 python3-matplotlib graphviz
 )
 if [[ ${1:-} == fuzz ]]; then

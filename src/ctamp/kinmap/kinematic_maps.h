@@ -23,9 +23,9 @@
 
 namespace ctamp {
 
-/// The format version Save writes and Load accepts.
-inline constexpr std::uint32_t kKinmapFormatVersion =
-    2;  // 2: the unwrapping cut behind the shoulders
+/// The format version Save writes. Load also reads version 2 (the same layout with a CRC-32
+/// instead of the XXH3-64 checksum); 2: the unwrapping cut behind the shoulders; 3: XXH3-64.
+inline constexpr std::uint32_t kKinmapFormatVersion = 3;
 
 /// The cell grid of one arm: axis-aligned in the world, cell (i, j, k) centred at
 /// resolution * (origin + (i, j, k)) and spanning ± resolution / 2 about its centre, so that the
@@ -124,13 +124,14 @@ class KinematicMaps final : public KinematicBounds {
   /// @throws InputError for an unknown pair or a NaN bound.
   LinearBounds Linearize(Arm arm, std::string_view pair, const Box3& box) const override;
 
-  /// Writes the maps to `path` (docs/formats/kinmap.md) through a temporary file in the same
-  /// folder renamed into place, so that an interrupted write never leaves a loadable file.
+  /// Writes the maps to `path` (docs/formats/kinmap.md, the current version) through
+  /// WriteFileAtomically, so that an interrupted write never leaves a loadable file.
   /// @throws InputError when the file cannot be written.
   void Save(const std::filesystem::path& path) const;
 
-  /// Reads maps written by Save. With a non-empty `expected_identity`, also demands that they
-  /// were built for that robot.
+  /// Reads maps written by Save (format version 2 or 3), memory-mapping the file: the arrays are
+  /// copied out whole, never parsed cell by cell. With a non-empty `expected_identity`, also
+  /// demands that they were built for that robot.
   /// @throws InputError naming the file and what is wrong: missing, not a map file (magic),
   ///         version V not supported, truncated at byte N, checksum mismatch, built for robot
   ///         hash H but the robot is H', or an inconsistent header.
@@ -140,7 +141,7 @@ class KinematicMaps final : public KinematicBounds {
   /// Reads maps from the bytes of a map file, as Load does after reading it; `path` is used in
   /// messages only.
   /// @throws InputError as Load.
-  static KinematicMaps Parse(const std::string& data, const std::filesystem::path& path,
+  static KinematicMaps Parse(std::string_view data, const std::filesystem::path& path,
                              std::string_view expected_identity = {});
 
  private:

@@ -1,16 +1,21 @@
 // KinematicMaps::Save and ::Load: the binary map file of docs/formats/kinmap.md.
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
+
+#define XXH_INLINE_ALL
+#include <xxhash.h>
 
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <numbers>
 #include <sstream>
 
+#include "ctamp/common/atomic_file.h"
 #include "ctamp/common/error.h"
 #include "ctamp/kinmap/kinematic_maps.h"
 
@@ -23,7 +28,9 @@ static_assert(std::endian::native == std::endian::little,
 constexpr char kMagic[8] = {'C', 'T', 'K', 'I', 'N', 'M', 'A', 'P'};
 // magic, version, file size.
 constexpr std::size_t kFixedHeaderBytes = 8 + 4 + 8;
-constexpr std::size_t kChecksumBytes = 4;
+// Version 2 ends in a CRC-32 (zlib), version 3 in an XXH3-64 (xxHash): the same bytes before.
+constexpr std::uint32_t kCrc32Version = 2;
+std::size_t ChecksumBytes(std::uint32_t version) { return version == kCrc32Version ? 4 : 8; }
 // Sanity limits on header counts, so that a corrupted count cannot ask for gigabytes.
 constexpr std::uint32_t kMaxStringBytes = 1 << 16;
 constexpr std::uint32_t kMaxPairs = 1024;
@@ -58,7 +65,7 @@ class Writer {
 
 class Reader {
  public:
-  Reader(const std::string& file, const std::string& data) : file_(file), data_(data) {}
+  Reader(const std::string& file, std::string_view data) : file_(file), data_(data) {}
 
   template <typename T>
   T Get(const char* field) {
@@ -72,7 +79,7 @@ class Reader {
     const auto n = Get<std::uint32_t>(field);
     if (n > kMaxStringBytes) Fail(field, "string length " + std::to_string(n) + " is too large");
     Need(n, field);
-    std::string s = data_.substr(pos_, n);
+    std::string s(data_.substr(pos_, n));
     pos_ += n;
     return s;
   }
@@ -104,16 +111,69 @@ class Reader {
   }
 
   const std::string& file_;
-  const std::string& data_;
+  std::string_view data_;
   std::size_t pos_ = 0;
 };
 
-std::uint32_t Crc32(const char* data, std::size_t size) {
+std::uint64_t Crc32(const char* data, std::size_t size) {
   return static_cast<std::uint32_t>(
       crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), size));
 }
 
-std::string Hex(std::uint32_t v) {
+std::uint64_t Xxh3(const char* data, std::size_t size) { return XXH3_64bits(data, size); }
+
+// Every cell's flag is 0 or 1 and its arc finite and ordered; returns the number of reachable
+// cells, or -1 when some cell is invalid. Branch-free, so that it vectorises: the load of a
+// full map file checks 2.7 million cells.
+std::int64_t CheckCells(const KinematicMap& m) {
+  // Far above any unwrapped angle, and below infinity (NaN fails every comparison).
+  constexpr float kMaxAngle = 1e6f;
+  const std::size_t n = m.reachable.size();
+  const std::uint8_t* flags = m.reachable.data();
+  const float* lo = m.gamma_min.data();
+  const float* hi = m.gamma_max.data();
+  std::uint32_t reachable = 0;
+  std::uint8_t flag_bits = 0;
+  bool arcs_ok = true;
+  for (std::size_t c = 0; c < n; ++c) {
+    reachable += flags[c];
+    flag_bits |= flags[c];
+    arcs_ok &= (lo[c] >= -kMaxAngle) & (hi[c] <= kMaxAngle) & (lo[c] <= hi[c]);
+  }
+  if (flag_bits > 1 || !arcs_ok) return -1;
+  return reachable;
+}
+
+// A read-only view of a whole file: memory-mapped, or empty for an empty file.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw InputError(file, 0, "", "cannot open the kinematic map file");
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) throw InputError(file, 0, "", "read error");
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ == 0) return;
+    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
+    if (p == MAP_FAILED) throw InputError(file, 0, "", "cannot map the file into memory");
+    data_ = static_cast<const char*>(p);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  std::string_view bytes() const { return {data_ == nullptr ? "" : data_, size_}; }
+
+ private:
+  int fd_ = -1;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+std::string Hex(std::uint64_t v) {
   std::ostringstream s;
   s << "0x" << std::hex << v;
   return s.str();
@@ -153,47 +213,20 @@ void KinematicMaps::Save(const std::filesystem::path& path) const {
     }
   }
   std::string& bytes = w.bytes();
-  const std::uint64_t total = bytes.size() + kChecksumBytes;
+  const std::uint64_t total = bytes.size() + ChecksumBytes(kKinmapFormatVersion);
   std::memcpy(bytes.data() + 12, &total, sizeof(total));
-  const std::uint32_t crc = Crc32(bytes.data(), bytes.size());
-  w.Put(crc);
-
-  const std::string where = path.string();
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  // A temporary file beside the target, renamed over it when complete (rename is atomic
-  // within one file system).
-  std::filesystem::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(where, 0, "", "cannot write " + tmp.string());
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw InputError(where, 0, "", "cannot write " + tmp.string() + " (disk full?)");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(where, 0, "", "cannot rename the temporary file into place: " + ec.message());
-  }
+  w.Put(Xxh3(bytes.data(), bytes.size()));
+  WriteFileAtomically(path, bytes);
 }
 
 KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
                                   std::string_view expected_identity) {
-  const std::string file = path.string();
   RequireInputFile(path, "kinematic map");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file, 0, "", "cannot open the kinematic map file");
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(file, 0, "", "read error");
-  return Parse(data, path, expected_identity);
+  const MappedFile mapped(path);
+  return Parse(mapped.bytes(), path, expected_identity);
 }
 
-KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesystem::path& path,
+KinematicMaps KinematicMaps::Parse(std::string_view data, const std::filesystem::path& path,
                                    std::string_view expected_identity) {
   const std::string file = path.string();
   if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
@@ -206,12 +239,14 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
   }
   std::uint32_t version;
   std::memcpy(&version, data.data() + 8, sizeof(version));
-  if (version != kKinmapFormatVersion) {
-    throw InputError(
-        file, 0, "version",
-        "format version " + std::to_string(version) + " not supported (this ctamp reads version " +
-            std::to_string(kKinmapFormatVersion) + "); rebuild with `ctamp kinmap build`");
+  if (version != kKinmapFormatVersion && version != kCrc32Version) {
+    throw InputError(file, 0, "version",
+                     "format version " + std::to_string(version) +
+                         " not supported (this ctamp reads versions 2 and " +
+                         std::to_string(kKinmapFormatVersion) +
+                         "); rebuild with `ctamp kinmap build`");
   }
+  const std::size_t checksum_bytes = ChecksumBytes(version);
   std::uint64_t declared;
   std::memcpy(&declared, data.data() + 12, sizeof(declared));
   if (data.size() < declared) {
@@ -219,15 +254,16 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
                      "truncated at byte " + std::to_string(data.size()) + " (the header declares " +
                          std::to_string(declared) + " bytes)");
   }
-  if (data.size() > declared || declared < kFixedHeaderBytes + kChecksumBytes) {
+  if (data.size() > declared || declared < kFixedHeaderBytes + checksum_bytes) {
     throw InputError(file, 0, "size",
                      "file has " + std::to_string(data.size()) + " bytes but the header declares " +
                          std::to_string(declared));
   }
-  const std::size_t body = data.size() - kChecksumBytes;
-  std::uint32_t stored;
-  std::memcpy(&stored, data.data() + body, sizeof(stored));
-  const std::uint32_t computed = Crc32(data.data(), body);
+  const std::size_t body = data.size() - checksum_bytes;
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, data.data() + body, checksum_bytes);
+  const std::uint64_t computed =
+      version == kCrc32Version ? Crc32(data.data(), body) : Xxh3(data.data(), body);
   if (stored != computed) {
     throw InputError(file, 0, "checksum",
                      "checksum mismatch (stored " + Hex(stored) + ", computed " + Hex(computed) +
@@ -287,15 +323,8 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
       m.reachable = r.GetArray<std::uint8_t>(n, "reachable");
       m.gamma_min = r.GetArray<float>(n, "gamma_min");
       m.gamma_max = r.GetArray<float>(n, "gamma_max");
-      std::uint32_t actual = 0;
-      for (std::size_t c = 0; c < n; ++c) {
-        if (m.reachable[c] > 1) r.Fail("reachable", "flag is neither 0 nor 1");
-        if (!std::isfinite(m.gamma_min[c]) || !std::isfinite(m.gamma_max[c]) ||
-            m.gamma_min[c] > m.gamma_max[c]) {
-          r.Fail("gamma", "cell " + std::to_string(c) + " has an invalid arc");
-        }
-        actual += m.reachable[c];
-      }
+      const std::int64_t actual = CheckCells(m);
+      if (actual < 0) r.Fail("cells", "a reachable flag is neither 0 nor 1, or an arc is invalid");
       if (actual != count) r.Fail("reachable_count", "does not match the cells");
     }
   }

@@ -1,10 +1,15 @@
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+
+#define XXH_INLINE_ALL
+#include <xxhash.h>
 
 #include "ctamp/common/error.h"
 #include "ctamp/kinmap/build_maps.h"
@@ -185,6 +190,82 @@ TEST_F(MapFileTest, RefusesAFileWithoutTheMagic) {
 TEST_F(MapFileTest, RefusesTrailingBytes) {
   const std::string error = LoadError(Write("long.ctkm", bytes_ + "extra"));
   EXPECT_NE(error.find("header declares"), std::string::npos) << error;
+}
+
+// The bytes of a version-3 file turned into the version-2 file of the same maps: version 2,
+// its size, and a CRC-32 instead of the XXH3-64.
+std::string AsVersion2(const std::string& v3) {
+  std::string v2 = v3.substr(0, v3.size() - 8);
+  const std::uint32_t version = 2;
+  const std::uint64_t size = v2.size() + 4;
+  std::memcpy(v2.data() + 8, &version, 4);
+  std::memcpy(v2.data() + 12, &size, 8);
+  const auto crc =
+      static_cast<std::uint32_t>(crc32_z(0, reinterpret_cast<const Bytef*>(v2.data()), v2.size()));
+  v2.append(reinterpret_cast<const char*>(&crc), 4);
+  return v2;
+}
+
+// `bytes` with its XXH3-64 recomputed, so that a change reaches the checks after the checksum.
+std::string WithChecksum(std::string bytes) {
+  const std::uint64_t h = XXH3_64bits(bytes.data(), bytes.size() - 8);
+  std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+  return bytes;
+}
+
+TEST_F(MapFileTest, WritesVersion3WithAnXxh3Checksum) {
+  std::uint32_t version;
+  std::memcpy(&version, bytes_.data() + 8, 4);
+  EXPECT_EQ(version, 3u);
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes_.data() + bytes_.size() - 8, 8);
+  EXPECT_EQ(stored, XXH3_64bits(bytes_.data(), bytes_.size() - 8));
+}
+
+TEST_F(MapFileTest, ReadsVersion2FilesWithTheirCrc32) {
+  const std::string v2 = AsVersion2(bytes_);
+  const KinematicMaps loaded = KinematicMaps::Load(Write("v2.ctkm", v2), "0123456789abcdef");
+  for (Arm a : kBothArms) {
+    for (int p = 0; p < 2; ++p) {
+      EXPECT_EQ(loaded.map(a, p).gamma_min, Maps().map(a, p).gamma_min);
+      EXPECT_EQ(loaded.map(a, p).reachable, Maps().map(a, p).reachable);
+    }
+  }
+  std::string bad = v2;
+  bad[bad.size() / 2] = static_cast<char>(bad[bad.size() / 2] ^ 1);
+  EXPECT_NE(LoadError(Write("v2bad.ctkm", bad)).find("checksum mismatch"), std::string::npos);
+  EXPECT_NE(LoadError(Write("v2cut.ctkm", v2.substr(0, v2.size() - 1))).find("truncated"),
+            std::string::npos);
+  // Saving what was loaded writes the current version.
+  loaded.Save(dir_ / "resaved.ctkm");
+  std::ifstream in(dir_ / "resaved.ctkm", std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()),
+            bytes_);
+}
+
+TEST_F(MapFileTest, RefusesAnInvalidCellEvenWithAValidChecksum) {
+  // The last map block ends the file: N flags, N gamma_min, N gamma_max, then the checksum.
+  const std::size_t n = static_cast<std::size_t>(Maps().arm(Arm::kRight).grid.CellCount());
+  const std::size_t gamma_max = bytes_.size() - 8 - 4 * n;
+  const std::size_t gamma_min = gamma_max - 4 * n;
+  const std::size_t flags = gamma_min - n;
+  const float nan = std::nanf("");
+  const float lower = -1, upper = -2;
+  std::string bad = bytes_;
+  std::memcpy(bad.data() + gamma_max + 4 * 7, &nan, 4);
+  EXPECT_NE(LoadError(Write("nan.ctkm", WithChecksum(bad))).find("cells: "), std::string::npos);
+  bad = bytes_;
+  std::memcpy(bad.data() + gamma_min + 4 * 3, &lower, 4);
+  std::memcpy(bad.data() + gamma_max + 4 * 3, &upper, 4);
+  EXPECT_NE(LoadError(Write("order.ctkm", WithChecksum(bad))).find("arc is invalid"),
+            std::string::npos);
+  bad = bytes_;
+  bad[flags + 5] = 2;
+  EXPECT_NE(LoadError(Write("flag.ctkm", WithChecksum(bad))).find("cells: "), std::string::npos);
+  bad = bytes_;
+  bad[flags + 5] = static_cast<char>(bad[flags + 5] ^ 1);
+  EXPECT_NE(LoadError(Write("count.ctkm", WithChecksum(bad))).find("reachable_count"),
+            std::string::npos);
 }
 
 // Inputs the fuzzer (fuzz/kinmap_fuzzer.cc) crashed on, with their size and checksum fixed
