@@ -82,9 +82,9 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
     const ssize_t n = ::write(file.fd(), bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      throw InputError(where, 0, "",
-                       "cannot write " + tmp.string() + ": " + std::strerror(errno) +
-                           " (disk full?)");
+      throw InputError(
+          where, 0, "",
+          "cannot write " + tmp.string() + ": " + std::strerror(errno) + " (disk full?)");
     }
     done += static_cast<std::size_t>(n);
   }
@@ -92,7 +92,8 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
     throw InputError(where, 0, "", "cannot write " + tmp.string() + ": " + std::strerror(errno));
   }
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(where, 0, "", "cannot rename the temporary file into place: " + ec.message());
+  if (ec)
+    throw InputError(where, 0, "", "cannot rename the temporary file into place: " + ec.message());
   file.Release();
 }
 

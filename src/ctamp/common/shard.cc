@@ -17,15 +17,13 @@ int Shard::First(int items) const {
   return static_cast<int>(static_cast<std::int64_t>(index) * items / count);
 }
 
-std::string Shard::ToString() const {
-  return std::to_string(index) + "/" + std::to_string(count);
-}
+std::string Shard::ToString() const { return std::to_string(index) + "/" + std::to_string(count); }
 
 void Shard::Validate() const {
   if (count < 1 || count > kMaxShards || index < 0 || index >= count) {
-    throw InputError("--shard", 0, "shard",
-                     "expected K/N with 0 <= K < N <= " + std::to_string(kMaxShards) + ", got " +
-                         ToString());
+    throw InputError(
+        "--shard", 0, "shard",
+        "expected K/N with 0 <= K < N <= " + std::to_string(kMaxShards) + ", got " + ToString());
   }
 }
 
@@ -38,9 +36,9 @@ Shard ParseShard(std::string_view text) {
   };
   if (slash == std::string_view::npos || !parse(text.substr(0, slash), &s.index) ||
       !parse(text.substr(slash + 1), &s.count)) {
-    throw InputError("--shard", 0, "shard",
-                     "expected K/N (shard K of N, 0-based, e.g. 0/4), got '" + std::string(text) +
-                         "'");
+    throw InputError(
+        "--shard", 0, "shard",
+        "expected K/N (shard K of N, 0-based, e.g. 0/4), got '" + std::string(text) + "'");
   }
   s.Validate();
   return s;

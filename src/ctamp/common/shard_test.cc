@@ -37,7 +37,8 @@ TEST(ShardTest, ParsesKOfNAndRefusesTheRest) {
   EXPECT_EQ(s.count, 5);
   EXPECT_EQ(s.ToString(), "2/5");
   EXPECT_TRUE(ParseShard("0/1").whole());
-  for (const char* bad : {"", "3", "/4", "1/", "4/4", "-1/4", "1/0", "a/b", "1/4x", "1/ 4", "0/2000000"}) {
+  for (const char* bad :
+       {"", "3", "/4", "1/", "4/4", "-1/4", "1/0", "a/b", "1/4x", "1/ 4", "0/2000000"}) {
     try {
       ParseShard(bad);
       ADD_FAILURE() << "parsed '" << bad << "'";

@@ -6,12 +6,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
 #include <thread>
 
+#include "ctamp/common/atomic_file.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
@@ -68,6 +68,7 @@ void ExperimentOptions::Validate() const {
     throw InputError("--time-limit", 0, "time_limit_s",
                      fmt::format("must be a positive number of seconds, got {}", time_limit_s));
   }
+  shard.Validate();
   if (algorithms.empty()) throw InputError("--algorithms", 0, "algorithms", "none given");
   const std::set<Algorithm> unique(algorithms.begin(), algorithms.end());
   if (unique.size() != algorithms.size()) {
@@ -93,7 +94,9 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
   (void)LoadSequence(sequence_file, base);
 
   const int num_algorithms = static_cast<int>(options.algorithms.size());
-  const int total = options.runs * num_algorithms;
+  const int first_run = options.shard.First(options.runs);
+  const int shard_runs = options.shard.Last(options.runs) - first_run;
+  const int total = shard_runs * num_algorithms;
   result.records.resize(total);
   // filled[i]: records[i] holds a finished solve (written by the one worker that took i).
   std::vector<char> filled(total, 0);
@@ -108,7 +111,7 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
       const int index = next.fetch_add(1);
       if (index >= total) return;
       try {
-        const int run = index / num_algorithms;
+        const int run = first_run + index / num_algorithms;
         const Algorithm algorithm = options.algorithms[index % num_algorithms];
         const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(run);
         const ExperimentInstance instance = GenerateInstance(kind, base, seed);
@@ -160,16 +163,16 @@ ExperimentResult RunExperiment(const RobotSetup& setup, ExperimentKind kind,
     // Keep the runs that every algorithm finished without being interrupted; a run's records
     // sit next to each other.
     std::vector<RunRecord> done;
-    for (int run = 0; run < options.runs; ++run) {
+    for (int i = 0; i < shard_runs; ++i) {
       bool complete = true;
       for (int a = 0; a < num_algorithms; ++a) {
-        const RunRecord& r = result.records[run * num_algorithms + a];
-        complete = complete && filled[run * num_algorithms + a] &&
+        const RunRecord& r = result.records[i * num_algorithms + a];
+        complete = complete && filled[i * num_algorithms + a] &&
                    r.summary.outcome != SearchOutcome::kInterrupted;
       }
       if (!complete) continue;
       for (int a = 0; a < num_algorithms; ++a) {
-        done.push_back(std::move(result.records[run * num_algorithms + a]));
+        done.push_back(std::move(result.records[i * num_algorithms + a]));
       }
     }
     result.interrupted = static_cast<int>(done.size()) < total;
@@ -192,27 +195,28 @@ bool SameSolution(const RunRecord& a, const RunRecord& b) {
   return true;
 }
 
-void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& file) {
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string(), 0, "--out", "cannot open for writing");
-  out << "run,seed,algorithm,outcome,configs,samples,time_s,overhead_s,filter_time_s,"
-         "path_time_s,ik_calls,collision_checks\n";
+std::string RunsCsv(const ExperimentResult& result) {
+  std::string out =
+      "run,seed,algorithm,outcome,configs,samples,time_s,overhead_s,filter_time_s,"
+      "path_time_s,ik_calls,collision_checks\n";
   for (const RunRecord& r : result.records) {
     const SearchSummary& s = r.summary;
-    out << fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n", r.run, r.seed,
-                       ToString(r.algorithm), ToString(s.outcome), s.configs, s.samples, s.time_s,
-                       s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls,
-                       s.collision_checks);
+    out +=
+        fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n", r.run, r.seed,
+                    ToString(r.algorithm), ToString(s.outcome), s.configs, s.samples, s.time_s,
+                    s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls, s.collision_checks);
   }
-  if (!out) throw InputError(file.string(), 0, "--out", "write failed");
+  return out;
 }
 
-void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file) {
+void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& file) {
+  WriteFileAtomically(file, RunsCsv(result));
+}
+
+std::string InstancesCsv(const ExperimentResult& result) {
   const Scene base =
       LoadScene(DataDir() / "scenes" / (std::string(TaskName(result.kind)) + ".yaml"));
-  std::ofstream out(file);
-  if (!out) throw InputError(file.string(), 0, "--out", "cannot open for writing");
-  out << "run,seed,object,x,y,z,yaw,unreachable\n";
+  std::string out = "run,seed,object,x,y,z,yaw,unreachable\n";
   std::set<int> runs;
   for (const RunRecord& r : result.records) runs.insert(r.run);
   for (const int run : runs) {
@@ -220,11 +224,21 @@ void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::pa
     const ExperimentInstance instance = GenerateInstance(result.kind, base, seed);
     for (const MovableObject& o : instance.scene.objects) {
       const Eigen::Vector3d p = o.X_WO.translation();
-      out << fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", run, seed, o.name, p.x(),
+      out += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", run, seed, o.name, p.x(),
                          p.y(), p.z(), o.initial_angle, o.name == instance.unreachable_object);
     }
   }
-  if (!out) throw InputError(file.string(), 0, "--out", "write failed");
+  return out;
+}
+
+void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file) {
+  WriteFileAtomically(file, InstancesCsv(result));
+}
+
+void WriteExperimentFolder(const ExperimentResult& result, const std::filesystem::path& dir) {
+  WriteRunsCsv(result, dir / "runs.csv");
+  WriteInstancesCsv(result, dir / "instances.csv");
+  WriteFileAtomically(dir / "summary.json", SummaryJson(result).dump(2) + "\n");
 }
 
 nlohmann::json SummaryJson(const ExperimentResult& result) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ctamp/common/shard.h"
 #include "ctamp/experiments/generators.h"
 #include "ctamp/reasoner/reasoner.h"
 
@@ -23,6 +24,10 @@ struct ExperimentOptions {
   int runs = 100;
   /// Run r uses seed + r for its instance and for the search (path planning, smoothing).
   std::uint64_t seed = 1;
+  /// The slice of the runs to do: runs [shard.First(runs), shard.Last(runs)) with their own
+  /// seeds seed + r, so that a shard's records equal the same records of the whole
+  /// experiment (with path_checks, the machine-independent path budget). Whole by default.
+  Shard shard;
   /// The algorithms, in output order. Not empty, no duplicates.
   std::vector<Algorithm> algorithms{Algorithm::kDfs, Algorithm::kSaf};
   /// Cutoff on configurations explored (the paper's plateau in Figs. 19-21); -1 means the
@@ -83,11 +88,12 @@ struct RunRecord {
 struct ExperimentResult {
   ExperimentKind kind = ExperimentKind::kPickPlace;
   ExperimentOptions options;  ///< with max_configs resolved
-  /// Ordered by run, then by options.algorithms, whatever options.jobs was. When
-  /// interrupted, only the runs that every algorithm finished (none interrupted).
+  /// Ordered by run, then by options.algorithms, whatever options.jobs was; the runs of
+  /// options.shard only. When interrupted, only the runs that every algorithm finished (none
+  /// interrupted).
   std::vector<RunRecord> records;
   double wall_time_s = 0;
-  /// The interrupt flag stopped the experiment before options.runs runs were done.
+  /// The interrupt flag stopped the experiment before the shard's runs were done.
   bool interrupted = false;
 };
 
@@ -105,11 +111,20 @@ bool SameSolution(const RunRecord& a, const RunRecord& b);
 
 /// runs.csv: header `run,seed,algorithm,outcome,configs,samples,time_s,overhead_s,
 /// filter_time_s,path_time_s,ik_calls,collision_checks`, one row per record.
+std::string RunsCsv(const ExperimentResult& result);
+
+/// RunsCsv written to `file` (WriteFileAtomically).
+/// @throws InputError when the file cannot be written.
 void WriteRunsCsv(const ExperimentResult& result, const std::filesystem::path& file);
 
 /// instances.csv: `run,seed,object,x,y,z,yaw,unreachable`, the initial pose of every object of
 /// every run in `result.records` (regenerated from the seeds), so that a run can be replayed with
 /// `ctamp solve --object NAME=x,y,z,yaw`.
+/// @throws InputError when the shipped scene is missing or bad.
+std::string InstancesCsv(const ExperimentResult& result);
+
+/// InstancesCsv written to `file` (WriteFileAtomically).
+/// @throws InputError when the file cannot be written.
 void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::path& file);
 
 /// summary.json: `runs` (the runs in records), `runs_requested`, `interrupted`; per algorithm the
@@ -119,5 +134,10 @@ void WriteInstancesCsv(const ExperimentResult& result, const std::filesystem::pa
 /// the cutoff or timeout), same_solution_rate, saf_more_configs (instances where SAF explored
 /// more configurations than DFS), and the DFS/SAF ratios of mean configs and mean time.
 nlohmann::json SummaryJson(const ExperimentResult& result);
+
+/// Writes an experiment's folder: runs.csv, instances.csv and summary.json (pretty-printed),
+/// each through WriteFileAtomically. Creates `dir`.
+/// @throws InputError when a file cannot be written.
+void WriteExperimentFolder(const ExperimentResult& result, const std::filesystem::path& dir);
 
 }  // namespace ctamp

@@ -199,6 +199,38 @@ TEST_F(ExperimentRunTest, TheInstanceOrderIsFixedUnlessEachRunSeedsIt) {
   EXPECT_EQ(differ, static_cast<int>(fixed.records.size()));
 }
 
+// Shards by construction: shard K of N holds exactly the records the whole experiment has for
+// its runs (the seeds are seed + r, the path budget machine-independent).
+TEST_F(ExperimentRunTest, ShardsHoldTheSameRecordsAsTheWholeExperiment) {
+  ExperimentOptions o = SmallOptions(1);
+  o.runs = 3;
+  const ExperimentResult whole = RunExperiment(*setup_, ExperimentKind::kStacking, o);
+  ASSERT_EQ(whole.records.size(), 6u);
+  std::vector<RunRecord> sharded;
+  for (int k = 0; k < 2; ++k) {
+    o.shard = {k, 2};
+    const ExperimentResult part = RunExperiment(*setup_, ExperimentKind::kStacking, o);
+    EXPECT_EQ(part.records.size(), k == 0 ? 2u : 4u);
+    sharded.insert(sharded.end(), part.records.begin(), part.records.end());
+  }
+  ASSERT_EQ(sharded.size(), whole.records.size());
+  for (std::size_t i = 0; i < sharded.size(); ++i) {
+    const RunRecord& x = sharded[i];
+    const RunRecord& y = whole.records[i];
+    EXPECT_EQ(x.run, y.run);
+    EXPECT_EQ(x.seed, y.seed);
+    EXPECT_EQ(x.algorithm, y.algorithm);
+    EXPECT_EQ(x.summary.outcome, y.summary.outcome);
+    EXPECT_EQ(x.summary.configs, y.summary.configs);
+    EXPECT_EQ(x.summary.samples, y.summary.samples);
+    EXPECT_EQ(x.summary.collision_checks, y.summary.collision_checks);
+    EXPECT_EQ(x.instances, y.instances);
+    EXPECT_EQ(x.configurations, y.configurations);
+  }
+  o.shard = {2, 2};
+  EXPECT_THROW(RunExperiment(*setup_, ExperimentKind::kStacking, o), InputError);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllExperiments, ExperimentRunTest, ::testing::ValuesIn(kAllExperiments),
                          [](const auto& info) {
                            std::string n(ToString(info.param));

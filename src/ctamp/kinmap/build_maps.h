@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ctamp/common/shard.h"
 #include "ctamp/kinmap/kinematic_maps.h"
 #include "ctamp/robot/ik.h"
 
@@ -99,5 +100,63 @@ struct KinmapSummary {
 KinematicMaps BuildKinematicMaps(const std::array<ArmSetup, 2>& arms, std::string robot_name,
                                  std::string robot_identity, const KinmapOptions& options,
                                  KinmapSummary* summary = nullptr);
+
+/// One unit of a build's IK work: the grid of arm `arm` (0 left, 1 right) tested on pair
+/// `pair` (an index into the build's pairs). Pairs derived from another pair, and the right
+/// arm's pairs derived by mirror symmetry, are no units: the merge derives them.
+struct MapBuildUnit {
+  int arm = 0;
+  int pair = 0;
+  bool operator==(const MapBuildUnit&) const = default;
+};
+
+/// The units of a build of `options` on `arms`, in the order shards take them: the left
+/// arm's tested pairs, then the right arm's (default robot: 12 + 6).
+/// @throws InputError when the options are invalid.
+std::vector<MapBuildUnit> MapBuildUnits(const std::array<ArmSetup, 2>& arms,
+                                        const KinmapOptions& options);
+
+/// What shard K of N of a build holds (BuildKinematicMapShard; file format in
+/// docs/formats/kinmap.md, SaveMapShard): for units [shard.First(U), shard.Last(U)) of
+/// MapBuildUnits, per cell the reachable flag and the covering arc in double precision, before
+/// the merge derives, unwraps and rounds them.
+struct KinematicMapShard {
+  std::string robot_name;
+  std::string robot_identity;
+  std::string commit;              ///< BuildCommit() of the build that made it
+  double resolution = 0;           ///< KinmapOptions::resolution
+  double angle_step = 0;           ///< KinmapOptions::angle_step, as requested
+  std::vector<std::string> pairs;  ///< the names of the build's pairs, in order
+  Shard shard;
+  std::array<MapGrid, 2> grids;
+  std::vector<MapBuildUnit> units;
+  std::vector<std::vector<std::uint8_t>> reachable;  ///< per unit, per cell of its arm's grid
+  std::vector<std::vector<Arc>> arcs;                ///< per unit, per cell (0, 0 unreachable)
+  std::int64_t cell_tests = 0;
+  std::int64_t angle_tests = 0;
+  std::int64_t ik_calls = 0;
+  int threads = 0;
+  double build_time_s = 0;
+};
+
+/// The IK tests of one shard of the build BuildKinematicMaps(arms, ..., options) would do;
+/// options.threads threads, options.progress and options.interrupt as there.
+/// @throws InputError for invalid options or shard; InterruptedError as BuildKinematicMaps.
+KinematicMapShard BuildKinematicMapShard(const std::array<ArmSetup, 2>& arms,
+                                         std::string robot_name, std::string robot_identity,
+                                         const KinmapOptions& options, const Shard& shard);
+
+/// The maps from every shard of one build: equal to BuildKinematicMaps's (the same cells,
+/// flags and arcs; build_time_s the sum of the shards' times, summary counts summed).
+/// `files[i]` names shards[i] in messages.
+/// @throws InputError naming the file: shards of another robot (identity), resolution, angle
+///         step, pair list, commit or shard count than the first; a shard given twice; units
+///         or grids that are not this robot's; and, naming the first file's folder, a missing
+///         shard.
+KinematicMaps MergeKinematicMapShards(const std::array<ArmSetup, 2>& arms,
+                                      std::string_view robot_identity,
+                                      const std::vector<KinematicMapShard>& shards,
+                                      const std::vector<std::string>& files,
+                                      KinmapSummary* summary = nullptr);
 
 }  // namespace ctamp

@@ -104,6 +104,9 @@ class KinematicMaps final : public KinematicBounds {
   const ArmMaps& arm(Arm a) const { return arms_[Index(a)]; }
   const KinematicMap& map(Arm a, int pair_index) const;
   double build_time_s() const { return build_time_s_; }
+  /// The format version of the file the maps were loaded from; kKinmapFormatVersion for maps
+  /// built or merged in this process (Save always writes that).
+  std::uint32_t format_version() const { return format_version_; }
 
   const LinearizeOptions& linearize_options() const { return linearize_options_; }
   /// @throws InputError when the options are out of range.
@@ -154,6 +157,7 @@ class KinematicMaps final : public KinematicBounds {
   std::vector<MapPair> pairs_;
   std::array<ArmMaps, 2> arms_;
   double build_time_s_;
+  std::uint32_t format_version_ = kKinmapFormatVersion;
   LinearizeOptions linearize_options_;
 };
 

@@ -1,10 +1,14 @@
 // Kinematic-map benchmarks: build throughput (cells per second) on the fake arm and on the
-// default robot with the exact analytic IK, and Linearize calls per second.
+// default robot with the exact analytic IK, Linearize calls per second, and the load of the
+// default robot's map file with its checksum.
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <random>
+#include <string>
 
+#include "ctamp/kinmap/binary_io.h"
 #include "ctamp/kinmap/build_maps.h"
 #include "ctamp/kinmap/fake_arm_ik.h"
 #include "ctamp/kinmap/kinematic_maps.h"
@@ -88,6 +92,43 @@ void BM_Linearize(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_Linearize)->Arg(20)->Arg(100)->Arg(300)->Arg(1000);
+
+// KinematicMaps::Load of the default robot's cached map file (5 cm / 0.1 rad, 24 MB; built by
+// any command that needs it), from the page cache: checksum, identity check, arrays, cells.
+void BM_LoadDefaultRobotMaps(benchmark::State& state) {
+  const std::filesystem::path path = MapCachePath(Robot(), {});
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("no cached maps at " + path.string()).c_str());
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(KinematicMaps::Load(path, Robot().identity()));
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<std::int64_t>(std::filesystem::file_size(path)));
+}
+BENCHMARK(BM_LoadDefaultRobotMaps)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The two checksums of the map file over 24 MB: format version 2's CRC-32 (zlib) and version
+// 3's XXH3-64.
+std::string MapSizedBytes() {
+  std::string bytes(24 << 20, '\0');
+  std::mt19937_64 rng(2);
+  for (char& c : bytes) c = static_cast<char>(rng());
+  return bytes;
+}
+
+void BM_ChecksumCrc32(benchmark::State& state) {
+  const std::string bytes = MapSizedBytes();
+  for (auto _ : state) benchmark::DoNotOptimize(binary_io::Crc32(bytes.data(), bytes.size()));
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(bytes.size()));
+}
+BENCHMARK(BM_ChecksumCrc32)->Unit(benchmark::kMillisecond);
+
+void BM_ChecksumXxh3(benchmark::State& state) {
+  const std::string bytes = MapSizedBytes();
+  for (auto _ : state) benchmark::DoNotOptimize(binary_io::Xxh3(bytes.data(), bytes.size()));
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(bytes.size()));
+}
+BENCHMARK(BM_ChecksumXxh3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ctamp

@@ -1,14 +1,5 @@
 // KinematicMaps::Save and ::Load: the binary map file of docs/formats/kinmap.md.
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#include <zlib.h>
-
-#define XXH_INLINE_ALL
-#include <xxhash.h>
-
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -17,10 +8,18 @@
 
 #include "ctamp/common/atomic_file.h"
 #include "ctamp/common/error.h"
+#include "ctamp/kinmap/binary_io.h"
 #include "ctamp/kinmap/kinematic_maps.h"
 
 namespace ctamp {
 namespace {
+
+using binary_io::Crc32;
+using binary_io::Hex;
+using binary_io::MappedFile;
+using binary_io::Reader;
+using binary_io::Writer;
+using binary_io::Xxh3;
 
 static_assert(std::endian::native == std::endian::little,
               "the map file is little-endian and written with memcpy");
@@ -32,7 +31,6 @@ constexpr std::size_t kFixedHeaderBytes = 8 + 4 + 8;
 constexpr std::uint32_t kCrc32Version = 2;
 std::size_t ChecksumBytes(std::uint32_t version) { return version == kCrc32Version ? 4 : 8; }
 // Sanity limits on header counts, so that a corrupted count cannot ask for gigabytes.
-constexpr std::uint32_t kMaxStringBytes = 1 << 16;
 constexpr std::uint32_t kMaxPairs = 1024;
 constexpr int kMaxCellsPerAxis = 4096;
 // Cells of one arm's grid: far above any real map (2 m of reach at 1 cm is 8e6 cells), and
@@ -41,86 +39,6 @@ constexpr std::int64_t kMaxCellsPerGrid = std::int64_t{1} << 26;
 // Below the smallest step a build writes (2π / ceil(2π / 0.001), build_maps.cc), and large
 // enough that the sample count 2π / step is an int.
 constexpr double kMinAngleStep = 1e-4;
-
-class Writer {
- public:
-  template <typename T>
-  void Put(const T& value) {
-    const auto* bytes = reinterpret_cast<const char*>(&value);
-    out_.append(bytes, sizeof(T));
-  }
-  void PutString(const std::string& s) {
-    Put(static_cast<std::uint32_t>(s.size()));
-    out_.append(s);
-  }
-  template <typename T>
-  void PutArray(const std::vector<T>& v) {
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-  }
-  std::string& bytes() { return out_; }
-
- private:
-  std::string out_;
-};
-
-class Reader {
- public:
-  Reader(const std::string& file, std::string_view data) : file_(file), data_(data) {}
-
-  template <typename T>
-  T Get(const char* field) {
-    Need(sizeof(T), field);
-    T value;
-    std::memcpy(&value, data_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return value;
-  }
-  std::string GetString(const char* field) {
-    const auto n = Get<std::uint32_t>(field);
-    if (n > kMaxStringBytes) Fail(field, "string length " + std::to_string(n) + " is too large");
-    Need(n, field);
-    std::string s(data_.substr(pos_, n));
-    pos_ += n;
-    return s;
-  }
-  template <typename T>
-  std::vector<T> GetArray(std::size_t count, const char* field) {
-    Need(count * sizeof(T), field);
-    std::vector<T> v(count);
-    std::memcpy(v.data(), data_.data() + pos_, count * sizeof(T));
-    pos_ += count * sizeof(T);
-    return v;
-  }
-  double GetFinite(const char* field) {
-    const double v = Get<double>(field);
-    if (!std::isfinite(v)) Fail(field, "is not finite");
-    return v;
-  }
-  std::size_t pos() const { return pos_; }
-  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw InputError(file_, 0, field, what + " (at byte " + std::to_string(pos_) + ")");
-  }
-
- private:
-  void Need(std::size_t n, const char* field) const {
-    if (n > data_.size() - pos_) {
-      throw InputError(file_, 0, field,
-                       "truncated at byte " + std::to_string(data_.size()) + " (needs " +
-                           std::to_string(pos_ + n) + " bytes)");
-    }
-  }
-
-  const std::string& file_;
-  std::string_view data_;
-  std::size_t pos_ = 0;
-};
-
-std::uint64_t Crc32(const char* data, std::size_t size) {
-  return static_cast<std::uint32_t>(
-      crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), size));
-}
-
-std::uint64_t Xxh3(const char* data, std::size_t size) { return XXH3_64bits(data, size); }
 
 // Every cell's flag is 0 or 1 and its arc finite and ordered; returns the number of reachable
 // cells, or -1 when some cell is invalid. Branch-free, so that it vectorises: the load of a
@@ -142,41 +60,6 @@ std::int64_t CheckCells(const KinematicMap& m) {
   }
   if (flag_bits > 1 || !arcs_ok) return -1;
   return reachable;
-}
-
-// A read-only view of a whole file: memory-mapped, or empty for an empty file.
-class MappedFile {
- public:
-  explicit MappedFile(const std::filesystem::path& path) {
-    const std::string file = path.string();
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw InputError(file, 0, "", "cannot open the kinematic map file");
-    struct stat st {};
-    if (::fstat(fd_, &st) != 0) throw InputError(file, 0, "", "read error");
-    size_ = static_cast<std::size_t>(st.st_size);
-    if (size_ == 0) return;
-    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
-    if (p == MAP_FAILED) throw InputError(file, 0, "", "cannot map the file into memory");
-    data_ = static_cast<const char*>(p);
-  }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  ~MappedFile() {
-    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
-    if (fd_ >= 0) ::close(fd_);
-  }
-  std::string_view bytes() const { return {data_ == nullptr ? "" : data_, size_}; }
-
- private:
-  int fd_ = -1;
-  const char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
-
-std::string Hex(std::uint64_t v) {
-  std::ostringstream s;
-  s << "0x" << std::hex << v;
-  return s.str();
 }
 
 }  // namespace
@@ -222,7 +105,7 @@ void KinematicMaps::Save(const std::filesystem::path& path) const {
 KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
                                   std::string_view expected_identity) {
   RequireInputFile(path, "kinematic map");
-  const MappedFile mapped(path);
+  const MappedFile mapped(path, "kinematic map");
   return Parse(mapped.bytes(), path, expected_identity);
 }
 
@@ -334,8 +217,10 @@ KinematicMaps KinematicMaps::Parse(std::string_view data, const std::filesystem:
                      "built for robot hash " + identity + " but the robot is " +
                          std::string(expected_identity) + "; rebuild with `ctamp kinmap build`");
   }
-  return KinematicMaps(std::move(robot_name), std::move(identity), resolution, angle_step,
-                       std::move(pairs), std::move(arms), build_time_s);
+  KinematicMaps maps(std::move(robot_name), std::move(identity), resolution, angle_step,
+                     std::move(pairs), std::move(arms), build_time_s);
+  maps.format_version_ = version;
+  return maps;
 }
 
 }  // namespace ctamp

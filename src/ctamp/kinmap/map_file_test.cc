@@ -225,6 +225,8 @@ TEST_F(MapFileTest, WritesVersion3WithAnXxh3Checksum) {
 TEST_F(MapFileTest, ReadsVersion2FilesWithTheirCrc32) {
   const std::string v2 = AsVersion2(bytes_);
   const KinematicMaps loaded = KinematicMaps::Load(Write("v2.ctkm", v2), "0123456789abcdef");
+  EXPECT_EQ(loaded.format_version(), 2u);
+  EXPECT_EQ(KinematicMaps::Load(path_).format_version(), 3u);
   for (Arm a : kBothArms) {
     for (int p = 0; p < 2; ++p) {
       EXPECT_EQ(loaded.map(a, p).gamma_min, Maps().map(a, p).gamma_min);
