@@ -4,6 +4,8 @@
 # and the reliability checks (docs/RELIABILITY.md):
 #   make test-sanitize   every test again, built with ASan + UBSan (in build-asan/)
 #   make fuzz            the libFuzzer targets of fuzz/, FUZZ_SECONDS each (clang, in build-fuzz/)
+#   make test-cluster    a single-node Slurm cluster on this machine: a sharded campaign and map
+#                        build merged and compared with unsharded runs (docs/cluster.md)
 # and for developers:
 #   make format          reformat the C++ sources (.clang-format; `make test` checks them)
 BUILD ?= build
@@ -28,7 +30,7 @@ export_sanitizer_env = \
          UBSAN_OPTIONS=$(SANITIZER_COMMON):suppressions=$(SANITIZER_SUPP)/ubsan.supp \
          LSAN_OPTIONS=suppressions=$(SANITIZER_SUPP)/lsan.supp:print_suppressions=0
 
-.PHONY: all setup configure build demo test bench clean test-sanitize fuzz format
+.PHONY: all setup configure build demo test bench clean test-sanitize fuzz format test-cluster
 
 all: build
 
@@ -66,6 +68,10 @@ fuzz:
 	  -DCTAMP_FUZZ=ON -DCTAMP_BUILD_TESTS=OFF -DCTAMP_BUILD_BENCHMARKS=OFF >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(FUZZ_TARGETS:%=%_fuzzer)
 	@fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+test-cluster: build
+	@scripts/setup.sh cluster
+	@tests/cluster/test_cluster.sh $(BUILD)
 
 format:
 	@scripts/format.sh

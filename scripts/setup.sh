@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ctamp needs, and only those that are missing.
 # Idempotent; works as root or through sudo; needs no terminal and no standard input.
-# `setup.sh fuzz` also installs clang and its sanitizer runtimes, for `make fuzz` only.
+# `setup.sh fuzz` also installs clang and its sanitizer runtimes, for `make fuzz` only;
+# `setup.sh cluster` Slurm and munge, for `make test-cluster` only.
 set -euo pipefail
 
 packages=(
@@ -14,6 +15,9 @@ packages=(
 )
 if [[ ${1:-} == fuzz ]]; then
   packages+=(clang-14 libclang-rt-14-dev)
+fi
+if [[ ${1:-} == cluster ]]; then
+  packages+=(slurmctld slurmd slurm-client munge)
 fi
 packages+=(chromium); command -v npm >/dev/null || packages+=(nodejs npm)  # viewer: npm may come with a non-Debian nodejs
 

@@ -62,6 +62,53 @@ json_check "$tmp/stacking-seeded/summary.json" "j['shuffle_instances'] is True a
 json_check "$tmp/stacking/summary.json" "j['shuffle_instances'] is False and j['ik_alternatives'] == 0 and j['lookahead'] is True"
 expect_exit 2 experiment stacking --out "$tmp/x" --ik-alternatives -1
 
+# Shards (docs/cluster.md): the two shards of the stacking runs merge into the rows, instances
+# and summary of the whole run (times aside); bad, mixed or missing shards exit 2 naming the
+# folder.
+for k in 0 1; do
+  expect_exit 0 experiment stacking --out "$tmp/shards/$k" "${small[@]}" --jobs 1 --shard $k/2
+  json_check "$tmp/shards/$k/shard.json" "j['status'] == 'complete' and j['shard']['index'] == $k"
+done
+[ -e "$tmp/shards/0/summary.json" ] && fail "a shard wrote summary.json"
+expect_exit 0 experiment merge "$tmp/shards/1" "$tmp/shards/0" --out "$tmp/merged" --no-plot --quiet
+same_but_times() {  # same_but_times DIR DIR
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+times = {"wall_time_s", "time_s", "overhead_s_mean", "solved_time_s_mean", "rejected_time_s_mean",
+         "time_ratio_dfs_over_saf"}
+def strip(j):
+    if isinstance(j, dict):
+        return {k: strip(v) for k, v in j.items() if k not in times}
+    return [strip(x) for x in j] if isinstance(j, list) else j
+a, b = (strip(json.load(open(d + "/summary.json"))) for d in sys.argv[1:])
+sys.exit(0 if a == b else 1)
+PY
+}
+diff <(strip "$tmp/stacking-1/runs.csv") <(strip "$tmp/merged/runs.csv") >/dev/null ||
+  fail "merge: rows differ from the unsharded run"
+cmp -s "$tmp/stacking-1/instances.csv" "$tmp/merged/instances.csv" ||
+  fail "merge: instances.csv differs from the unsharded run"
+same_but_times "$tmp/stacking-1" "$tmp/merged" || fail "merge: summary.json differs from the unsharded run"
+expect_exit 2 experiment merge "$tmp/shards/0" --out "$tmp/m"
+expect_err "shard 1/2 is missing"
+expect_exit 2 experiment merge "$tmp/shards/0" "$tmp/shards/1" "$tmp/shards/0" --out "$tmp/m"
+expect_err "$tmp/shards/0: shard.index: shard 0/2 is also"
+expect_exit 0 experiment stacking --out "$tmp/shards/seed6" "${small[@]}" --seed 6 --jobs 1 --shard 1/2
+expect_exit 2 experiment merge "$tmp/shards/0" "$tmp/shards/seed6" --out "$tmp/m"
+expect_err "$tmp/shards/seed6: options.seed"
+cp -r "$tmp/shards/1" "$tmp/shards/killed"
+sed -i 's/"status": "complete"/"status": "running"/' "$tmp/shards/killed/shard.json"
+echo "exit status 137 (job 7_1 on node3, 2026-12-18T09:00:00Z)" >"$tmp/shards/killed/slurm.exit"
+expect_exit 2 experiment merge "$tmp/shards/0" "$tmp/shards/killed" --out "$tmp/m"
+expect_err "$tmp/shards/killed: status: the shard did not complete (status running; Slurm: exit status 137"
+expect_exit 2 experiment merge "$tmp/shards/0" "$tmp/nowhere" --out "$tmp/m"
+expect_err "$tmp/nowhere"
+[ -e "$tmp/m" ] && fail "a refused merge wrote its folder"
+expect_exit 2 experiment stacking --out "$tmp/x" "${small[@]}" --shard 2/2
+expect_err "--shard"
+expect_exit 2 experiment all --out "$tmp/x" "${small[@]}" --shard 0/2
+expect_exit 2 experiment merge "$tmp/shards/0"
+
 # `all`: the six experiments into their folders (the same rows as one by one), then
 # filter-scaling.
 expect_exit 0 experiment all --out "$tmp/all" "${small[@]}" --jobs 2 --no-plot --max-actions 2 --repeats 1

@@ -28,6 +28,7 @@ expect 0 "wrote $maps" -- "$ctamp" kinmap build --resolution 0.1 --angle-step 0.
 ls "$tmp" | grep -q '\.tmp' && fail "temporary file left behind"
 
 expect 0 "justin_torso" -- "$ctamp" kinmap info "$maps"
+expect 0 "format:      version 3" -- "$ctamp" kinmap info "$maps"
 expect 0 "side/Oz1" -- "$ctamp" kinmap info "$maps"
 "$ctamp" kinmap info "$maps" --json >"$tmp/info.json" || fail "info --json"
 [[ $(json_get "$tmp/info.json" "len(d['pairs'])") == 3 ]] || fail "info --json: pairs"
@@ -108,7 +109,45 @@ open(sys.argv[2], "wb").write(bytes(data) + struct.pack("<I", zlib.crc32(bytes(d
 PY
 expect 2 "built for robot hash" -- "$ctamp" kinmap check "$tmp/other.ctkm" --samples 10
 # A version-2 file still loads.
-expect 0 "" -- "$ctamp" kinmap info "$tmp/v2.ctkm"
+expect 0 "format:      version 2" -- "$ctamp" kinmap info "$tmp/v2.ctkm"
+
+# A sharded build (docs/cluster.md): three shards of the same build merge into the same maps
+# as the unsharded build (the bytes but for the build time and the checksum).
+coarse=(--resolution 0.1 --angle-step 0.2 --pair top/Oz1 --pair side/Oz1 --pair pour --quiet)
+for k in 0 1 2; do
+  expect 0 "built shard $k/3" -- "$ctamp" kinmap build "${coarse[@]}" --shard $k/3 --out "$tmp/part$k.ctkmshard"
+done
+expect 0 "merged 3 shards" -- "$ctamp" kinmap merge "$tmp/part2.ctkmshard" "$tmp/part0.ctkmshard" \
+  "$tmp/part1.ctkmshard" --out "$tmp/merged.ctkm"
+/usr/bin/env python3 - "$maps" "$tmp/merged.ctkm" <<'PY' || fail "merged shards differ from the whole build"
+import struct, sys
+def body(path):
+    d = open(path, "rb").read()
+    n = struct.unpack_from("<I", d, 20)[0]
+    i = 24 + n
+    t = i + 4 + struct.unpack_from("<I", d, i)[0] + 8 + 8 + 4  # then the build time
+    return d[:t] + d[t + 8:-8]
+a, b = body(sys.argv[1]), body(sys.argv[2])
+sys.exit(0 if a == b and len(a) > 1000 else 1)
+PY
+expect 2 "shard 1/3 is missing" -- "$ctamp" kinmap merge "$tmp/part0.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+expect 2 "$tmp/part0.ctkmshard: shard.index: shard 0/3 is also" -- "$ctamp" kinmap merge \
+  "$tmp/part0.ctkmshard" "$tmp/part1.ctkmshard" "$tmp/part2.ctkmshard" "$tmp/part0.ctkmshard" --out "$tmp/m.ctkm"
+cp "$tmp/part1.ctkmshard" "$tmp/flip.ctkmshard"
+printf '\x55' | dd of="$tmp/flip.ctkmshard" bs=1 seek=300 conv=notrunc status=none
+expect 2 "$tmp/flip.ctkmshard: checksum: checksum mismatch" -- "$ctamp" kinmap merge \
+  "$tmp/part0.ctkmshard" "$tmp/flip.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+head -c 1000 "$tmp/part1.ctkmshard" >"$tmp/cut.ctkmshard"
+expect 2 "$tmp/cut.ctkmshard: size: truncated at byte 1000" -- "$ctamp" kinmap merge \
+  "$tmp/part0.ctkmshard" "$tmp/cut.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+expect 0 "" -- "$ctamp" kinmap build --resolution 0.2 --angle-step 0.2 --pair top/Oz1 --pair side/Oz1 \
+  --pair pour --quiet --shard 1/3 --out "$tmp/other.ctkmshard"
+expect 2 "$tmp/other.ctkmshard: resolution" -- "$ctamp" kinmap merge "$tmp/part0.ctkmshard" \
+  "$tmp/other.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+expect 2 "bad magic" -- "$ctamp" kinmap merge "$maps" --out "$tmp/m.ctkm"
+[[ -e $tmp/m.ctkm ]] && fail "a refused merge wrote a file"
+expect 2 "shard" -- "$ctamp" kinmap build "${coarse[@]}" --shard 3/3 --out "$tmp/x.ctkmshard"
+expect 2 "needs --out" -- "$ctamp" kinmap build "${coarse[@]}" --shard 0/3
 
 # Bad options.
 expect 2 "resolution" -- "$ctamp" kinmap build --resolution -1 --out "$tmp/x.ctkm" --quiet

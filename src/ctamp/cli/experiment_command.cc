@@ -21,6 +21,7 @@
 #include "ctamp/common/progress.h"
 #include "ctamp/experiments/experiment.h"
 #include "ctamp/experiments/filter_scaling.h"
+#include "ctamp/experiments/shards.h"
 #include "ctamp/reasoner/reasoner.h"
 
 namespace ctamp::cli {
@@ -32,6 +33,7 @@ struct ExperimentArgs {
   std::string name;
   std::string out;
   std::string algorithms = "dfs,saf";
+  std::string shard;  ///< --shard K/N; empty: the whole experiment
   bool no_plot = false;
   bool quiet = false;
   ExperimentOptions options;
@@ -118,18 +120,40 @@ bool RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& 
             const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   ExperimentOptions options = args.options;
-  const int total = options.runs * static_cast<int>(options.algorithms.size());
+  const int shard_runs = options.shard.Last(options.runs) - options.shard.First(options.runs);
+  const int total = shard_runs * static_cast<int>(options.algorithms.size());
   Progress progress(std::string("experiment ") + std::string(ToString(kind)),
                     static_cast<std::size_t>(total), !args.quiet);
   options.progress = [&progress](int done, int) {
     progress.Update(static_cast<std::size_t>(done));
   };
+  if (!options.shard.whole()) {
+    // A shard folder (experiments/shards.h): marked running first, so that a killed shard
+    // never passes for a complete one; the merge writes the summary and the plots.
+    const ExperimentProvenance provenance = ProvenanceOf(setup);
+    WriteShardStarted(kind, options, provenance, dir);
+    ExperimentResult result;
+    try {
+      result = RunExperiment(setup, kind, options);
+    } catch (const std::exception& e) {
+      WriteShardFailed(kind, options, provenance, e.what(), dir);
+      throw;
+    }
+    progress.Finish();
+    WriteShardFolder(result, provenance, dir);
+    if (!args.quiet) {
+      std::cout << fmt::format("experiment {} shard {}: runs {} to {} of {}{} in {}\n",
+                               ToString(kind), options.shard.ToString(),
+                               options.shard.First(options.runs),
+                               options.shard.Last(options.runs) - 1, options.runs,
+                               result.interrupted ? " (interrupted)" : "", dir.string());
+    }
+    return !result.interrupted;
+  }
   const ExperimentResult result = RunExperiment(setup, kind, options);
   progress.Finish();
-  WriteRunsCsv(result, dir / "runs.csv");
-  WriteInstancesCsv(result, dir / "instances.csv");
+  WriteExperimentFolder(result, dir);
   const nlohmann::json summary = SummaryJson(result);
-  std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
   if (!args.quiet) PrintSummary(summary);
   if (result.interrupted) return false;
   if (!args.no_plot) Plot(dir, args.quiet);
@@ -155,6 +179,8 @@ void RunScaling(const RobotSetup& setup, const ExperimentArgs& args,
 }
 
 int RunExperimentCommand(ExperimentArgs& args) {
+  if (args.name.empty()) throw InputError("NAME", 0, "", "an experiment name is required");
+  if (args.out.empty()) throw InputError("--out", 0, "", "an output folder is required");
   const bool all = args.name == "all";
   const bool scaling = args.name == "filter-scaling";
   const std::optional<ExperimentKind> kind = ParseExperimentKind(args.name);
@@ -165,6 +191,14 @@ int RunExperimentCommand(ExperimentArgs& args) {
                          args.name + "'");
   }
   args.options.algorithms = ParseAlgorithms(args.algorithms);
+  if (!args.shard.empty()) {
+    args.options.shard = ParseShard(args.shard);
+    if (all || scaling) {
+      throw InputError(
+          "--shard", 0, "shard",
+          "shards one experiment's runs; give pick-place, stacking, ... (not " + args.name + ")");
+    }
+  }
   args.options.Validate();
   args.scaling.Validate();
   // Ctrl-C from here on stops the map build or the runs; the runs done so far are written.
@@ -192,6 +226,26 @@ int RunExperimentCommand(ExperimentArgs& args) {
   return kExitOk;
 }
 
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+  bool no_plot = false;
+  bool quiet = false;
+};
+
+int RunMergeCommand(const MergeArgs& args) {
+  std::vector<std::filesystem::path> dirs(args.dirs.begin(), args.dirs.end());
+  const MergedExperiment merged = MergeShards(dirs);
+  const std::filesystem::path out(args.out);
+  WriteExperimentFolder(merged.result, out);
+  if (!args.quiet) {
+    std::cout << fmt::format("merged {} shards into {}\n", merged.shards.size(), out.string());
+    PrintSummary(SummaryJson(merged.result));
+  }
+  if (!args.no_plot) Plot(out, args.quiet);
+  return kExitOk;
+}
+
 }  // namespace
 
 void AddExperimentCommand(CLI::App& app) {
@@ -200,9 +254,11 @@ void AddExperimentCommand(CLI::App& app) {
       "experiment", "Run the paper's experiments (§VIII): DFS vs SAF on randomised instances");
   sub->add_option("NAME", args->name,
                   "pick-place, stacking, fill-glass, reject-pick-place, reject-stacking, "
-                  "reject-fill-glass, filter-scaling or all")
-      ->required();
-  sub->add_option("--out", args->out, "output folder (runs.csv, summary.json, *.png)")->required();
+                  "reject-fill-glass, filter-scaling or all");
+  sub->add_option("--out", args->out, "output folder (runs.csv, summary.json, *.png)");
+  sub->add_option("--shard", args->shard,
+                  "K/N: run only the K-th (0-based) of N slices of the runs into a shard folder "
+                  "for `experiment merge` (docs/cluster.md)");
   sub->add_option("--runs", args->options.runs, "randomised instances")->capture_default_str();
   sub->add_option("--seed", args->options.seed, "run r uses seed + r")
       ->check(kNonNegativeInteger)
@@ -249,7 +305,21 @@ void AddExperimentCommand(CLI::App& app) {
   sub->add_flag("--no-plot", args->no_plot, "write CSV and JSON only");
   sub->add_flag("--quiet", args->quiet, "no progress bar, no summary");
   AddRobotOptions(sub, &args->robot);
-  SetAction(sub, [args] { return RunExperimentCommand(*args); });
+
+  auto merge_args = std::make_shared<MergeArgs>();
+  auto merge_code = std::make_shared<int>(kExitOk);
+  CLI::App* merge = sub->add_subcommand(
+      "merge", "merge the shard folders of one experiment (--shard K/N) into its results");
+  merge->add_option("DIR", merge_args->dirs, "the shard folders, every shard once")->required();
+  merge->add_option("--out", merge_args->out, "output folder (runs.csv, summary.json, *.png)")
+      ->required();
+  merge->add_flag("--no-plot", merge_args->no_plot, "write CSV and JSON only");
+  merge->add_flag("--quiet", merge_args->quiet, "no summary");
+  SetAction(merge, [merge_args, merge_code] { return *merge_code = RunMergeCommand(*merge_args); });
+  // The parent's action runs after the subcommand's: it then only keeps the merge's exit code.
+  SetAction(sub, [args, merge, merge_code] {
+    return merge->parsed() ? *merge_code : RunExperimentCommand(*args);
+  });
 }
 
 }  // namespace ctamp::cli

@@ -17,8 +17,10 @@
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
+#include "ctamp/common/shard.h"
 #include "ctamp/kinmap/check_maps.h"
 #include "ctamp/kinmap/kinematic_maps.h"
+#include "ctamp/kinmap/map_shards.h"
 #include "ctamp/kinmap/robot_maps.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
@@ -48,7 +50,7 @@ std::string ArmName(Arm a) { return a == Arm::kLeft ? "left" : "right"; }
 nlohmann::json InfoJson(const KinematicMaps& maps, const std::filesystem::path& file) {
   nlohmann::json j;
   j["file"] = file.string();
-  j["format_version"] = kKinmapFormatVersion;
+  j["format_version"] = maps.format_version();
   j["robot"] = maps.robot_name();
   j["robot_identity"] = maps.robot_identity();
   j["resolution"] = maps.resolution();
@@ -80,7 +82,7 @@ nlohmann::json InfoJson(const KinematicMaps& maps, const std::filesystem::path& 
 
 void PrintInfo(const KinematicMaps& maps, const std::filesystem::path& file) {
   std::printf("file:        %s\n", file.string().c_str());
-  std::printf("format:      version %u\n", kKinmapFormatVersion);
+  std::printf("format:      version %u\n", maps.format_version());
   std::printf("robot:       %s (identity %s)\n", maps.robot_name().c_str(),
               maps.robot_identity().c_str());
   std::printf("resolution:  %.4f m, angle step %.5f rad (%d samples)\n", maps.resolution(),
@@ -194,6 +196,7 @@ void AddKinmapCommand(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     auto quiet = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
+    auto shard = std::make_shared<std::string>();
     AddRobotOptions(sub, robot_files.get());
     sub->add_option("--resolution", options->resolution, "cell edge, metres")
         ->capture_default_str();
@@ -203,10 +206,28 @@ void AddKinmapCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--pair", options->pairs, "build only these pairs (repeatable)");
     sub->add_option("--out", *out, "map file (default: the cache path)");
+    sub->add_option("--shard", *shard,
+                    "K/N: build only the K-th (0-based) of N slices of the work (by arm and "
+                    "pair) into the shard file --out, for `kinmap merge` (docs/cluster.md)");
     sub->add_flag("--quiet", *quiet, "no progress bar");
     sub->add_flag("--json", *json, "print the summary as JSON");
     SetAction(sub, [=] {
       options->progress = !*quiet;
+      if (!shard->empty()) {
+        const Shard slice = ParseShard(*shard);
+        if (out->empty()) throw InputError("--out", 0, "", "--shard needs --out FILE");
+        options->Validate();
+        InstallInterruptHandler();
+        options->interrupt = &InterruptFlag();
+        const RobotModel robot = LoadRobotFiles(*robot_files);
+        const KinematicMapShard part = BuildKinematicMapShard(robot, *options, slice);
+        SaveMapShard(part, *out);
+        std::printf(
+            "built shard %s: %zu of the build's units in %.2f s (%lld cell tests)\nwrote %s\n",
+            slice.ToString().c_str(), part.units.size(), part.build_time_s,
+            static_cast<long long>(part.cell_tests), out->c_str());
+        return kExitOk;
+      }
       // Ctrl-C stops the build (InterruptedError, exit 130) before anything is written; Save
       // writes a temporary file and renames it, so no half-written map is ever left.
       InstallInterruptHandler();
@@ -234,6 +255,32 @@ void AddKinmapCommand(CLI::App& app) {
       } else {
         std::printf("%s\nwrote %s\n", summary.BriefReport().c_str(), path.string().c_str());
       }
+      return kExitOk;
+    });
+  }
+
+  // merge
+  {
+    auto* sub = kinmap->add_subcommand(
+        "merge", "merge the shard files of one map build (build --shard K/N) into a map file");
+    auto robot_files = std::make_shared<RobotFiles>();
+    auto files = std::make_shared<std::vector<std::string>>();
+    auto out = std::make_shared<std::string>();
+    AddRobotOptions(sub, robot_files.get());
+    sub->add_option("FILE", *files, "the shard files, every shard once")->required();
+    sub->add_option("--out", *out, "map file (default: the cache path)");
+    SetAction(sub, [=] {
+      const RobotModel robot = LoadRobotFiles(*robot_files);
+      std::vector<std::filesystem::path> paths(files->begin(), files->end());
+      KinmapSummary summary;
+      const KinematicMaps maps = MergeMapShardFiles(robot, paths, &summary);
+      const std::filesystem::path path =
+          out->empty() ? MapCachePath(robot, {.resolution = maps.resolution(),
+                                              .angle_step = LoadMapShard(paths[0]).angle_step})
+                       : std::filesystem::path(*out);
+      maps.Save(path);
+      std::printf("merged %zu shards: %s\nwrote %s\n", paths.size(), summary.BriefReport().c_str(),
+                  path.string().c_str());
       return kExitOk;
     });
   }
