@@ -93,15 +93,13 @@ expect 2 "format version 9 not supported" -- "$ctamp" kinmap info "$tmp/v9.ctkm"
 expect 2 "bad magic" -- "$ctamp" kinmap info "$src/tests/data/bad/kinmap/not_a_map.ctkm"
 expect 2 "truncated" -- "$ctamp" kinmap info "$src/tests/data/bad/kinmap/short_header.ctkm"
 expect 2 "cannot open" -- "$ctamp" kinmap info "$tmp/missing.ctkm"
-# Maps of another robot: the identity string rewritten, the file turned into format version 2
-# (the same layout with a CRC-32, which Python's zlib computes; version 3's XXH3-64 it lacks).
-/usr/bin/env python3 - "$maps" "$tmp/other.ctkm" "$tmp/v2.ctkm" <<'PY'
+# Maps of another robot: a small version-2 file (the same layout without padding, with a
+# CRC-32, which Python's zlib computes) with its identity string rewritten.
+v2=$src/tests/data/kinmap/v2_top_oz1_r0.4.ctkm
+/usr/bin/env python3 - "$v2" "$tmp/other.ctkm" <<'PY'
 import struct, sys, zlib
-data = bytearray(open(sys.argv[1], "rb").read())
-assert struct.unpack_from("<I", data, 8)[0] == 3, "kinmap build did not write version 3"
-data = data[:-8]
-struct.pack_into("<IQ", data, 8, 2, len(data) + 4)
-open(sys.argv[3], "wb").write(bytes(data) + struct.pack("<I", zlib.crc32(bytes(data))))
+data = bytearray(open(sys.argv[1], "rb").read()[:-4])
+assert struct.unpack_from("<I", data, 8)[0] == 2
 name_len = struct.unpack_from("<I", data, 20)[0]
 ident_at = 24 + name_len + 4
 data[ident_at] = ord("0") if data[ident_at] != ord("0") else ord("1")
@@ -109,7 +107,8 @@ open(sys.argv[2], "wb").write(bytes(data) + struct.pack("<I", zlib.crc32(bytes(d
 PY
 expect 2 "built for robot hash" -- "$ctamp" kinmap check "$tmp/other.ctkm" --samples 10
 # A version-2 file still loads.
-expect 0 "format:      version 2" -- "$ctamp" kinmap info "$tmp/v2.ctkm"
+expect 0 "format:      version 2" -- "$ctamp" kinmap info "$v2"
+[[ $(head -c 12 "$maps" | tail -c 4 | od -A n -t u4 | tr -d ' ') == 3 ]] || fail "kinmap build did not write version 3"
 
 # A sharded build (docs/cluster.md): three shards of the same build merge into the same maps
 # as the unsharded build (the bytes but for the build time and the checksum).

@@ -39,6 +39,14 @@ class Writer {
   void PutArray(const std::vector<T>& v) {
     out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
+  template <typename T>
+  void PutArray(const T* data, std::size_t count) {
+    out_.append(reinterpret_cast<const char*>(data), count * sizeof(T));
+  }
+  /// Zero bytes up to the next multiple of `alignment` from the start.
+  void PadTo(std::size_t alignment) {
+    out_.append((alignment - out_.size() % alignment) % alignment, '\0');
+  }
   std::string& bytes() { return out_; }
 
  private:
@@ -74,6 +82,24 @@ class Reader {
     std::memcpy(v.data(), data_.data() + pos_, count * sizeof(T));
     pos_ += count * sizeof(T);
     return v;
+  }
+  /// Skips the zero bytes Writer::PadTo wrote; InputError when one is not zero.
+  void SkipPadding(std::size_t alignment, const char* field) {
+    const std::size_t n = (alignment - pos_ % alignment) % alignment;
+    Need(n, field);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (data_[pos_ + i] != '\0') Fail(field, "padding byte is not zero");
+    }
+    pos_ += n;
+  }
+  /// The address of `count` values at the current position (for a view of the data), after
+  /// checking that they are there; the position moves past them.
+  template <typename T>
+  const T* GetView(std::size_t count, const char* field) {
+    Need(count * sizeof(T), field);
+    const T* p = reinterpret_cast<const T*>(data_.data() + pos_);
+    pos_ += count * sizeof(T);
+    return p;
   }
   double GetFinite(const char* field) {
     const double v = Get<double>(field);

@@ -10,12 +10,14 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "ctamp/geometry/box.h"
+#include "ctamp/kinmap/cell_array.h"
 #include "ctamp/kinmap/covering_arc.h"
 #include "ctamp/kinmap/kinematic_bounds.h"
 #include "ctamp/kinmap/map_pair.h"
@@ -49,9 +51,9 @@ struct MapGrid {
 /// unwrapped (continuous across neighbouring cells) and may leave [-π, π]; a cell whose
 /// gamma_max - gamma_min >= 2π admits every angle. Unreachable cells hold 0, 0.
 struct KinematicMap {
-  std::vector<std::uint8_t> reachable;
-  std::vector<float> gamma_min;  ///< rounded down from the double arc
-  std::vector<float> gamma_max;  ///< rounded up from the double arc
+  CellArray<std::uint8_t> reachable;
+  CellArray<float> gamma_min;  ///< rounded down from the double arc
+  CellArray<float> gamma_max;  ///< rounded up from the double arc
 
   int ReachableCount() const;
   /// The cell's arc; nullopt for an unreachable cell.
@@ -148,6 +150,10 @@ class KinematicMaps final : public KinematicBounds {
                              std::string_view expected_identity = {});
 
  private:
+  // Parse, with views of `data` instead of copies when `keeper` (which owns data) is given.
+  static KinematicMaps FromBytes(std::string_view data, const std::filesystem::path& path,
+                                 std::string_view expected_identity,
+                                 std::shared_ptr<const void> keeper);
   int PairIndexOrThrow(std::string_view name) const;
 
   std::string robot_name_;

@@ -30,6 +30,8 @@ constexpr std::size_t kFixedHeaderBytes = 8 + 4 + 8;
 // Version 2 ends in a CRC-32 (zlib), version 3 in an XXH3-64 (xxHash): the same bytes before.
 constexpr std::uint32_t kCrc32Version = 2;
 std::size_t ChecksumBytes(std::uint32_t version) { return version == kCrc32Version ? 4 : 8; }
+// Version 3 starts every cell array at a multiple of 8 bytes from the start of the file.
+constexpr std::size_t kArrayAlignment = 8;
 // Sanity limits on header counts, so that a corrupted count cannot ask for gigabytes.
 constexpr std::uint32_t kMaxPairs = 1024;
 constexpr int kMaxCellsPerAxis = 4096;
@@ -90,9 +92,13 @@ void KinematicMaps::Save(const std::filesystem::path& path) const {
     w.Put(a.reach);
     for (const KinematicMap& m : a.maps) {
       w.Put(static_cast<std::uint32_t>(m.ReachableCount()));
-      w.PutArray(m.reachable);
-      w.PutArray(m.gamma_min);
-      w.PutArray(m.gamma_max);
+      // Version 3 aligns each array to 8 bytes, so that a mapped file is used in place.
+      w.PadTo(kArrayAlignment);
+      w.PutArray(m.reachable.data(), m.reachable.size());
+      w.PadTo(kArrayAlignment);
+      w.PutArray(m.gamma_min.data(), m.gamma_min.size());
+      w.PadTo(kArrayAlignment);
+      w.PutArray(m.gamma_max.data(), m.gamma_max.size());
     }
   }
   std::string& bytes = w.bytes();
@@ -105,12 +111,18 @@ void KinematicMaps::Save(const std::filesystem::path& path) const {
 KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
                                   std::string_view expected_identity) {
   RequireInputFile(path, "kinematic map");
-  const MappedFile mapped(path, "kinematic map");
-  return Parse(mapped.bytes(), path, expected_identity);
+  auto mapped = std::make_shared<const MappedFile>(path, "kinematic map");
+  return FromBytes(mapped->bytes(), path, expected_identity, mapped);
 }
 
 KinematicMaps KinematicMaps::Parse(std::string_view data, const std::filesystem::path& path,
                                    std::string_view expected_identity) {
+  return FromBytes(data, path, expected_identity, nullptr);
+}
+
+KinematicMaps KinematicMaps::FromBytes(std::string_view data, const std::filesystem::path& path,
+                                       std::string_view expected_identity,
+                                       std::shared_ptr<const void> keeper) {
   const std::string file = path.string();
   if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     throw InputError(file, 0, "magic", "not a ctamp kinematic map file (bad magic)");
@@ -203,9 +215,22 @@ KinematicMaps KinematicMaps::Parse(std::string_view data, const std::filesystem:
     a.maps.resize(pair_count);
     for (KinematicMap& m : a.maps) {
       const auto count = r.Get<std::uint32_t>("reachable_count");
-      m.reachable = r.GetArray<std::uint8_t>(n, "reachable");
-      m.gamma_min = r.GetArray<float>(n, "gamma_min");
-      m.gamma_max = r.GetArray<float>(n, "gamma_max");
+      if (version == kCrc32Version) {
+        m.reachable = r.GetArray<std::uint8_t>(n, "reachable");
+        m.gamma_min = r.GetArray<float>(n, "gamma_min");
+        m.gamma_max = r.GetArray<float>(n, "gamma_max");
+      } else {
+        // Aligned arrays: views of the mapped file when there is one, else copies.
+        const auto array = [&](auto* tag, const char* field) {
+          using T = std::remove_pointer_t<decltype(tag)>;
+          r.SkipPadding(kArrayAlignment, field);
+          if (!keeper) return CellArray<T>(r.GetArray<T>(n, field));
+          return CellArray<T>(r.GetView<T>(n, field), n, keeper);
+        };
+        m.reachable = array(static_cast<std::uint8_t*>(nullptr), "reachable");
+        m.gamma_min = array(static_cast<float*>(nullptr), "gamma_min");
+        m.gamma_max = array(static_cast<float*>(nullptr), "gamma_max");
+      }
       const std::int64_t actual = CheckCells(m);
       if (actual < 0) r.Fail("cells", "a reachable flag is neither 0 nor 1, or an arc is invalid");
       if (actual != count) r.Fail("reachable_count", "does not match the cells");

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cstdio>
 #include <cstring>
@@ -108,6 +107,29 @@ TEST_F(MapFileTest, RoundTripKeepsEverything) {
             bytes_);
 }
 
+TEST_F(MapFileTest, LoadUsesTheMappedFileInPlaceAndKeepsItAlive) {
+  const KinematicMaps loaded = KinematicMaps::Load(path_);
+  const KinematicMap& m = loaded.map(Arm::kLeft, 1);
+  EXPECT_TRUE(m.reachable.is_view());
+  EXPECT_TRUE(m.gamma_min.is_view());
+  EXPECT_FALSE(Maps().map(Arm::kLeft, 1).gamma_min.is_view());
+  EXPECT_FALSE(
+      KinematicMaps::Parse(bytes_, "in_memory.ctkm").map(Arm::kLeft, 1).gamma_min.is_view());
+  // The mapping outlives the file's name, and a copy shares it.
+  fs::remove(path_);
+  Maps().Save(path_);
+  const KinematicMaps copy = loaded;
+  EXPECT_EQ(copy.map(Arm::kLeft, 1).gamma_max, Maps().map(Arm::kLeft, 1).gamma_max);
+  EXPECT_EQ(copy.map(Arm::kLeft, 1).gamma_max.data(), m.gamma_max.data());
+  // Writing to a view makes the values owned, leaving the other copies alone.
+  KinematicMap changed = m;
+  changed.gamma_max[0] = 42.0f;
+  EXPECT_FALSE(changed.gamma_max.is_view());
+  EXPECT_EQ(changed.gamma_max[0], 42.0f);
+  EXPECT_NE(m.gamma_max[0], 42.0f);
+  EXPECT_EQ(changed.gamma_max.size(), m.gamma_max.size());
+}
+
 TEST_F(MapFileTest, ParseOfTheFileBytesEqualsLoad) {
   const KinematicMaps parsed = KinematicMaps::Parse(bytes_, "in_memory.ctkm", "0123456789abcdef");
   const KinematicMaps& maps = Maps();
@@ -192,20 +214,6 @@ TEST_F(MapFileTest, RefusesTrailingBytes) {
   EXPECT_NE(error.find("header declares"), std::string::npos) << error;
 }
 
-// The bytes of a version-3 file turned into the version-2 file of the same maps: version 2,
-// its size, and a CRC-32 instead of the XXH3-64.
-std::string AsVersion2(const std::string& v3) {
-  std::string v2 = v3.substr(0, v3.size() - 8);
-  const std::uint32_t version = 2;
-  const std::uint64_t size = v2.size() + 4;
-  std::memcpy(v2.data() + 8, &version, 4);
-  std::memcpy(v2.data() + 12, &size, 8);
-  const auto crc =
-      static_cast<std::uint32_t>(crc32_z(0, reinterpret_cast<const Bytef*>(v2.data()), v2.size()));
-  v2.append(reinterpret_cast<const char*>(&crc), 4);
-  return v2;
-}
-
 // `bytes` with its XXH3-64 recomputed, so that a change reaches the checks after the checksum.
 std::string WithChecksum(std::string bytes) {
   const std::uint64_t h = XXH3_64bits(bytes.data(), bytes.size() - 8);
@@ -222,35 +230,45 @@ TEST_F(MapFileTest, WritesVersion3WithAnXxh3Checksum) {
   EXPECT_EQ(stored, XXH3_64bits(bytes_.data(), bytes_.size() - 8));
 }
 
+// A small map file written by the format-version-2 writer (5 KB, top/Oz1 at 40 cm).
+const fs::path kVersion2 = fs::path(CTAMP_TEST_DATA_DIR) / "kinmap" / "v2_top_oz1_r0.4.ctkm";
+
 TEST_F(MapFileTest, ReadsVersion2FilesWithTheirCrc32) {
-  const std::string v2 = AsVersion2(bytes_);
-  const KinematicMaps loaded = KinematicMaps::Load(Write("v2.ctkm", v2), "0123456789abcdef");
-  EXPECT_EQ(loaded.format_version(), 2u);
+  const KinematicMaps v2 = KinematicMaps::Load(kVersion2);
+  EXPECT_EQ(v2.format_version(), 2u);
   EXPECT_EQ(KinematicMaps::Load(path_).format_version(), 3u);
+  ASSERT_EQ(v2.pairs().size(), 1u);
+  EXPECT_FALSE(v2.map(Arm::kLeft, 0).gamma_min.is_view());  // unaligned: copied
+  EXPECT_GT(v2.map(Arm::kLeft, 0).ReachableCount(), 0);
+  // Saved again: version 3, the same maps.
+  v2.Save(dir_ / "v3.ctkm");
+  const KinematicMaps v3 = KinematicMaps::Load(dir_ / "v3.ctkm");
+  EXPECT_EQ(v3.format_version(), 3u);
+  EXPECT_EQ(v3.robot_identity(), v2.robot_identity());
   for (Arm a : kBothArms) {
-    for (int p = 0; p < 2; ++p) {
-      EXPECT_EQ(loaded.map(a, p).gamma_min, Maps().map(a, p).gamma_min);
-      EXPECT_EQ(loaded.map(a, p).reachable, Maps().map(a, p).reachable);
-    }
+    EXPECT_EQ(v3.arm(a).grid.size, v2.arm(a).grid.size);
+    EXPECT_EQ(v3.map(a, 0).reachable, v2.map(a, 0).reachable);
+    EXPECT_EQ(v3.map(a, 0).gamma_min, v2.map(a, 0).gamma_min);
+    EXPECT_EQ(v3.map(a, 0).gamma_max, v2.map(a, 0).gamma_max);
   }
-  std::string bad = v2;
+  // Its CRC-32 still guards it.
+  std::ifstream in(kVersion2, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::string bad = bytes;
   bad[bad.size() / 2] = static_cast<char>(bad[bad.size() / 2] ^ 1);
   EXPECT_NE(LoadError(Write("v2bad.ctkm", bad)).find("checksum mismatch"), std::string::npos);
-  EXPECT_NE(LoadError(Write("v2cut.ctkm", v2.substr(0, v2.size() - 1))).find("truncated"),
+  EXPECT_NE(LoadError(Write("v2cut.ctkm", bytes.substr(0, bytes.size() - 1))).find("truncated"),
             std::string::npos);
-  // Saving what was loaded writes the current version.
-  loaded.Save(dir_ / "resaved.ctkm");
-  std::ifstream in(dir_ / "resaved.ctkm", std::ios::binary);
-  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()),
-            bytes_);
 }
 
 TEST_F(MapFileTest, RefusesAnInvalidCellEvenWithAValidChecksum) {
-  // The last map block ends the file: N flags, N gamma_min, N gamma_max, then the checksum.
+  // The last map block ends the file: N flags, N gamma_min, N gamma_max, each starting at a
+  // multiple of 8 bytes, then the checksum.
   const std::size_t n = static_cast<std::size_t>(Maps().arm(Arm::kRight).grid.CellCount());
   const std::size_t gamma_max = bytes_.size() - 8 - 4 * n;
-  const std::size_t gamma_min = gamma_max - 4 * n;
-  const std::size_t flags = gamma_min - n;
+  const std::size_t gamma_min = (gamma_max - 4 * n) / 8 * 8;
+  const std::size_t flags = (gamma_min - n) / 8 * 8;
+  ASSERT_EQ(gamma_max % 8, 0u);
   const float nan = std::nanf("");
   const float lower = -1, upper = -2;
   std::string bad = bytes_;
