@@ -1,7 +1,7 @@
 # The modules, bottom-up: each folder is one library ctamp_<folder> (see its CMakeLists.txt),
 # and may depend only on the folders listed before it.
 set(CTAMP_MODULE_ORDER
-  common geometry robot scene collision symbolic kinmap constraints filter motion search
+  common geometry robot scene collision symbolic problem kinmap constraints filter motion search
   reasoner io experiments viz)
 foreach(m IN LISTS CTAMP_MODULE_ORDER)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)

@@ -112,8 +112,20 @@ expect 2 "left or right" -- "$ctamp" kinmap export "$maps" --arm middle --pair t
 expect 2 "no map pair" -- "$ctamp" kinmap export "$maps" --arm left --pair side/Ox1
 expect 2 "outside" -- "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 --z 9 --out "$tmp/p.png"
 expect 2 "samples" -- "$ctamp" kinmap check "$maps" --samples 0
-expect 2 "needs --profile" -- "$ctamp" kinmap build --robot "$src/data/robots/justin_torso.urdf" --out "$tmp/x.ctkm"
+cp "$src/data/robots/justin_torso.urdf" "$tmp/lonely.urdf"
+expect 2 "no $tmp/lonely.profile.yaml beside the URDF" -- "$ctamp" kinmap build --robot "$tmp/lonely.urdf" --out "$tmp/x.ctkm"
 [[ -e $tmp/x.ctkm ]] && fail "a refused build wrote a file"
+
+# A PNG that cannot be written is bad input, with the reason (no traceback, no matplotlib hint).
+expect 2 "/nonexistent/x.png: --out: cannot write: No such file or directory" -- \
+  "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 --z 0.9 --out /nonexistent/x.png
+grep -q -e Traceback -e matplotlib "$tmp/out" && fail "plot to a missing folder: $(cat "$tmp/out")"
+# A plot, with --json.
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  expect 0 '"format": "ctamp-kinmap-plot"' -- "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 \
+    --z 0.9 --out "$tmp/slice.png" --json
+  [[ -s $tmp/slice.png ]] || fail "no PNG written"
+fi
 
 if [[ $failures -gt 0 ]]; then
   echo "kinmap_test: $failures failure(s)" >&2

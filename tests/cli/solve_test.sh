@@ -43,7 +43,7 @@ done
 # object that never moves, missed by its initial angle, rejects both algorithms without search.
 { cat "$src/data/sequences/stacking.txt"; printf "final cup1 0\nfinal cup3 1.0\n"; } >"$tmp/finals.txt"
 expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps" --json
-json_check "$tmp/out" "j['outcome'] == 'rejected' and j['configs'] == 0 and j['culprit_action'] == 0 and j['culprit_finals']"
+json_check "$tmp/out" "j['outcome'] == 'rejected' and j['configs'] == 0 and j['culprit_action'] is None and j['culprit_finals']"
 expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps"
 grep -q "culprit: the final goals (lines 12, 13)" "$tmp/out" || fail "text output lacks the final-goal culprit"
 { grep -v cup3 "$src/data/sequences/stacking.txt"; echo "final cup3 2.0"; } >"$tmp/unmoved.txt"

@@ -32,15 +32,6 @@ inline const CLI::Validator kNonNegativeInteger(
 /// Makes `action` the body of subcommand `sub`; its return value becomes the exit code.
 void SetAction(CLI::App* sub, std::function<int()> action);
 
-/// Options shared by the commands that load a robot.
-struct RobotFiles {
-  std::string urdf;     ///< --robot; empty: the default robot in data/robots/.
-  std::string profile;  ///< --profile; empty: the profile beside the default robot.
-};
-/// Adds --robot and --profile to `sub`.
-void AddRobotOptions(CLI::App* sub, RobotFiles* files);
-RobotFiles ResolveRobotFiles(const RobotFiles& files);
-
 // One registration function per command family, each in its own *_command.cc.
 void AddKinmapCommand(CLI::App& app);
 void AddRobotCommand(CLI::App& app);

@@ -9,13 +9,16 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "ctamp/cli/command.h"
-#include "ctamp/cli/inputs.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
+#include "ctamp/io/results.h"
 #include "ctamp/io/solution.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/reasoner/reasoner.h"
 #include "ctamp/viz/viewer.h"
 
@@ -25,9 +28,11 @@ namespace {
 namespace fs = std::filesystem;
 
 struct DemoArgs {
+  RobotFiles robot;
   std::string out = "out/demo";
   std::string maps;
   std::uint64_t seed = 0;
+  bool json = false;
 };
 
 std::string Row(const std::string& name, const std::string& dfs, const std::string& saf) {
@@ -70,10 +75,15 @@ int RunDemo(const DemoArgs& args) {
   fs::create_directories(out, ec);
   if (ec) throw InputError(args.out, 0, "--out", "cannot create the folder: " + ec.message());
 
-  std::cout << "ctamp demo: stacking three cups (paper §VIII, experiment 2) with DFS and SAF\n";
-  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup({}, {}, args.maps);
-  const Scene scene = LoadSceneArg("stacking", {});
-  const Sequence sequence = LoadSequence(ResolveDataFile("stacking", "sequences", ".txt"), scene);
+  // --json: the same run, its results as JSON on standard output instead of the table.
+  std::ostringstream discard;
+  std::ostream& text = args.json ? discard : std::cout;
+  text << "ctamp demo: stacking three cups (paper §VIII, experiment 2) with DFS and SAF\n";
+  const RobotFiles robot = ResolveRobotFiles(args.robot);
+  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup(robot.urdf, robot.profile, args.maps);
+  const Problem problem = LoadProblem({.scene = "stacking", .sequence = "stacking", .objects = {}});
+  const Scene& scene = problem.scene;
+  const Sequence& sequence = *problem.sequence;
 
   SolveOptions options;
   options.search.seed = args.seed;
@@ -86,31 +96,29 @@ int RunDemo(const DemoArgs& args) {
 
   const SearchSummary& d = dfs.result.summary;
   const SearchSummary& s = saf.result.summary;
-  std::cout << fmt::format("\n  {:<22} {:>12} {:>12}\n", "", "DFS", "SAF")
-            << Row("outcome", std::string(ToString(d.outcome)), std::string(ToString(s.outcome)))
-            << Row("configs explored", std::to_string(d.configs), std::to_string(s.configs))
-            << Row("instances sampled", std::to_string(d.samples), std::to_string(s.samples))
-            << Row("pruned by domain", std::to_string(d.rejected_domain),
-                   std::to_string(s.rejected_domain))
-            << Row("pruned by filter", std::to_string(d.rejected_filter),
-                   std::to_string(s.rejected_filter))
-            << Row("rejected by IK", std::to_string(d.rejected_ik), std::to_string(s.rejected_ik))
-            << Row("rejected: collision", std::to_string(d.rejected_collision),
-                   std::to_string(s.rejected_collision))
-            << Row("rejected: path", std::to_string(d.rejected_path),
-                   std::to_string(s.rejected_path))
-            << Row("backtracks", std::to_string(d.backtracks), std::to_string(s.backtracks))
-            << Row("domains kept/created", "-",
-                   fmt::format("{}/{}", s.domains_kept, s.domains_created))
-            << Row("LPs solved", "-", std::to_string(s.lp_solves))
-            << Row("time (s)", fmt::format("{:.3f}", d.time_s), fmt::format("{:.3f}", s.time_s))
-            << Row("  overhead (s)", fmt::format("{:.3f}", d.overhead_s),
-                   fmt::format("{:.3f}", s.overhead_s))
-            << Row("  filtering (s)", fmt::format("{:.3f}", d.filter_time_s),
-                   fmt::format("{:.3f}", s.filter_time_s))
-            << Row("  paths (s)", fmt::format("{:.3f}", d.path_time_s),
-                   fmt::format("{:.3f}", s.path_time_s))
-            << '\n';
+  text << fmt::format("\n  {:<22} {:>12} {:>12}\n", "", "DFS", "SAF")
+       << Row("outcome", std::string(ToString(d.outcome)), std::string(ToString(s.outcome)))
+       << Row("configs explored", std::to_string(d.configs), std::to_string(s.configs))
+       << Row("instances sampled", std::to_string(d.samples), std::to_string(s.samples))
+       << Row("pruned by domain", std::to_string(d.rejected_domain),
+              std::to_string(s.rejected_domain))
+       << Row("pruned by filter", std::to_string(d.rejected_filter),
+              std::to_string(s.rejected_filter))
+       << Row("rejected by IK", std::to_string(d.rejected_ik), std::to_string(s.rejected_ik))
+       << Row("rejected: collision", std::to_string(d.rejected_collision),
+              std::to_string(s.rejected_collision))
+       << Row("rejected: path", std::to_string(d.rejected_path), std::to_string(s.rejected_path))
+       << Row("backtracks", std::to_string(d.backtracks), std::to_string(s.backtracks))
+       << Row("domains kept/created", "-", fmt::format("{}/{}", s.domains_kept, s.domains_created))
+       << Row("LPs solved", "-", std::to_string(s.lp_solves))
+       << Row("time (s)", fmt::format("{:.3f}", d.time_s), fmt::format("{:.3f}", s.time_s))
+       << Row("  overhead (s)", fmt::format("{:.3f}", d.overhead_s),
+              fmt::format("{:.3f}", s.overhead_s))
+       << Row("  filtering (s)", fmt::format("{:.3f}", d.filter_time_s),
+              fmt::format("{:.3f}", s.filter_time_s))
+       << Row("  paths (s)", fmt::format("{:.3f}", d.path_time_s),
+              fmt::format("{:.3f}", s.path_time_s))
+       << '\n';
 
   const SolutionContext context{.robot = &setup->robot,
                                 .scene = &scene,
@@ -141,14 +149,25 @@ int RunDemo(const DemoArgs& args) {
   }
   const bool plotted = PlotComparison(csv, out / "comparison.png");
 
-  std::cout << "  wrote " << (out / "solution.json").string() << "  (the SAF solution)\n"
-            << "  wrote " << (out / "plan.html").string()
-            << "  (open it in a browser: " << viewer.BriefReport() << ")\n"
-            << "  wrote " << csv.string() << "\n";
+  text << "  wrote " << (out / "solution.json").string() << "  (the SAF solution)\n"
+       << "  wrote " << (out / "plan.html").string()
+       << "  (open it in a browser: " << viewer.BriefReport() << ")\n"
+       << "  wrote " << csv.string() << "\n";
   if (plotted) {
-    std::cout << "  wrote " << (out / "comparison.png").string() << "\n";
+    text << "  wrote " << (out / "comparison.png").string() << "\n";
   } else {
-    std::cout << "  (no plot: matplotlib not found; install python3-matplotlib)\n";
+    text << "  (no plot: matplotlib not found; install python3-matplotlib)\n";
+  }
+  if (args.json) {
+    nlohmann::ordered_json j = {{"format", "ctamp-demo-result"}, {"version", kResultsVersion}};
+    j["dfs"] = SolveReportToJson(dfs, scene, sequence, options.search);
+    j["saf"] = SolveReportToJson(saf, scene, sequence, saf_options.search);
+    j["solution"] = (out / "solution.json").string();
+    j["viewer"] = (out / "plan.html").string();
+    j["comparison_csv"] = csv.string();
+    j["comparison_png"] = plotted ? nlohmann::ordered_json((out / "comparison.png").string())
+                                  : nlohmann::ordered_json(nullptr);
+    PrintJson(j);
   }
   const bool ok = d.outcome == SearchOutcome::kSolved && s.outcome == SearchOutcome::kSolved;
   return ok ? kExitOk : kExitNegative;
@@ -161,11 +180,12 @@ void AddDemoCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "demo", "Solve the stacking task with DFS and SAF, compare, and write a 3-D viewer");
   sub->add_option("--out", args->out, "output folder")->capture_default_str();
-  sub->add_option("--maps", args->maps,
-                  "kinematic map file (default: the cache, built if missing)");
+  AddMapsOption(sub, &args->maps);
   sub->add_option("--seed", args->seed, "seed of path planning")
       ->check(kNonNegativeInteger)
       ->capture_default_str();
+  AddJsonOption(sub, &args->json);
+  AddRobotOptions(sub, &args->robot);
   SetAction(sub, [args] { return RunDemo(*args); });
 }
 

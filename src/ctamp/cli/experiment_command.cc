@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,12 +16,14 @@
 #include <vector>
 
 #include "ctamp/cli/command.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
 #include "ctamp/common/progress.h"
 #include "ctamp/experiments/experiment.h"
 #include "ctamp/experiments/filter_scaling.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/reasoner/reasoner.h"
 
 namespace ctamp::cli {
@@ -34,6 +37,7 @@ struct ExperimentArgs {
   std::string algorithms = "dfs,saf";
   bool no_plot = false;
   bool quiet = false;
+  bool json = false;
   ExperimentOptions options;
   FilterScalingOptions scaling;
 };
@@ -113,14 +117,15 @@ void PrintSummary(const nlohmann::json& j) {
   }
 }
 
-// Returns false when interrupted (the partial results are written, without plots).
+// Returns false when interrupted (the partial results are written, without plots). The
+// summary (summary.json) goes to `*json`.
 bool RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& args,
-            const std::filesystem::path& dir) {
+            const std::filesystem::path& dir, nlohmann::json* json) {
   std::filesystem::create_directories(dir);
   ExperimentOptions options = args.options;
   const int total = options.runs * static_cast<int>(options.algorithms.size());
   Progress progress(std::string("experiment ") + std::string(ToString(kind)),
-                    static_cast<std::size_t>(total), !args.quiet);
+                    static_cast<std::size_t>(total), !args.quiet && !args.json);
   options.progress = [&progress](int done, int) {
     progress.Update(static_cast<std::size_t>(done));
   };
@@ -130,18 +135,38 @@ bool RunOne(const RobotSetup& setup, ExperimentKind kind, const ExperimentArgs& 
   WriteInstancesCsv(result, dir / "instances.csv");
   const nlohmann::json summary = SummaryJson(result);
   std::ofstream(dir / "summary.json") << summary.dump(2) << '\n';
-  if (!args.quiet) PrintSummary(summary);
+  if (!args.quiet && !args.json) PrintSummary(summary);
+  *json = summary;
   if (result.interrupted) return false;
-  if (!args.no_plot) Plot(dir, args.quiet);
+  if (!args.no_plot) Plot(dir, args.quiet || args.json);
   return true;
 }
 
+// The rows of filter_scaling.csv as JSON (--json).
+nlohmann::json ScalingJson(const std::vector<FilterScalingRow>& rows, int repeats) {
+  nlohmann::json out = {{"experiment", "filter-scaling"}, {"repeats", repeats}};
+  out["rows"] = nlohmann::json::array();
+  for (const FilterScalingRow& r : rows) {
+    out["rows"].push_back({{"task", r.task},
+                           {"num_actions", r.num_actions},
+                           {"num_variables", r.num_variables},
+                           {"num_constraints", r.num_constraints},
+                           {"num_domains", r.num_domains},
+                           {"domains_kept", r.domains_kept},
+                           {"filter_ms", r.filter_ms},
+                           {"filter_all_ms", r.filter_all_ms},
+                           {"lp_solves", r.lp_solves}});
+  }
+  return out;
+}
+
 void RunScaling(const RobotSetup& setup, const ExperimentArgs& args,
-                const std::filesystem::path& dir) {
+                const std::filesystem::path& dir, nlohmann::json* json) {
   std::filesystem::create_directories(dir);
   const std::vector<FilterScalingRow> rows = RunFilterScaling(setup.maps, args.scaling);
   WriteFilterScalingCsv(rows, dir / "filter_scaling.csv");
-  if (!args.quiet) {
+  *json = ScalingJson(rows, args.scaling.repeats);
+  if (!args.quiet && !args.json) {
     std::cout << "filter-scaling (median of " << args.scaling.repeats << " repeats)\n";
     for (const FilterScalingRow& r : rows) {
       std::cout << fmt::format(
@@ -151,17 +176,25 @@ void RunScaling(const RobotSetup& setup, const ExperimentArgs& args,
           r.filter_all_ms);
     }
   }
-  if (!args.no_plot) Plot(dir, args.quiet);
+  if (!args.no_plot) Plot(dir, args.quiet || args.json);
+}
+
+// Experiment names are spelt with '-' (pick-place) or, like the shipped scenes, with '_'.
+std::string CanonicalName(std::string name) {
+  std::replace(name.begin(), name.end(), '_', '-');
+  return name;
 }
 
 int RunExperimentCommand(ExperimentArgs& args) {
-  const bool all = args.name == "all";
-  const bool scaling = args.name == "filter-scaling";
-  const std::optional<ExperimentKind> kind = ParseExperimentKind(args.name);
+  const std::string name = CanonicalName(args.name);
+  const bool all = name == "all";
+  const bool scaling = name == "filter-scaling";
+  const std::optional<ExperimentKind> kind = ParseExperimentKind(name);
   if (!all && !scaling && !kind) {
     throw InputError("NAME", 0, "",
                      "expected pick-place, stacking, fill-glass, reject-pick-place, "
-                     "reject-stacking, reject-fill-glass, filter-scaling or all, got '" +
+                     "reject-stacking, reject-fill-glass, filter-scaling or all ('_' for '-' "
+                     "too), got '" +
                          args.name + "'");
   }
   args.options.algorithms = ParseAlgorithms(args.algorithms);
@@ -170,26 +203,33 @@ int RunExperimentCommand(ExperimentArgs& args) {
   // Ctrl-C from here on stops the map build or the runs; the runs done so far are written.
   InstallInterruptHandler();
   args.options.interrupt = &InterruptFlag();
-  const RobotFiles files = args.robot.urdf.empty() && args.robot.profile.empty()
-                               ? RobotFiles{}
-                               : ResolveRobotFiles(args.robot);
+  const RobotFiles files = ResolveRobotFiles(args.robot);
   KinmapOptions kinmap;
   kinmap.interrupt = &InterruptFlag();
   const std::unique_ptr<RobotSetup> setup =
       LoadRobotSetup(files.urdf, files.profile, args.maps, kinmap);
   const std::filesystem::path out(args.out);
+  // --json: the summary of one experiment, or for `all` every summary by name.
+  nlohmann::json json;
+  int code = kExitOk;
   if (all) {
+    json = {{"experiments", nlohmann::json::object()}};
     for (ExperimentKind k : kAllExperiments) {
-      if (!RunOne(*setup, k, args, out / std::string(ToString(k)))) return kExitInterrupted;
+      const std::string k_name(ToString(k));
+      if (!RunOne(*setup, k, args, out / k_name, &json["experiments"][k_name])) {
+        code = kExitInterrupted;
+        break;
+      }
     }
-    if (Interrupted(args.options.interrupt)) return kExitInterrupted;
-    RunScaling(*setup, args, out / "filter-scaling");
+    if (code == kExitOk && Interrupted(args.options.interrupt)) code = kExitInterrupted;
+    if (code == kExitOk) RunScaling(*setup, args, out / "filter-scaling", &json["filter_scaling"]);
   } else if (scaling) {
-    RunScaling(*setup, args, out);
-  } else if (!RunOne(*setup, *kind, args, out)) {
-    return kExitInterrupted;
+    RunScaling(*setup, args, out, &json);
+  } else if (!RunOne(*setup, *kind, args, out, &json)) {
+    code = kExitInterrupted;
   }
-  return kExitOk;
+  if (args.json) PrintJson(json);
+  return code;
 }
 
 }  // namespace
@@ -216,27 +256,11 @@ void AddExperimentCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--time-limit", args->options.time_limit_s, "seconds per solve")
       ->capture_default_str();
-  sub->add_option("--path-time-limit", args->options.search.path_time_limit_s,
-                  "seconds per path-planning call (a safety net behind --path-checks)")
-      ->capture_default_str();
   sub->add_option("--path-checks", args->options.path_checks,
                   "collision checks per path-planning call: a budget independent of the "
                   "machine, so runs are reproducible (0: time limit only)")
       ->capture_default_str();
-  sub->add_option("--pick-samples", args->options.search.pick_samples, "grasp angles per pick")
-      ->capture_default_str();
-  sub->add_option("--place-samples", args->options.search.place_samples, "(x, y, θ) per place")
-      ->capture_default_str();
-  sub->add_option("--pour-samples", args->options.search.pour_samples,
-                  "TCP positions per pour_prepare")
-      ->capture_default_str();
-  sub->add_option("--ik-alternatives", args->options.search.ik_alternatives,
-                  "further IK solutions (other arm angles) tried when the closest collides "
-                  "(0: the paper's greedy choice)")
-      ->capture_default_str();
-  sub->add_flag("--no-lookahead{false}", args->options.search.lookahead,
-                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
-                "action has no instance inside the domains");
+  AddSearchOptions(sub, &args->options.search);
   sub->add_flag("--seeded-order", args->options.shuffle_instances,
                 "run r draws every action's instances in an order seeded by seed + r instead of "
                 "the paper's fixed (unshifted Van der Corput / Halton) order");
@@ -244,10 +268,10 @@ void AddExperimentCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--max-actions", args->scaling.max_actions, "filter-scaling: longest sequence")
       ->capture_default_str();
-  sub->add_option("--maps", args->maps,
-                  "kinematic map file (default: the cache, built if missing)");
+  AddMapsOption(sub, &args->maps);
   sub->add_flag("--no-plot", args->no_plot, "write CSV and JSON only");
   sub->add_flag("--quiet", args->quiet, "no progress bar, no summary");
+  AddJsonOption(sub, &args->json);
   AddRobotOptions(sub, &args->robot);
   SetAction(sub, [args] { return RunExperimentCommand(*args); });
 }

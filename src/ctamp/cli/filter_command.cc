@@ -16,18 +16,21 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ctamp/cli/command.h"
-#include "ctamp/cli/inputs.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/common/error.h"
 #include "ctamp/constraints/build_network.h"
 #include "ctamp/constraints/dual_graph.h"
 #include "ctamp/filter/export_lp.h"
 #include "ctamp/filter/filter.h"
+#include "ctamp/io/results.h"
 #include "ctamp/kinmap/robot_maps.h"
-#include "ctamp/reasoner/reasoner.h"
+#include "ctamp/problem/problem.h"
+#include "ctamp/reasoner/filter_report.h"
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/scene/scene.h"
 #include "ctamp/symbolic/sequence.h"
@@ -46,28 +49,12 @@ double MsSince(Clock::time_point t0) {
 
 struct FilterArgs {
   RobotFiles robot;
-  std::string scene;
-  std::string sequence;
-  std::vector<std::string> objects;
+  ProblemSpec problem;
   std::string maps;
   std::string export_lp;
   std::string graph;
   bool json = false;
 };
-
-/// The union over domains of each variable's interval.
-Domain UnionOf(const DomainList& domains, size_t n) {
-  Domain u;
-  u.lo.assign(n, std::numeric_limits<double>::infinity());
-  u.hi.assign(n, -std::numeric_limits<double>::infinity());
-  for (const Domain& d : domains) {
-    for (size_t i = 0; i < n; ++i) {
-      u.lo[i] = std::min(u.lo[i], d.lo[i]);
-      u.hi[i] = std::max(u.hi[i], d.hi[i]);
-    }
-  }
-  return u;
-}
 
 /// The first executable called `name` on $PATH, empty when there is none.
 fs::path FindOnPath(const std::string& name) {
@@ -104,48 +91,79 @@ std::ofstream OpenOutput(const std::string& file, const std::string& option) {
   return out;
 }
 
-int RunFilter(const FilterArgs& args) {
-  const fs::path scene_file = ResolveDataFile(args.scene, "scenes", ".yaml");
-  const fs::path sequence_file = ResolveDataFile(args.sequence, "sequences", ".txt");
-  const Scene scene = LoadSceneArg(scene_file.string(), args.objects);
-  const Sequence sequence = LoadSequence(sequence_file, scene);
-  const RobotFiles robot_files = ResolveRobotFiles(args.robot);
-  const RobotModel robot = RobotModel::Load(robot_files.urdf, robot_files.profile);
+// What --export-lp wrote: the LP of the first kept domain of a consistent sequence, or for an
+// inconsistent one the LP that proves the first initial domain empty.
+struct LpExport {
+  std::string note;  // one line for the text output
+  nlohmann::ordered_json json;
+};
 
-  auto t0 = Clock::now();
+LpExport ExportLpFile(const std::string& file, const FilterReport& report,
+                      const KinematicBounds& maps, const FilterOptions& filter_options) {
+  std::ofstream out = OpenOutput(file, "--export-lp");
+  const ConstraintNetwork& network = report.network;
+  LpExport e;
+  e.json = {{"file", file}};
+  if (report.summary.consistent()) {
+    ExportLp(
+        network, report.domains.front(), maps, out,
+        {fmt::format("domain 1 of the {} kept after filtering (feasible)", report.domains.size())});
+    e.note = "the LP of the first kept domain";
+    e.json["domain"] = 1;
+    e.json["infeasible"] = false;
+    return e;
+  }
+  const InfeasibleLp lp = FindInfeasibleLp(network, report.initial.front(), maps, filter_options);
+  std::vector<std::string> notes = {
+      fmt::format("domain 1 of {} (every one is proved empty); ", report.initial.size())};
+  if (!lp.found) {
+    notes.front() += "no single LP proves it (the initial domain's LP is written)";
+    ExportLp(network, report.initial.front(), maps, out, notes);
+    e.note = "no single LP proves domain 1 empty; its initial LP is written";
+    e.json["domain"] = 1;
+    e.json["infeasible"] = false;
+    return e;
+  }
+  notes.front() +=
+      fmt::format("INFEASIBLE: the box after {} filter pass{} (LPs only, C_K re-linearised on it)",
+                  lp.passes, lp.passes == 1 ? "" : "es");
+  std::vector<std::string> labels;
+  nlohmann::ordered_json constraints = nlohmann::ordered_json::array();
+  for (const LpConstraint& c : lp.constraints) {
+    notes.push_back(fmt::format("  infeasible with the bounds: {} (rows {})", c.label, c.rows));
+    labels.push_back(c.label);
+    constraints.push_back({{"label", c.label}, {"rows", c.rows}});
+  }
+  if (lp.constraints.empty()) notes.push_back("  the bounds alone contradict");
+  ExportLp(network, lp.domain, maps, out, notes);
+  e.note = fmt::format("the infeasible LP of domain 1 of {} after {} pass{}: {}",
+                       report.initial.size(), lp.passes, lp.passes == 1 ? "" : "es",
+                       labels.empty() ? std::string("the bounds alone contradict")
+                                      : fmt::format("{}", fmt::join(labels, "; ")));
+  e.json["domain"] = 1;
+  e.json["infeasible"] = true;
+  e.json["passes"] = lp.passes;
+  e.json["constraints"] = std::move(constraints);
+  return e;
+}
+
+int RunFilter(const FilterArgs& args) {
+  const Problem problem = LoadProblem(args.problem);
+  const Scene& scene = problem.scene;
+  const Sequence& sequence = *problem.sequence;
+  const RobotModel robot = LoadRobot(args.robot);
+
+  const auto t0 = Clock::now();
   const KinematicMaps maps = LoadOrBuildMaps(robot, KinmapOptions{}, args.maps);
   const double maps_ms = MsSince(t0);
 
-  const auto start = Clock::now();
-  const NetworkOptions network_options;
-  const ConstraintNetwork network = BuildNetwork(scene, sequence, network_options);
-  const double build_ms = MsSince(start);
+  const FilterSequenceOptions options;
+  const FilterReport report = FilterSequence(scene, sequence, maps, options);
+  const ConstraintNetwork& network = report.network;
+  const FilterSummary& summary = report.summary;
 
-  t0 = Clock::now();
-  const FilterOptions filter_options;
-  DomainList domains = InitialDomains(network);
-  const FilterSummary summary = FilterDomainList(network, maps, filter_options, &domains);
-  const double filter_ms = MsSince(t0);
-
-  // The culprit (Alg. 3 on growing prefixes). When every prefix of actions is consistent but
-  // the whole is not, the final-orientation goals are to blame.
-  t0 = Clock::now();
-  const int n = static_cast<int>(sequence.actions.size());
-  int culprit = 0;
-  bool culprit_finals = false;
-  if (!summary.consistent()) {
-    const Culprit c = FindCulprit(scene, sequence, maps, network_options, filter_options);
-    culprit = c.action;
-    culprit_finals = c.finals;
-  }
-  const double culprit_ms = MsSince(t0);
-  const double time_ms = MsSince(start);
-
-  if (!args.export_lp.empty()) {
-    std::ofstream out = OpenOutput(args.export_lp, "--export-lp");
-    ExportLp(network, domains.empty() ? InitialDomains(network).front() : domains.front(), maps,
-             out);
-  }
+  std::optional<LpExport> lp;
+  if (!args.export_lp.empty()) lp = ExportLpFile(args.export_lp, report, maps, options.filter);
   bool svg_written = false;
   fs::path svg;
   if (!args.graph.empty()) {
@@ -160,82 +178,53 @@ int RunFilter(const FilterArgs& args) {
     }
   }
 
-  const Domain intervals = UnionOf(domains, network.variables.size());
-  const int num_constraints = CountPaperRows(network);
   if (args.json) {
-    nlohmann::ordered_json j;
-    j["scene"] = scene_file.string();
-    j["sequence"] = sequence_file.string();
-    j["consistent"] = summary.consistent();
-    j["num_actions"] = n;
-    j["num_variables"] = network.variables.size();
-    j["num_constraints"] = num_constraints;
-    j["num_constraint_instances"] = ConstraintInstances(network).size();
-    j["num_rows"] = network.rows.size();
-    j["num_kinematic"] = network.kinematic.size();
-    j["num_periodic"] = network.periodic.size();
-    j["domains_created"] = summary.domains_created;
-    j["domains_kept"] = summary.domains_kept;
-    j["lp_solves"] = summary.lp_solves;
-    j["culprit_action"] = culprit > 0 ? nlohmann::ordered_json(culprit) : nullptr;
-    if (culprit > 0) {
-      j["culprit_line"] = sequence.actions[culprit - 1].line;
-      j["culprit_text"] = sequence.actions[culprit - 1].text;
-    }
-    if (culprit_finals) j["culprit_final_lines"] = FinalLines(sequence);
-    j["message"] = summary.message;
-    j["time_ms"] = time_ms;
-    j["build_ms"] = build_ms;
-    j["filter_ms"] = filter_ms;
-    j["culprit_ms"] = culprit_ms;
-    j["maps_ms"] = maps_ms;
-    nlohmann::ordered_json iv = nlohmann::ordered_json::object();
-    if (!domains.empty()) {
-      for (size_t i = 0; i < network.variables.size(); ++i) {
-        iv[network.variables[i].name] = {intervals.lo[i], intervals.hi[i]};
-      }
-    }
-    j["intervals"] = iv;
-    if (!args.export_lp.empty()) j["export_lp"] = args.export_lp;
+    nlohmann::ordered_json j = FilterReportToJson(report, scene, sequence);
+    if (lp) j["export_lp"] = lp->json;
     if (!args.graph.empty()) {
       j["graph"] = args.graph;
       j["graph_svg"] = svg_written ? nlohmann::ordered_json(svg.string()) : nullptr;
     }
-    fmt::print("{}\n", j.dump(2));
-  } else {
-    fmt::print("scene     {} ({})\n", scene.name, scene_file.string());
-    fmt::print("sequence  {}: {} actions, {} final orientations\n", sequence_file.string(), n,
-               sequence.finals.size());
-    fmt::print(
-        "network   {} variables, {} constraints ({} instances; {} rows, {} kinematic), "
-        "{} periodic\n",
-        network.variables.size(), num_constraints, ConstraintInstances(network).size(),
-        network.rows.size(), network.kinematic.size(), network.periodic.size());
-    fmt::print("filter    {}\n", summary.BriefReport());
-    fmt::print("result    {}\n", summary.consistent() ? "CONSISTENT" : "INCONSISTENT");
-    if (culprit > 0) {
-      const Action& a = sequence.actions[culprit - 1];
-      fmt::print("culprit   action {} (line {}): {}\n", culprit, a.line, a.text);
-    } else if (culprit_finals) {
-      fmt::print("culprit   the final orientations (line {})\n",
-                 fmt::join(FinalLines(sequence), ", "));
-    }
-    fmt::print(
-        "time      {:.2f} ms (build {:.2f}, filter {:.2f}, culprit {:.2f}; maps {:.0f} ms)\n",
-        time_ms, build_ms, filter_ms, culprit_ms, maps_ms);
-    if (!domains.empty()) {
-      fmt::print("intervals (union over {} kept domains)\n", domains.size());
-      size_t width = 0;
-      for (const Variable& v : network.variables) width = std::max(width, v.name.size());
-      for (size_t i = 0; i < network.variables.size(); ++i) {
-        fmt::print("  {:<{}}  [{:9.4f}, {:9.4f}]\n", network.variables[i].name, width,
-                   intervals.lo[i], intervals.hi[i]);
+    PrintJson(j);
+    return summary.consistent() ? kExitOk : kExitNegative;
+  }
+  const int n = static_cast<int>(sequence.actions.size());
+  fmt::print("scene     {} ({})\n", scene.name, scene.file.string());
+  fmt::print("sequence  {}: {} actions, {} final orientations\n", sequence.file.string(), n,
+             sequence.finals.size());
+  fmt::print(
+      "network   {} variables, {} constraints ({} instances; {} rows, {} kinematic), "
+      "{} periodic\n",
+      network.variables.size(), report.num_constraints, ConstraintInstances(network).size(),
+      network.rows.size(), network.kinematic.size(), network.periodic.size());
+  fmt::print("filter    {}\n", summary.BriefReport());
+  fmt::print("result    {}\n", summary.consistent() ? "CONSISTENT" : "INCONSISTENT");
+  if (report.culprit.action > 0) {
+    const Action& a = sequence.actions[report.culprit.action - 1];
+    fmt::print("culprit   action {} (line {}): {}\n", report.culprit.action, a.line, a.text);
+  } else if (report.culprit.finals) {
+    fmt::print("culprit   the final orientations (line {})\n",
+               fmt::join(FinalLines(sequence), ", "));
+  }
+  fmt::print("time      {:.2f} ms (build {:.2f}, filter {:.2f}, culprit {:.2f}; maps {:.0f} ms)\n",
+             1e3 * report.time_s, 1e3 * report.network_time_s, 1e3 * report.filter_time_s,
+             1e3 * report.culprit_time_s, maps_ms);
+  if (!report.domains.empty()) {
+    fmt::print("intervals (union over {} kept domains)\n", report.domains.size());
+    size_t width = 0;
+    for (const Variable& v : network.variables) width = std::max(width, v.name.size());
+    for (size_t i = 0; i < network.variables.size(); ++i) {
+      double lo = report.domains.front().lo[i], hi = report.domains.front().hi[i];
+      for (const Domain& d : report.domains) {
+        lo = std::min(lo, d.lo[i]);
+        hi = std::max(hi, d.hi[i]);
       }
+      fmt::print("  {:<{}}  [{:9.4f}, {:9.4f}]\n", network.variables[i].name, width, lo, hi);
     }
-    if (!args.export_lp.empty()) fmt::print("wrote     {}\n", args.export_lp);
-    if (!args.graph.empty()) {
-      fmt::print("wrote     {}{}\n", args.graph, svg_written ? " and " + svg.string() : "");
-    }
+  }
+  if (lp) fmt::print("wrote     {}: {}\n", args.export_lp, lp->note);
+  if (!args.graph.empty()) {
+    fmt::print("wrote     {}{}\n", args.graph, svg_written ? " and " + svg.string() : "");
   }
   return summary.consistent() ? kExitOk : kExitNegative;
 }
@@ -249,17 +238,13 @@ void AddFilterCommand(CLI::App& app) {
       "the domains (Alg. 3); exit 0 consistent, 1 inconsistent, 2 bad input");
   auto args = std::make_shared<FilterArgs>();
   AddRobotOptions(sub, &args->robot);
-  sub->add_option("--scene", args->scene, "scene YAML, or the name of a shipped scene")->required();
-  sub->add_option("--sequence", args->sequence,
-                  "action sequence file, or the name of a shipped sequence")
-      ->required();
-  sub->add_option("--object", args->objects,
-                  "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
-  sub->add_option("--maps", args->maps,
-                  "kinematic map file (default: the cache, built when missing)");
-  sub->add_flag("--json", args->json, "machine-readable output");
-  sub->add_option("--export-lp", args->export_lp,
-                  "write the LP of the first kept domain (CPLEX LP format) to this file");
+  AddProblemOptions(sub, &args->problem, /*with_sequence=*/true, /*required=*/true);
+  AddMapsOption(sub, &args->maps);
+  AddJsonOption(sub, &args->json);
+  sub->add_option(
+      "--export-lp", args->export_lp,
+      "write an LP in CPLEX LP format to this file: of the first kept domain, or for an "
+      "inconsistent sequence the infeasible LP that proves it");
   sub->add_option("--graph", args->graph,
                   "write the dual constraint graph (Graphviz DOT) to this file, and an SVG "
                   "beside it when `dot` is on PATH");

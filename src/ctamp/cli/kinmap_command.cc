@@ -1,35 +1,83 @@
 // `ctamp kinmap build|info|check|export|plot`: kinematic maps (§V-E), docs/cli/kinmap.md.
+// Each subcommand is an Args struct filled by its Add* registration and a Run* function.
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "ctamp/cli/command.h"
-#include "ctamp/cli/inputs.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
+#include "ctamp/io/results.h"
 #include "ctamp/kinmap/check_maps.h"
 #include "ctamp/kinmap/kinematic_maps.h"
 #include "ctamp/kinmap/robot_maps.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
+
+extern char** environ;
 
 namespace ctamp::cli {
 namespace {
 
-Arm ParseArmOption(const std::string& text) {
-  const std::optional<Arm> arm = ParseArm(text);
-  if (!arm) throw InputError("--arm", 0, "arm", "expected left or right, got '" + text + "'");
-  return *arm;
+namespace fs = std::filesystem;
+using ojson = nlohmann::ordered_json;
+
+// ---- Shared helpers -------------------------------------------------------------------------
+
+// The options every subcommand that reads a map file has: FILE, the robot and --json.
+struct MapFileArgs {
+  std::string file;
+  RobotFiles robot;
+  bool json = false;
+};
+
+void AddMapFileArgs(CLI::App* sub, MapFileArgs* args) {
+  sub->add_option("FILE", args->file,
+                  "map file (default: the cached maps of the robot, the default robot without "
+                  "--robot)");
+  AddRobotOptions(sub, &args->robot);
+  AddJsonOption(sub, &args->json);
+}
+
+// The maps of a command: FILE, or when it is omitted the cache file that `solve` and `kinmap
+// build` use for the robot (MapCachePath at the default resolution). The file must be for the
+// robot when one is given (--robot, or `robot` when not null): its identity is checked.
+KinematicMaps LoadMaps(const MapFileArgs& args, const RobotModel* robot, fs::path* path) {
+  std::optional<RobotModel> loaded;
+  if (robot == nullptr && (!args.robot.IsDefault() || args.file.empty())) {
+    robot = &loaded.emplace(LoadRobot(args.robot));
+  }
+  *path = args.file;
+  if (args.file.empty()) {
+    *path = MapCachePath(*robot, KinmapOptions{});
+    if (!fs::exists(*path)) {
+      throw InputError(path->string(), 0, "FILE",
+                       "no kinematic maps of robot " + robot->name() +
+                           " in the cache yet: `ctamp kinmap build` (or any solve) makes them, "
+                           "or name a map file");
+    }
+  }
+  return KinematicMaps::Load(*path, robot != nullptr ? std::string_view(robot->identity()) : "");
 }
 
 int PairOrThrow(const KinematicMaps& maps, const std::string& name) {
@@ -43,97 +91,55 @@ int PairOrThrow(const KinematicMaps& maps, const std::string& name) {
   return index;
 }
 
-std::string ArmName(Arm a) { return a == Arm::kLeft ? "left" : "right"; }
+// One cell of one map.
+struct CellRow {
+  Eigen::Vector3d p;
+  bool reachable = false;
+  double gamma_min = 0;
+  double gamma_max = 0;
+};
 
-nlohmann::json InfoJson(const KinematicMaps& maps, const std::filesystem::path& file) {
-  nlohmann::json j;
-  j["file"] = file.string();
-  j["format_version"] = kKinmapFormatVersion;
-  j["robot"] = maps.robot_name();
-  j["robot_identity"] = maps.robot_identity();
-  j["resolution"] = maps.resolution();
-  j["angle_step"] = maps.angle_step();
-  j["angle_samples"] = AngleSampleCount(maps.angle_step());
-  j["build_time_s"] = maps.build_time_s();
-  for (Arm a : kBothArms) {
-    const ArmMaps& am = maps.arm(a);
-    nlohmann::json arm;
-    arm["grid_origin"] = {am.grid.origin.x(), am.grid.origin.y(), am.grid.origin.z()};
-    arm["grid_size"] = {am.grid.size.x(), am.grid.size.y(), am.grid.size.z()};
-    arm["cells"] = am.grid.CellCount();
-    arm["shoulder"] = {am.p_W_shoulder.x(), am.p_W_shoulder.y(), am.p_W_shoulder.z()};
-    arm["reach"] = am.reach;
-    j["arms"][ArmName(a)] = arm;
-  }
-  for (std::size_t p = 0; p < maps.pairs().size(); ++p) {
-    const MapPair& mp = maps.pairs()[p];
-    nlohmann::json pair;
-    pair["name"] = mp.name;
-    pair["axis"] = {mp.axis.x(), mp.axis.y(), mp.axis.z()};
-    for (Arm a : kBothArms) {
-      pair["reachable_cells"][ArmName(a)] = maps.map(a, static_cast<int>(p)).ReachableCount();
-    }
-    j["pairs"].push_back(pair);
-  }
-  return j;
-}
-
-void PrintInfo(const KinematicMaps& maps, const std::filesystem::path& file) {
-  std::printf("file:        %s\n", file.string().c_str());
-  std::printf("format:      version %u\n", kKinmapFormatVersion);
-  std::printf("robot:       %s (identity %s)\n", maps.robot_name().c_str(),
-              maps.robot_identity().c_str());
-  std::printf("resolution:  %.4f m, angle step %.5f rad (%d samples)\n", maps.resolution(),
-              maps.angle_step(), AngleSampleCount(maps.angle_step()));
-  std::printf("build time:  %.2f s\n", maps.build_time_s());
-  for (Arm a : kBothArms) {
-    const ArmMaps& am = maps.arm(a);
-    std::printf("%-5s arm:   %d x %d x %d cells, reach %.3f m around (%.3f, %.3f, %.3f)\n",
-                ArmName(a).c_str(), am.grid.size.x(), am.grid.size.y(), am.grid.size.z(), am.reach,
-                am.p_W_shoulder.x(), am.p_W_shoulder.y(), am.p_W_shoulder.z());
-  }
-  std::printf("%-12s %-12s %8s %8s\n", "pair", "axis", "left", "right");
-  for (std::size_t p = 0; p < maps.pairs().size(); ++p) {
-    const MapPair& mp = maps.pairs()[p];
-    std::printf("%-12s (%+.0f,%+.0f,%+.0f) %8d %8d\n", mp.name.c_str(), mp.axis.x(), mp.axis.y(),
-                mp.axis.z(), maps.map(Arm::kLeft, static_cast<int>(p)).ReachableCount(),
-                maps.map(Arm::kRight, static_cast<int>(p)).ReachableCount());
-  }
-}
-
-nlohmann::json CountsJson(const CheckCounts& c) {
-  return {{"samples", c.samples},
-          {"feasible", c.feasible},
-          {"violations_cells", c.violations_cells},
-          {"violations_linear", c.violations_linear},
-          {"rate_cells", c.CellRate()},
-          {"rate_linear", c.LinearRate()}};
-}
-
-// The slice z of one map as CSV rows x,y,reachable,gamma_min,gamma_max.
-void WriteCsv(const KinematicMaps& maps, Arm arm, int pair, std::FILE* out,
-              std::optional<int> layer) {
+// The cells of one map, of one horizontal layer when `layer` is set.
+std::vector<CellRow> MapCells(const KinematicMaps& maps, Arm arm, int pair,
+                              std::optional<int> layer) {
   const ArmMaps& am = maps.arm(arm);
   const KinematicMap& m = maps.map(arm, pair);
-  std::fprintf(out, "x,y,z,reachable,gamma_min,gamma_max\n");
+  std::vector<CellRow> rows;
   for (int c = 0; c < am.grid.CellCount(); ++c) {
     if (layer && am.grid.Coords(c).z() != *layer) continue;
-    const Eigen::Vector3d p = am.grid.Centre(c);
-    if (m.reachable[c]) {
-      std::fprintf(out, "%.4f,%.4f,%.4f,1,%.9g,%.9g\n", p.x(), p.y(), p.z(), m.gamma_min[c],
-                   m.gamma_max[c]);
-    } else {
-      std::fprintf(out, "%.4f,%.4f,%.4f,0,nan,nan\n", p.x(), p.y(), p.z());
-    }
+    rows.push_back({.p = am.grid.Centre(c),
+                    .reachable = m.reachable[c] != 0,
+                    .gamma_min = m.reachable[c] ? m.gamma_min[c] : 0,
+                    .gamma_max = m.reachable[c] ? m.gamma_max[c] : 0});
+  }
+  return rows;
+}
+
+// CSV rows x,y,z,reachable,gamma_min,gamma_max; an unreachable cell has no gamma (nan).
+void WriteCsv(const std::vector<CellRow>& rows, std::ostream& out) {
+  out << "x,y,z,reachable,gamma_min,gamma_max\n";
+  for (const CellRow& r : rows) {
+    out << fmt::format("{:.4f},{:.4f},{:.4f},", r.p.x(), r.p.y(), r.p.z());
+    out << (r.reachable ? fmt::format("1,{:.9g},{:.9g}\n", r.gamma_min, r.gamma_max)
+                        : std::string("0,nan,nan\n"));
   }
 }
 
-std::filesystem::path FindPlotScript() {
-  const std::filesystem::path data = DataDir();
-  for (const std::filesystem::path& candidate :
+// Opens `file` for writing, or names the real reason it cannot be.
+std::ofstream OpenForWriting(const std::string& file, const std::string& option) {
+  std::ofstream out(file);
+  if (!out) {
+    throw InputError(file, 0, option, fmt::format("cannot write: {}", std::strerror(errno)));
+  }
+  return out;
+}
+
+fs::path FindPlotScript() {
+  const fs::path data = DataDir();
+  for (const fs::path& candidate :
        {data.parent_path() / "scripts" / "plot_kinmap.py", data / "scripts" / "plot_kinmap.py"}) {
     std::error_code ec;
-    if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
+    if (fs::is_regular_file(candidate, ec)) return candidate;
   }
   throw InputError("plot_kinmap.py", 0, "",
                    "the plot script is not installed (looked beside " + data.string() + ")");
@@ -144,239 +150,321 @@ std::filesystem::path FindPlotScript() {
 std::string PythonInterpreter() {
   if (const char* env = std::getenv("CTAMP_PYTHON"); env != nullptr && *env != '\0') return env;
   std::error_code ec;
-  if (std::filesystem::exists("/usr/bin/python3", ec)) return "/usr/bin/python3";
+  if (fs::exists("/usr/bin/python3", ec)) return "/usr/bin/python3";
   return "python3";
 }
 
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
+// Runs `argv` (searched on PATH) with its stderr in `err_file`; its exit status, -1 when it
+// could not be started. Not through a shell, so arguments need no quoting.
+int RunProgram(std::vector<std::string> argv, const fs::path& err_file) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  std::vector<char*> args;
+  for (std::string& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// The map file of a command: FILE, or when it is omitted the cache file that `solve` and
-// `kinmap build` use for the robot (the default robot without one) at the default resolution
-// (MapCachePath).
-std::string MapFileArg(const std::string& file, const RobotModel* robot_or_default = nullptr) {
-  if (!file.empty()) return file;
-  std::optional<RobotModel> default_robot;
-  const RobotModel& robot =
-      robot_or_default ? *robot_or_default : default_robot.emplace(RobotModel::LoadDefault());
-  const std::filesystem::path path = MapCachePath(robot, KinmapOptions{});
-  if (!std::filesystem::exists(path)) {
-    throw InputError(path.string(), 0, "FILE",
-                     "no kinematic maps of robot " + robot.name() +
-                         " in the cache yet: `ctamp kinmap build` (or any solve) makes them, or "
-                         "name a map file");
+// The last non-empty line of a file (a Python traceback's last line is the error).
+std::string LastLine(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::string last;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t") != std::string::npos) last = line;
   }
-  return path.string();
+  return last;
+}
+
+// ---- build ----------------------------------------------------------------------------------
+
+struct BuildArgs {
+  RobotFiles robot;
+  KinmapOptions options;
+  std::string out;
+  bool quiet = false;
+  bool json = false;
+};
+
+int RunBuild(BuildArgs& args) {
+  args.options.progress = !args.quiet;
+  // Ctrl-C stops the build (InterruptedError, exit 130) before anything is written; Save
+  // writes a temporary file and renames it, so no half-written map is ever left.
+  InstallInterruptHandler();
+  args.options.interrupt = &InterruptFlag();
+  const RobotModel robot = LoadRobot(args.robot);
+  const fs::path path = args.out.empty() ? MapCachePath(robot, args.options) : fs::path(args.out);
+  KinmapSummary summary;
+  const KinematicMaps maps = BuildKinematicMaps(robot, args.options, &summary);
+  maps.Save(path);
+  if (args.json) {
+    PrintJson(KinmapBuildToJson(summary, robot, path));
+  } else {
+    std::printf("%s\nwrote %s\n", summary.BriefReport().c_str(), path.string().c_str());
+  }
+  return kExitOk;
+}
+
+void AddBuild(CLI::App* kinmap) {
+  auto args = std::make_shared<BuildArgs>();
+  CLI::App* sub = kinmap->add_subcommand("build", "build the kinematic maps of a robot");
+  AddRobotOptions(sub, &args->robot);
+  sub->add_option("--resolution", args->options.resolution, "cell edge, metres")
+      ->capture_default_str();
+  sub->add_option("--angle-step", args->options.angle_step, "angle step, radians")
+      ->capture_default_str();
+  sub->add_option("--threads", args->options.threads, "worker threads (0: all cores)")
+      ->capture_default_str();
+  sub->add_option("--pair", args->options.pairs, "build only these pairs (repeatable)");
+  sub->add_option("--out", args->out, "map file (default: the cache path)");
+  sub->add_flag("--quiet", args->quiet, "no progress bar");
+  AddJsonOption(sub, &args->json);
+  SetAction(sub, [args] { return RunBuild(*args); });
+}
+
+// ---- info -----------------------------------------------------------------------------------
+
+void PrintInfo(const KinematicMaps& maps, const fs::path& file) {
+  std::printf("file:        %s\n", file.string().c_str());
+  std::printf("format:      version %u\n", kKinmapFormatVersion);
+  std::printf("robot:       %s (identity %s)\n", maps.robot_name().c_str(),
+              maps.robot_identity().c_str());
+  std::printf("resolution:  %.4f m, angle step %.5f rad (%d samples)\n", maps.resolution(),
+              maps.angle_step(), AngleSampleCount(maps.angle_step()));
+  std::printf("build time:  %.2f s\n", maps.build_time_s());
+  for (Arm a : kBothArms) {
+    const ArmMaps& am = maps.arm(a);
+    std::printf("%-5s arm:   %d x %d x %d cells, reach %.3f m around (%.3f, %.3f, %.3f)\n",
+                std::string(ToString(a)).c_str(), am.grid.size.x(), am.grid.size.y(),
+                am.grid.size.z(), am.reach, am.p_W_shoulder.x(), am.p_W_shoulder.y(),
+                am.p_W_shoulder.z());
+  }
+  std::printf("%-12s %-12s %8s %8s\n", "pair", "axis", "left", "right");
+  for (std::size_t p = 0; p < maps.pairs().size(); ++p) {
+    const MapPair& mp = maps.pairs()[p];
+    std::printf("%-12s (%+.0f,%+.0f,%+.0f) %8d %8d\n", mp.name.c_str(), mp.axis.x(), mp.axis.y(),
+                mp.axis.z(), maps.map(Arm::kLeft, static_cast<int>(p)).ReachableCount(),
+                maps.map(Arm::kRight, static_cast<int>(p)).ReachableCount());
+  }
+}
+
+int RunInfo(const MapFileArgs& args) {
+  fs::path path;
+  const KinematicMaps maps = LoadMaps(args, nullptr, &path);
+  if (args.json) {
+    PrintJson(KinmapInfoToJson(maps, path));
+  } else {
+    PrintInfo(maps, path);
+  }
+  return kExitOk;
+}
+
+void AddInfo(CLI::App* kinmap) {
+  auto args = std::make_shared<MapFileArgs>();
+  CLI::App* sub = kinmap->add_subcommand("info", "describe a map file");
+  AddMapFileArgs(sub, args.get());
+  SetAction(sub, [args] { return RunInfo(*args); });
+}
+
+// ---- check ----------------------------------------------------------------------------------
+
+struct CheckArgs {
+  MapFileArgs maps;
+  CheckOptions options;
+};
+
+int RunCheck(const CheckArgs& args) {
+  // The maps must be the robot's, the default robot's too.
+  const RobotModel robot = LoadRobot(args.maps.robot);
+  fs::path path;
+  const KinematicMaps maps = LoadMaps(args.maps, &robot, &path);
+  const auto left = MakeIkSolver(robot, Arm::kLeft);
+  const auto right = MakeIkSolver(robot, Arm::kRight);
+  const CheckSummary s = CheckKinematicMaps(maps, {left.get(), right.get()}, args.options);
+  if (args.maps.json) {
+    PrintJson(KinmapCheckToJson(s, args.options, left->IsAnalytic() && right->IsAnalytic()));
+  } else {
+    std::printf("%s", s.BriefReport().c_str());
+  }
+  const bool ok = s.on_grid.violations_cells == 0 && s.on_grid.violations_linear == 0;
+  return ok ? kExitOk : kExitNegative;
+}
+
+void AddCheck(CLI::App* kinmap) {
+  auto args = std::make_shared<CheckArgs>();
+  CLI::App* sub = kinmap->add_subcommand(
+      "check", "count conservativeness violations against the exact IK (exit 1 if any at centres)");
+  AddMapFileArgs(sub, &args->maps);
+  sub->add_option("--samples", args->options.samples,
+                  "random poses at cell centres (and as many off)")
+      ->capture_default_str();
+  sub->add_option("--seed", args->options.seed, "random seed")
+      ->check(kNonNegativeInteger)
+      ->capture_default_str();
+  SetAction(sub, [args] { return RunCheck(*args); });
+}
+
+// ---- export ---------------------------------------------------------------------------------
+
+struct SliceArgs {
+  MapFileArgs maps;
+  std::string arm;
+  std::string pair;
+};
+
+void AddSliceArgs(CLI::App* sub, SliceArgs* args) {
+  AddMapFileArgs(sub, &args->maps);
+  sub->add_option("--arm", args->arm, "left or right")->required();
+  sub->add_option("--pair", args->pair, "map pair, e.g. top/Oz1 or pour")->required();
+}
+
+struct ExportArgs {
+  SliceArgs slice;
+  std::string csv;
+};
+
+ojson CellsJson(const std::vector<CellRow>& rows) {
+  ojson cells = ojson::array();
+  for (const CellRow& r : rows) {
+    cells.push_back({{"position", {r.p.x(), r.p.y(), r.p.z()}},
+                     {"reachable", r.reachable},
+                     {"gamma_min", r.reachable ? ojson(r.gamma_min) : ojson(nullptr)},
+                     {"gamma_max", r.reachable ? ojson(r.gamma_max) : ojson(nullptr)}});
+  }
+  return cells;
+}
+
+int RunExport(const ExportArgs& args) {
+  const Arm arm = ParseArmOption(args.slice.arm);
+  fs::path path;
+  const KinematicMaps maps = LoadMaps(args.slice.maps, nullptr, &path);
+  const int pair = PairOrThrow(maps, args.slice.pair);
+  const std::vector<CellRow> rows = MapCells(maps, arm, pair, std::nullopt);
+  if (!args.csv.empty()) {
+    std::ofstream out = OpenForWriting(args.csv, "--csv");
+    WriteCsv(rows, out);
+    if (!out.flush()) throw InputError(args.csv, 0, "--csv", "write failed");
+  }
+  if (args.slice.maps.json) {
+    ojson j = {{"format", "ctamp-kinmap-cells"}, {"version", kResultsVersion},
+               {"file", path.string()},          {"arm", std::string(ToString(arm))},
+               {"pair", args.slice.pair},        {"num_cells", rows.size()}};
+    if (args.csv.empty()) {
+      j["cells"] = CellsJson(rows);
+    } else {
+      j["csv"] = args.csv;
+    }
+    PrintJson(j);
+  } else if (args.csv.empty()) {
+    WriteCsv(rows, std::cout);
+  }
+  return kExitOk;
+}
+
+void AddExport(CLI::App* kinmap) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* sub = kinmap->add_subcommand("export", "every cell of one map as CSV (or JSON)");
+  AddSliceArgs(sub, &args->slice);
+  sub->add_option("--csv", args->csv, "output file (default: standard output)");
+  SetAction(sub, [args] { return RunExport(*args); });
+}
+
+// ---- plot -----------------------------------------------------------------------------------
+
+struct PlotArgs {
+  SliceArgs slice;
+  double z = 0;
+  std::string out;
+};
+
+int RunPlot(const PlotArgs& args) {
+  const Arm arm = ParseArmOption(args.slice.arm);
+  if (!std::isfinite(args.z)) throw InputError("--z", 0, "z", "must be finite");
+  fs::path path;
+  const KinematicMaps maps = LoadMaps(args.slice.maps, nullptr, &path);
+  const int pair = PairOrThrow(maps, args.slice.pair);
+  const MapGrid& grid = maps.arm(arm).grid;
+  const int layer = static_cast<int>(std::floor(args.z / grid.resolution + 0.5)) - grid.origin.z();
+  if (layer < 0 || layer >= grid.size.z()) {
+    throw InputError("--z", 0, "z",
+                     fmt::format("{} is outside the {} arm's grid, z in [{:.3f}, {:.3f}]", args.z,
+                                 ToString(arm), grid.resolution * (grid.origin.z() - 0.5),
+                                 grid.resolution * (grid.origin.z() + grid.size.z() - 0.5)));
+  }
+  // A PNG that cannot be written is bad input, found before the script runs.
+  OpenForWriting(args.out, "--out").close();
+  const fs::path script = FindPlotScript();
+  const fs::path tmp = fs::temp_directory_path();
+  const fs::path data = tmp / fmt::format("ctamp-kinmap-slice-{}.csv", ::getpid());
+  const fs::path err = tmp / fmt::format("ctamp-kinmap-plot-{}.err", ::getpid());
+  {
+    std::ofstream f = OpenForWriting(data.string(), "slice data");
+    WriteCsv(MapCells(maps, arm, pair, layer), f);
+  }
+  const double z_cell = grid.resolution * (grid.origin.z() + layer);
+  const std::string title = fmt::format("{} {} arm, {}, z = {:.3f} m", maps.robot_name(),
+                                        ToString(arm), args.slice.pair, z_cell);
+  const std::string python = PythonInterpreter();
+  const int status =
+      RunProgram({python, script.string(), data.string(), args.out, "--title", title}, err);
+  const std::string reason = LastLine(err);
+  std::error_code ec;
+  fs::remove(data, ec);
+  fs::remove(err, ec);
+  if (status != 0) {
+    // The output was checked above, so what is left is the environment: say what failed, and
+    // hint at matplotlib only when it is what is missing.
+    const bool no_matplotlib = status < 0 || reason.find("No module named") != std::string::npos;
+    std::fprintf(stderr, "ctamp: error: the plot script failed (%s: %s)%s\n", python.c_str(),
+                 reason.empty() ? "did not start" : reason.c_str(),
+                 no_matplotlib ? "; it needs matplotlib (python3-matplotlib), set CTAMP_PYTHON "
+                                 "to choose the interpreter"
+                               : "");
+    return kExitInternal;
+  }
+  if (args.slice.maps.json) {
+    PrintJson(ojson{{"format", "ctamp-kinmap-plot"},
+                    {"version", kResultsVersion},
+                    {"file", path.string()},
+                    {"arm", std::string(ToString(arm))},
+                    {"pair", args.slice.pair},
+                    {"z", z_cell},
+                    {"out", args.out}});
+  } else {
+    std::printf("wrote %s (layer z = %.3f m)\n", args.out.c_str(), z_cell);
+  }
+  return kExitOk;
+}
+
+void AddPlot(CLI::App* kinmap) {
+  auto args = std::make_shared<PlotArgs>();
+  CLI::App* sub = kinmap->add_subcommand("plot", "picture of one horizontal slice of a map (PNG)");
+  AddSliceArgs(sub, &args->slice);
+  sub->add_option("--z", args->z, "height of the slice, metres (the layer of cells containing it)")
+      ->required();
+  sub->add_option("--out", args->out, "PNG file")->required();
+  SetAction(sub, [args] { return RunPlot(*args); });
 }
 
 }  // namespace
 
 void AddKinmapCommand(CLI::App& app) {
-  constexpr const char* kDefaultMapHelp =
-      "map file (default: the cached maps of the default robot)";
   CLI::App* kinmap = app.add_subcommand("kinmap", "build, inspect, check and plot kinematic maps");
   kinmap->require_subcommand(1);
-
-  // build
-  {
-    auto* sub = kinmap->add_subcommand("build", "build the kinematic maps of a robot");
-    auto robot_files = std::make_shared<RobotFiles>();
-    auto options = std::make_shared<KinmapOptions>();
-    auto out = std::make_shared<std::string>();
-    auto quiet = std::make_shared<bool>(false);
-    auto json = std::make_shared<bool>(false);
-    AddRobotOptions(sub, robot_files.get());
-    sub->add_option("--resolution", options->resolution, "cell edge, metres")
-        ->capture_default_str();
-    sub->add_option("--angle-step", options->angle_step, "angle step, radians")
-        ->capture_default_str();
-    sub->add_option("--threads", options->threads, "worker threads (0: all cores)")
-        ->capture_default_str();
-    sub->add_option("--pair", options->pairs, "build only these pairs (repeatable)");
-    sub->add_option("--out", *out, "map file (default: the cache path)");
-    sub->add_flag("--quiet", *quiet, "no progress bar");
-    sub->add_flag("--json", *json, "print the summary as JSON");
-    SetAction(sub, [=] {
-      options->progress = !*quiet;
-      // Ctrl-C stops the build (InterruptedError, exit 130) before anything is written; Save
-      // writes a temporary file and renames it, so no half-written map is ever left.
-      InstallInterruptHandler();
-      options->interrupt = &InterruptFlag();
-      const RobotModel robot = LoadRobotFiles(*robot_files);
-      const std::filesystem::path path =
-          out->empty() ? MapCachePath(robot, *options) : std::filesystem::path(*out);
-      KinmapSummary summary;
-      const KinematicMaps maps = BuildKinematicMaps(robot, *options, &summary);
-      maps.Save(path);
-      if (*json) {
-        nlohmann::json j{{"file", path.string()},
-                         {"robot", robot.name()},
-                         {"pairs", summary.pairs},
-                         {"threads", summary.threads},
-                         {"build_time_s", summary.build_time_s},
-                         {"cells", summary.cells},
-                         {"cells_in_reach", summary.cells_in_reach},
-                         {"cell_tests", summary.cell_tests},
-                         {"cells_per_s", summary.CellsPerSecond()},
-                         {"angle_tests", summary.angle_tests},
-                         {"ik_calls", summary.ik_calls},
-                         {"reachable_cells", summary.reachable_cells}};
-        std::printf("%s\n", j.dump(2).c_str());
-      } else {
-        std::printf("%s\nwrote %s\n", summary.BriefReport().c_str(), path.string().c_str());
-      }
-      return kExitOk;
-    });
-  }
-
-  // info
-  {
-    auto* sub = kinmap->add_subcommand("info", "describe a map file");
-    auto file = std::make_shared<std::string>();
-    auto json = std::make_shared<bool>(false);
-    sub->add_option("FILE", *file, kDefaultMapHelp);
-    sub->add_flag("--json", *json, "machine-readable output");
-    SetAction(sub, [=] {
-      const std::string path = MapFileArg(*file);
-      const KinematicMaps maps = KinematicMaps::Load(path);
-      if (*json) {
-        std::printf("%s\n", InfoJson(maps, path).dump(2).c_str());
-      } else {
-        PrintInfo(maps, path);
-      }
-      return kExitOk;
-    });
-  }
-
-  // check
-  {
-    auto* sub = kinmap->add_subcommand(
-        "check",
-        "count conservativeness violations against the exact IK (exit 1 if any at centres)");
-    auto file = std::make_shared<std::string>();
-    auto robot_files = std::make_shared<RobotFiles>();
-    auto options = std::make_shared<CheckOptions>();
-    auto json = std::make_shared<bool>(false);
-    sub->add_option("FILE", *file, "map file (default: the cached maps of the robot)");
-    AddRobotOptions(sub, robot_files.get());
-    sub->add_option("--samples", options->samples, "random poses at cell centres (and as many off)")
-        ->capture_default_str();
-    sub->add_option("--seed", options->seed, "random seed")
-        ->check(kNonNegativeInteger)
-        ->capture_default_str();
-    sub->add_flag("--json", *json, "machine-readable output");
-    SetAction(sub, [=] {
-      const RobotModel robot = LoadRobotFiles(*robot_files);
-      const KinematicMaps maps = KinematicMaps::Load(MapFileArg(*file, &robot), robot.identity());
-      const auto left = MakeIkSolver(robot, Arm::kLeft);
-      const auto right = MakeIkSolver(robot, Arm::kRight);
-      const CheckSummary s = CheckKinematicMaps(maps, {left.get(), right.get()}, *options);
-      if (*json) {
-        nlohmann::json j = CountsJson(s.on_grid);
-        j["off_grid"] = CountsJson(s.off_grid);
-        j["seed"] = options->seed;
-        j["time_s"] = s.time_s;
-        j["exact_ik"] = left->IsAnalytic() && right->IsAnalytic();
-        std::printf("%s\n", j.dump(2).c_str());
-      } else {
-        std::printf("%s", s.BriefReport().c_str());
-      }
-      const bool ok = s.on_grid.violations_cells == 0 && s.on_grid.violations_linear == 0;
-      return ok ? kExitOk : kExitNegative;
-    });
-  }
-
-  // export
-  {
-    auto* sub = kinmap->add_subcommand("export", "every cell of one map as CSV");
-    auto file = std::make_shared<std::string>();
-    auto arm = std::make_shared<std::string>();
-    auto pair = std::make_shared<std::string>();
-    auto csv = std::make_shared<std::string>();
-    sub->add_option("FILE", *file, kDefaultMapHelp);
-    sub->add_option("--arm", *arm, "left or right")->required();
-    sub->add_option("--pair", *pair, "map pair, e.g. top/Oz1 or pour")->required();
-    sub->add_option("--csv", *csv, "output file (default: standard output)");
-    SetAction(sub, [=] {
-      const Arm a = ParseArmOption(*arm);
-      const KinematicMaps maps = KinematicMaps::Load(MapFileArg(*file));
-      const int p = PairOrThrow(maps, *pair);
-      std::FILE* out = stdout;
-      if (!csv->empty()) {
-        out = std::fopen(csv->c_str(), "w");
-        if (out == nullptr) throw InputError(*csv, 0, "--csv", "cannot write the file");
-      }
-      WriteCsv(maps, a, p, out, std::nullopt);
-      if (out != stdout && std::fclose(out) != 0) {
-        throw InputError(*csv, 0, "--csv", "write failed");
-      }
-      return kExitOk;
-    });
-  }
-
-  // plot
-  {
-    auto* sub = kinmap->add_subcommand("plot", "picture of one horizontal slice of a map (PNG)");
-    auto file = std::make_shared<std::string>();
-    auto arm = std::make_shared<std::string>();
-    auto pair = std::make_shared<std::string>();
-    auto z = std::make_shared<double>(0.0);
-    auto out = std::make_shared<std::string>();
-    sub->add_option("FILE", *file, kDefaultMapHelp);
-    sub->add_option("--arm", *arm, "left or right")->required();
-    sub->add_option("--pair", *pair, "map pair, e.g. top/Oz1 or pour")->required();
-    sub->add_option("--z", *z, "height of the slice, metres (the layer of cells containing it)")
-        ->required();
-    sub->add_option("--out", *out, "PNG file")->required();
-    SetAction(sub, [=] {
-      const Arm a = ParseArmOption(*arm);
-      if (!std::isfinite(*z)) throw InputError("--z", 0, "z", "must be finite");
-      const KinematicMaps maps = KinematicMaps::Load(MapFileArg(*file));
-      const int p = PairOrThrow(maps, *pair);
-      const MapGrid& grid = maps.arm(a).grid;
-      const int layer = static_cast<int>(std::floor(*z / grid.resolution + 0.5)) - grid.origin.z();
-      if (layer < 0 || layer >= grid.size.z()) {
-        throw InputError("--z", 0, "z",
-                         fmt::format("{} is outside the {} arm's grid, z in [{:.3f}, {:.3f}]", *z,
-                                     ArmName(a), grid.resolution * (grid.origin.z() - 0.5),
-                                     grid.resolution * (grid.origin.z() + grid.size.z() - 0.5)));
-      }
-      const std::filesystem::path script = FindPlotScript();
-      const std::filesystem::path data = std::filesystem::temp_directory_path() /
-                                         fmt::format("ctamp-kinmap-slice-{}.csv", ::getpid());
-      std::FILE* f = std::fopen(data.c_str(), "w");
-      if (f == nullptr) throw InputError(data.string(), 0, "", "cannot write the slice data");
-      WriteCsv(maps, a, p, f, layer);
-      std::fclose(f);
-      const double z_cell = grid.resolution * (grid.origin.z() + layer);
-      const std::string title =
-          fmt::format("{} {} arm, {}, z = {:.3f} m", maps.robot_name(), ArmName(a), *pair, z_cell);
-      const std::string command =
-          fmt::format("{} {} {} {} --title {}", ShellQuote(PythonInterpreter()), ShellQuote(script),
-                      ShellQuote(data.string()), ShellQuote(*out), ShellQuote(title));
-      const int status = std::system(command.c_str());
-      std::error_code ec;
-      std::filesystem::remove(data, ec);
-      if (status != 0) {
-        std::fprintf(stderr,
-                     "ctamp: error: the plot script failed (%s); it needs matplotlib "
-                     "(python3-matplotlib), set CTAMP_PYTHON to choose the interpreter\n",
-                     command.c_str());
-        return kExitInternal;
-      }
-      std::printf("wrote %s (layer z = %.3f m)\n", out->c_str(), z_cell);
-      return kExitOk;
-    });
-  }
+  AddBuild(kinmap);
+  AddInfo(kinmap);
+  AddCheck(kinmap);
+  AddExport(kinmap);
+  AddPlot(kinmap);
 }
 
 }  // namespace ctamp::cli

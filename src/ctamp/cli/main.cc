@@ -37,11 +37,6 @@ void SetAction(CLI::App* sub, std::function<int()> action) {
   sub->callback([action = std::move(action)] { g_exit_code = action(); });
 }
 
-void AddRobotOptions(CLI::App* sub, RobotFiles* files) {
-  sub->add_option("--robot", files->urdf, "robot URDF (default: the shipped two-arm torso)");
-  sub->add_option("--profile", files->profile, "robot profile YAML (arms, TCP, hand)");
-}
-
 }  // namespace ctamp::cli
 
 int main(int argc, char** argv) {

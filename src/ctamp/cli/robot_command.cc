@@ -1,5 +1,4 @@
 // `ctamp robot info|fk|ik|check`: inspect the robot model, its forward and inverse kinematics.
-// Also the shared --robot/--profile defaults (ResolveRobotFiles).
 
 #include <fmt/format.h>
 
@@ -15,43 +14,19 @@
 #include <vector>
 
 #include "ctamp/cli/command.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/robot/srs_ik.h"
 
 namespace ctamp::cli {
 
-RobotFiles ResolveRobotFiles(const RobotFiles& files) {
-  const std::filesystem::path dir = DataDir() / "robots";
-  RobotFiles out = files;
-  if (out.urdf.empty()) out.urdf = (dir / "justin_torso.urdf").string();
-  if (out.profile.empty()) {
-    if (files.urdf.empty()) {
-      out.profile = (dir / "justin_torso.profile.yaml").string();
-    } else {
-      // foo.urdf -> foo.profile.yaml beside it.
-      std::filesystem::path p(files.urdf);
-      p.replace_extension(".profile.yaml");
-      if (!std::filesystem::exists(p)) {
-        throw InputError("--profile", 0, "",
-                         "not given, and no " + p.string() + " beside --robot " + files.urdf);
-      }
-      out.profile = p.string();
-    }
-  }
-  return out;
-}
-
 namespace {
 
 using nlohmann::json;
-
-RobotModel LoadRobot(const RobotFiles& files) {
-  const RobotFiles r = ResolveRobotFiles(files);
-  return RobotModel::Load(r.urdf, r.profile);
-}
 
 // Parses exactly `n` comma-separated finite numbers.
 std::vector<double> ParseNumbers(const std::string& text, int n, const std::string& option) {
@@ -83,12 +58,6 @@ std::vector<double> ParseNumbers(const std::string& text, int n, const std::stri
                      fmt::format("expected {} comma-separated numbers, got {}", n, out.size()));
   }
   return out;
-}
-
-Arm ParseArmOption(const std::string& text) {
-  const std::optional<Arm> a = ParseArm(text);
-  if (!a) throw InputError("--arm", 0, "", "'" + text + "' is not an arm (left or right)");
-  return *a;
 }
 
 JointVector ParseJoints(const std::string& text, const std::string& option) {
@@ -140,11 +109,12 @@ JointVector MidRange(const ArmChain& c) { return 0.5 * (c.LowerLimits() + c.Uppe
 int RunInfo(const RobotFiles& files, bool as_json) {
   const RobotModel robot = LoadRobot(files);
   const RobotFiles r = ResolveRobotFiles(files);
-  json j{{"robot", robot.name()}, {"identity", robot.identity()},  {"urdf", r.urdf},
-         {"profile", r.profile},  {"links", robot.links().size()}, {"arms", json::array()}};
+  json j{{"robot", robot.name()},         {"identity", robot.identity()},
+         {"urdf", r.urdf.string()},       {"profile", r.profile.string()},
+         {"links", robot.links().size()}, {"arms", json::array()}};
   std::string text =
       fmt::format("robot {} (identity {})\n  urdf    {}\n  profile {}\n  {} links\n", robot.name(),
-                  robot.identity(), r.urdf, r.profile, robot.links().size());
+                  robot.identity(), r.urdf.string(), r.profile.string(), robot.links().size());
   for (Arm a : kBothArms) {
     const ArmChain& c = robot.arm(a);
     const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
@@ -333,7 +303,7 @@ void AddRobotCommand(CLI::App& app) {
     auto files = std::make_shared<RobotFiles>();
     auto as_json = std::make_shared<bool>(false);
     AddRobotOptions(sub, files.get());
-    sub->add_flag("--json", *as_json, "machine-readable output");
+    AddJsonOption(sub, as_json.get());
     SetAction(sub, [=] { return RunInfo(*files, *as_json); });
   }
   {
@@ -345,7 +315,7 @@ void AddRobotCommand(CLI::App& app) {
     AddRobotOptions(sub, files.get());
     sub->add_option("--arm", *arm, "left or right")->required();
     sub->add_option("--q", *q, "q1,...,q7 in radians, URDF joint order")->required();
-    sub->add_flag("--json", *as_json, "machine-readable output");
+    AddJsonOption(sub, as_json.get());
     SetAction(sub, [=] { return RunFk(*files, *arm, *q, *as_json); });
   }
   {
@@ -369,7 +339,7 @@ void AddRobotCommand(CLI::App& app) {
                     "q1,...,q7: return the solution closest to this (default: mid-range)");
     sub->add_flag("--all", *all, "all analytic solutions on an arm-angle grid");
     sub->add_option("--samples", *samples, "arm angles in the --all grid (default 36)");
-    sub->add_flag("--json", *as_json, "machine-readable output");
+    AddJsonOption(sub, as_json.get());
     SetAction(sub, [=] { return RunIk(*files, *arm, *pose, *near, *all, *samples, *as_json); });
   }
   {
@@ -382,7 +352,7 @@ void AddRobotCommand(CLI::App& app) {
     AddRobotOptions(sub, files.get());
     sub->add_option("--samples", *samples, "configurations per arm (default 1000)");
     sub->add_option("--seed", *seed, "random seed (default 1)")->check(kNonNegativeInteger);
-    sub->add_flag("--json", *as_json, "machine-readable output");
+    AddJsonOption(sub, as_json.get());
     SetAction(sub, [=] { return RunCheck(*files, *samples, *seed, *as_json); });
   }
 }

@@ -13,9 +13,10 @@
 #include <vector>
 
 #include "ctamp/cli/command.h"
-#include "ctamp/cli/inputs.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/collision/fcl_world.h"
 #include "ctamp/common/error.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/scene/grasp.h"
@@ -34,8 +35,6 @@ struct SceneCheckArgs {
   std::vector<std::string> object_poses;
 };
 
-std::string ArmName(Arm a) { return a == Arm::kLeft ? "left" : "right"; }
-
 /// Per object, arm and grasp type: how many of the sampled grasp angles the arm can reach (an
 /// IK solution exists), and for how many of those the IK solution closest to the arm's initial
 /// configuration is collision free (the hand touching the object, the rest as initially).
@@ -52,8 +51,8 @@ int RunSceneCheck(const SceneCheckArgs& args) {
   if (args.angles < 1 || args.angles > 3600) {
     throw InputError("--angles", 0, "angles", "must be between 1 and 3600");
   }
-  const RobotModel robot = LoadRobotFiles(args.robot);
-  const Scene scene = LoadSceneArg(args.scene, args.object_poses);
+  const RobotModel robot = LoadRobot(args.robot);
+  const Scene scene = LoadSceneWithOverrides(args.scene, args.object_poses);
 
   const FclCollisionWorld world(robot, scene);
   const WorldState initial = InitialWorldState(scene);
@@ -126,7 +125,7 @@ int RunSceneCheck(const SceneCheckArgs& args) {
                                                  {"collision_free", v->collision_free}};
           }
         }
-        r[ArmName(a)] = per_arm;
+        r[std::string(ToString(a))] = per_arm;
       }
       nlohmann::json jo = {{"name", obj.name},
                            {"kind", obj.kind},
@@ -199,8 +198,8 @@ int RunSceneCheck(const SceneCheckArgs& args) {
   out += "\n";
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     for (Arm a : kBothArms) {
-      out +=
-          fmt::format("  {:<10} {:<6}", a == Arm::kLeft ? scene.objects[o].name : "", ArmName(a));
+      out += fmt::format("  {:<10} {:<6}", a == Arm::kLeft ? scene.objects[o].name : "",
+                         std::string(ToString(a)));
       for (GraspType g : kAllGraspTypes) {
         const auto& v = reach[o][Index(a)][static_cast<int>(g)];
         out += v ? fmt::format(" {:>14}", fmt::format("{}/{} free {}", v->reachable, args.angles,
@@ -230,7 +229,7 @@ void AddSceneCommand(CLI::App& app) {
                    "scene YAML (docs/formats/scene.md), or a shipped scene name")
       ->required();
   AddRobotOptions(check, &args->robot);
-  check->add_flag("--json", args->json, "machine-readable output");
+  AddJsonOption(check, &args->json);
   check->add_option("--angles", args->angles, "grasp angles sampled per grasp type (default 36)");
   check->add_option("--object", args->object_poses,
                     "override an object's initial pose: NAME=x,y,z,yaw (repeatable)");

@@ -10,10 +10,12 @@
 #include <vector>
 
 #include "ctamp/cli/command.h"
-#include "ctamp/cli/inputs.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
+#include "ctamp/io/results.h"
 #include "ctamp/io/solution.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/reasoner/reasoner.h"
 
 namespace ctamp::cli {
@@ -21,9 +23,7 @@ namespace {
 
 struct SolveArgs {
   RobotFiles robot;
-  std::string scene;
-  std::string sequence;
-  std::vector<std::string> objects;
+  ProblemSpec problem;
   std::string maps;
   std::string algorithm = "saf";
   std::string planner = "rrtconnect";
@@ -31,24 +31,9 @@ struct SolveArgs {
   std::string trace;
   bool json = false;
   bool no_smooth = false;
+  std::int64_t path_checks = 0;
   SearchOptions search;
 };
-
-nlohmann::json ReportJson(const SolveReport& report) {
-  const SearchSummary& s = report.result.summary;
-  nlohmann::json out = SummaryCountsToJson(s);
-  out["time_s"] = s.time_s;
-  out["overhead_s"] = s.overhead_s;
-  out["filter_time_s"] = s.filter_time_s;
-  out["ik_time_s"] = s.ik_time_s;
-  out["collision_time_s"] = s.collision_time_s;
-  out["path_time_s"] = s.path_time_s;
-  out["smoothing_time_s"] = s.smoothing_time_s;
-  out["network_time_s"] = report.network_time_s;
-  out["num_variables"] = report.num_variables;
-  out["num_constraints"] = report.num_constraints;
-  return out;
-}
 
 int RunSolve(SolveArgs& args) {
   const std::optional<Algorithm> algorithm = ParseAlgorithm(args.algorithm);
@@ -62,12 +47,14 @@ int RunSolve(SolveArgs& args) {
   InstallInterruptHandler();
   args.search.interrupt = &InterruptFlag();
 
-  const Scene scene = LoadSceneArg(args.scene, args.objects);
-  const Sequence sequence =
-      LoadSequence(ResolveDataFile(args.sequence, "sequences", ".txt"), scene);
-  const RobotFiles files = args.robot.urdf.empty() && args.robot.profile.empty()
-                               ? RobotFiles{}
-                               : ResolveRobotFiles(args.robot);
+  if (args.path_checks < 0) {
+    throw InputError("--path-checks", 0, "path_checks",
+                     fmt::format("must be >= 0, got {}", args.path_checks));
+  }
+  const Problem problem = LoadProblem(args.problem);
+  const Scene& scene = problem.scene;
+  const Sequence& sequence = *problem.sequence;
+  const RobotFiles files = ResolveRobotFiles(args.robot);
   KinmapOptions kinmap;
   kinmap.interrupt = &InterruptFlag();
   const std::unique_ptr<RobotSetup> setup =
@@ -95,16 +82,20 @@ int RunSolve(SolveArgs& args) {
   } else {
     throw InputError("--planner", 0, "", "expected rrtconnect or rrt, got '" + args.planner + "'");
   }
+  options.planner.max_validity_checks = args.path_checks;
   const SolveReport report = SolveSequence(*setup, scene, sequence, options, trace);
   const SearchSummary& summary = report.result.summary;
 
   if (!args.out.empty()) {
-    const SolutionContext context{
-        .robot = &setup->robot, .scene = &scene, .sequence = &sequence, .options = &options.search};
+    const SolutionContext context{.robot = &setup->robot,
+                                  .scene = &scene,
+                                  .sequence = &sequence,
+                                  .options = &options.search,
+                                  .overrides = &args.problem.objects};
     WriteJsonFile(args.out, SolutionToJson(context, report.result));
   }
   if (args.json) {
-    std::cout << ReportJson(report).dump(2) << '\n';
+    PrintJson(SolveReportToJson(report, scene, sequence, options.search));
   } else {
     std::cout << fmt::format("{} ({}, seed {})\n", ToString(args.search.algorithm),
                              sequence.file.filename().string(), args.search.seed)
@@ -132,9 +123,7 @@ void AddSolveCommand(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* sub = app.add_subcommand(
       "solve", "Instantiate a sequence: grasps, placements, configurations and paths");
-  sub->add_option("--scene", args->scene, "scene YAML, or a shipped scene name")->required();
-  sub->add_option("--sequence", args->sequence, "sequence file, or a shipped sequence name")
-      ->required();
+  AddProblemOptions(sub, &args->problem, /*with_sequence=*/true, /*required=*/true);
   sub->add_option("--algorithm", args->algorithm, "saf (SearchAndFilter) or dfs")
       ->capture_default_str();
   sub->add_option("--planner", args->planner, "rrtconnect (OMPL RRTConnect) or rrt (OMPL RRT)")
@@ -147,35 +136,20 @@ void AddSolveCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--time-limit", args->search.time_limit_s, "seconds for the search (0: none)")
       ->capture_default_str();
-  sub->add_option("--path-time-limit", args->search.path_time_limit_s,
-                  "seconds for one path-planning call")
-      ->capture_default_str();
-  sub->add_option("--pick-samples", args->search.pick_samples, "grasp angles per pick")
-      ->capture_default_str();
-  sub->add_option("--place-samples", args->search.place_samples, "(x, y, θ) per place")
-      ->capture_default_str();
-  sub->add_option("--regrasp-samples", args->search.regrasp_samples,
-                  "(x, y, z, θ) per place_regrasp")
+  sub->add_option("--path-checks", args->path_checks,
+                  "collision checks per path-planning call: a budget independent of the "
+                  "machine, so runs are reproducible (0: time limit only)")
       ->capture_default_str();
   sub->add_option("--instance-seed", args->search.instance_seed,
                   "seeds the order of every action's instances (0: the unshifted order; an "
                   "experiment's run uses its seed)")
       ->capture_default_str();
-  sub->add_option("--ik-alternatives", args->search.ik_alternatives,
-                  "further IK solutions (other arm angles) tried when the closest collides "
-                  "(0: the paper's greedy choice)")
-      ->capture_default_str();
-  sub->add_flag("--no-lookahead{false}", args->search.lookahead,
-                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
-                "action has no instance inside the domains");
-  sub->add_option("--object", args->objects,
-                  "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
-  sub->add_option("--maps", args->maps,
-                  "kinematic map file (default: the cache, built if missing)");
+  AddSearchOptions(sub, &args->search);
+  AddMapsOption(sub, &args->maps);
   sub->add_flag("--no-smooth", args->no_smooth, "keep the raw paths of the solution");
   sub->add_option("--out", args->out, "write the solution JSON (docs/formats/solution.md)");
   sub->add_option("--trace", args->trace, "write every sample of the search as a JSON line");
-  sub->add_flag("--json", args->json, "print the summary as JSON");
+  AddJsonOption(sub, &args->json);
   AddRobotOptions(sub, &args->robot);
   SetAction(sub, [args] { return RunSolve(*args); });
 }

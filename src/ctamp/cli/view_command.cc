@@ -11,9 +11,10 @@
 #include <vector>
 
 #include "ctamp/cli/command.h"
-#include "ctamp/cli/inputs.h"
+#include "ctamp/cli/options.h"
 #include "ctamp/common/error.h"
 #include "ctamp/kinmap/robot_maps.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/viz/viewer.h"
 
 namespace ctamp::cli {
@@ -31,6 +32,7 @@ struct ViewArgs {
   bool filter = false;
   std::string maps;
   std::string title;
+  bool json = false;
   ViewerOptions options;
 };
 
@@ -45,16 +47,52 @@ nlohmann::json ReadSolution(const std::string& file) {
   }
 }
 
-// A name the solution recorded ("stacking.yaml"), as ResolveDataFile takes it ("stacking").
-std::string RecordedName(const nlohmann::json& solution, const std::string& key,
-                         const std::string& file) {
+// The scene or sequence file the solution recorded under `key`: an absolute path, or in older
+// solutions a bare file name such as "stacking.yaml", taken as the shipped "stacking".
+// nullopt when the solution records none or it is not found.
+std::optional<fs::path> FindRecordedFile(const nlohmann::json& solution, const std::string& key,
+                                         DataKind kind) {
   const auto it = solution.find(key);
-  if (it == solution.end() || !it->is_string() || it->get<std::string>().empty()) {
-    throw InputError(file, 0, key, "missing: pass --" + key);
+  if (it == solution.end() || !it->is_string() || it->get<std::string>().empty()) return {};
+  const fs::path recorded(it->get<std::string>());
+  std::error_code ec;
+  if (fs::is_regular_file(recorded, ec)) return recorded;
+  const fs::path shipped = ResolveDataFile(recorded.stem().string(), kind);
+  if (fs::is_regular_file(shipped, ec)) return shipped;
+  return {};
+}
+
+// What the solution says about `key`, for a message.
+std::string Recorded(const nlohmann::json& solution, const std::string& key) {
+  const auto it = solution.find(key);
+  return it != solution.end() && it->is_string() ? "'" + it->get<std::string>() + "'"
+                                                 : "(none recorded)";
+}
+
+// Refuses a robot other than the one the solution was made for (its identity hashes the URDF
+// and the profile, as in map files).
+void CheckRobot(const nlohmann::json& solution, const RobotModel& robot, const std::string& file) {
+  const auto it = solution.find("robot");
+  if (it == solution.end() || !it->is_object()) return;  // written before robots were recorded
+  const std::string identity = it->value("identity", "");
+  if (identity.empty() || identity == robot.identity()) return;
+  throw InputError(file, 0, "robot.identity",
+                   fmt::format("the solution was made for robot {} (identity {}), not for {} "
+                               "(identity {}): pass that robot's --robot and --profile",
+                               it->value("name", "?"), identity, robot.name(), robot.identity()));
+}
+
+// The --object overrides: given, or those the solution was made with.
+std::vector<std::string> Overrides(const ViewArgs& args, const nlohmann::json& solution) {
+  if (!args.objects.empty()) return args.objects;
+  std::vector<std::string> out;
+  if (const auto it = solution.find("object_overrides"); it != solution.end() && it->is_array()) {
+    for (const auto& o : *it) {
+      if (!o.is_string()) throw InputError(args.solution, 0, "object_overrides", "not a string");
+      out.push_back(o.get<std::string>());
+    }
   }
-  const std::string name = it->get<std::string>();
-  const fs::path path(name);
-  return fs::exists(path) ? name : path.stem().string();
+  return out;
 }
 
 int RunView(ViewArgs& args) {
@@ -66,30 +104,30 @@ int RunView(ViewArgs& args) {
                      "not a ctamp solution (expected \"format\": \"ctamp-solution\")");
   }
 
-  const RobotModel robot =
-      args.robot.urdf.empty() && args.robot.profile.empty() ? RobotModel::LoadDefault() : [&] {
-        const RobotFiles files = ResolveRobotFiles(args.robot);
-        return RobotModel::Load(files.urdf, files.profile);
-      }();
-  const std::string scene_arg =
-      args.scene.empty() ? RecordedName(solution, "scene", args.solution) : args.scene;
-  const Scene scene = LoadSceneArg(scene_arg, args.objects);
+  const RobotModel robot = LoadRobot(args.robot);
+  CheckRobot(solution, robot, args.solution);
+  fs::path scene_file;
+  if (!args.scene.empty()) {
+    scene_file = ResolveDataFile(args.scene, DataKind::kScene);
+  } else if (const auto found = FindRecordedFile(solution, "scene", DataKind::kScene)) {
+    scene_file = *found;
+  } else {
+    throw InputError(args.solution, 0, "scene",
+                     "the scene file it was made with, " + Recorded(solution, "scene") +
+                         ", is not found: pass --scene FILE");
+  }
+  const Scene scene = LoadSceneWithOverrides(scene_file.string(), Overrides(args, solution));
 
   // The sequence: given, or the one the solution names when it can be found.
   std::optional<Sequence> sequence;
   if (!args.sequence.empty()) {
-    sequence = LoadSequence(ResolveDataFile(args.sequence, "sequences", ".txt"), scene);
+    sequence = LoadSequence(ResolveDataFile(args.sequence, DataKind::kSequence), scene);
+  } else if (const auto found = FindRecordedFile(solution, "sequence", DataKind::kSequence)) {
+    sequence = LoadSequence(*found, scene);
   } else {
-    const fs::path file =
-        ResolveDataFile(RecordedName(solution, "sequence", args.solution), "sequences", ".txt");
-    if (fs::exists(file)) {
-      sequence = LoadSequence(file, scene);
-    } else {
-      std::cerr << fmt::format(
-          "ctamp view: sequence '{}' not found, showing the steps only "
-          "(pass --sequence)\n",
-          file.string());
-    }
+    std::cerr << fmt::format(
+        "ctamp view: the sequence {} is not found, showing the steps only (pass --sequence)\n",
+        Recorded(solution, "sequence"));
   }
 
   ViewerInputs inputs;
@@ -112,12 +150,30 @@ int RunView(ViewArgs& args) {
                     culprit > 1 ? fmt::format("actions 1 to {}, the consistent prefix", culprit - 1)
                                 : std::string("the whole sequence"),
                     filter_summary.message);
-    std::cout << fmt::format("  filter: {} TCP boxes ({})\n", inputs.tcp_boxes.size(),
-                             filter_summary.message);
+    if (!args.json) {
+      std::cout << fmt::format("  filter: {} TCP boxes ({})\n", inputs.tcp_boxes.size(),
+                               filter_summary.message);
+    }
   }
 
   const ViewerSummary summary = WriteViewer(args.out, inputs, args.options);
-  std::cout << fmt::format("viewer written to {}: {}\n", args.out, summary.BriefReport());
+  if (args.json) {
+    PrintJson(nlohmann::ordered_json{{"format", "ctamp-view-result"},
+                                     {"version", 1},
+                                     {"out", args.out},
+                                     {"solution", args.solution},
+                                     {"scene", scene.file.string()},
+                                     {"outcome", summary.outcome},
+                                     {"frames", summary.frames},
+                                     {"shapes", summary.shapes},
+                                     {"moving_shapes", summary.moving_shapes},
+                                     {"robot_shapes", summary.robot_shapes},
+                                     {"tcp_boxes", inputs.tcp_boxes.size()},
+                                     {"duration_s", summary.duration_s},
+                                     {"html_bytes", summary.html_bytes}});
+  } else {
+    std::cout << fmt::format("viewer written to {}: {}\n", args.out, summary.BriefReport());
+  }
   return kExitOk;
 }
 
@@ -135,11 +191,11 @@ void AddViewCommand(CLI::App& app) {
   sub->add_option("--sequence", args->sequence,
                   "sequence file or shipped name (default: the one named in the solution)");
   sub->add_option("--object", args->objects,
-                  "NAME=x,y,z,yaw: replace an object's initial pose, as given to solve");
+                  "NAME=x,y,z,yaw: replace an object's initial pose (default: the overrides the "
+                  "solution was made with)");
   sub->add_flag("--filter", args->filter,
                 "run the initial filtering and draw each action's TCP interval box");
-  sub->add_option("--maps", args->maps,
-                  "kinematic map file for --filter (default: the cache, built if missing)");
+  AddMapsOption(sub, &args->maps);
   sub->add_option("--title", args->title, "page title (default: '<sequence> in <scene>')");
   sub->add_option("--max-step", args->options.replay.max_joint_step,
                   "largest joint-space step between animation frames, radians")
@@ -149,6 +205,7 @@ void AddViewCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--pause", args->options.replay.pause_s, "seconds of rest after each action")
       ->capture_default_str();
+  AddJsonOption(sub, &args->json);
   AddRobotOptions(sub, &args->robot);
   SetAction(sub, [args] { return RunView(*args); });
 }

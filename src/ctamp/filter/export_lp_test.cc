@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -125,6 +126,71 @@ TEST(ExportLpTest, UnreachableBoxGivesAnInfeasibleLp) {
   auto model = ReadWithClp(out.str());
   model->primal();
   EXPECT_TRUE(model->isProvenPrimalInfeasible());
+}
+
+// As PlaneMap, with planes so loose that the LP of a box meeting the reachable cube is
+// feasible: the cup at x = 3 is found unreachable only once a pass has narrowed the TCP box
+// onto it.
+class LooseMap final : public KinematicBounds {
+ public:
+  LinearBounds Linearize(Arm, std::string_view, const Box3& box) const override {
+    LinearBounds b;
+    b.feasible = (box.hi.array() >= -1.2).all() && (box.lo.array() <= 1.2).all();
+    b.m_lo = -20;
+    b.m_hi = 20;
+    return b;
+  }
+};
+
+TEST(ExportLpTest, FindsTheLpThatProvesAnUnreachableCup) {
+  const ConstraintNetwork net = Pick(3.0);
+  LooseMap map;
+  const Domain initial = InitialDomain(net);
+  Domain filtered = initial;
+  ASSERT_FALSE(FilterDomain(net, map, {}, &filtered).consistent());
+  {
+    // The LP of the initial domain does not reproduce the verdict.
+    std::ostringstream out;
+    ExportLp(net, initial, map, out);
+    auto model = ReadWithClp(out.str());
+    model->primal();
+    EXPECT_TRUE(model->isProvenOptimal());
+  }
+  const InfeasibleLp lp = FindInfeasibleLp(net, initial, map, {});
+  ASSERT_TRUE(lp.found);
+  EXPECT_EQ(lp.passes, 1);
+  EXPECT_NEAR(lp.domain.lo[4], 3.0, 1e-6);  // right.x@1 narrowed onto the cup
+  EXPECT_NEAR(lp.domain.hi[4], 3.0, 1e-6);
+  ASSERT_EQ(lp.constraints.size(), 1u);
+  EXPECT_EQ(lp.constraints[0].label, "C_K(1) right top/Oz1 (no reachable cell in the TCP box)");
+  EXPECT_EQ(lp.constraints[0].rows, "ck0_unreachable_lo, ck0_unreachable_hi");
+  std::ostringstream out;
+  ExportLp(net, lp.domain, map, out, {"the proof"});
+  EXPECT_NE(out.str().find("\\ the proof\n"), std::string::npos) << out.str();
+  auto model = ReadWithClp(out.str());
+  model->primal();
+  EXPECT_TRUE(model->isProvenPrimalInfeasible());
+}
+
+TEST(ExportLpTest, InfeasibleSubsetIsIrreducible) {
+  // x in [0, 10] with x >= 5 (r0), x + y = 1 (r1, harmless), x <= 3 (r2): {r0, r2}.
+  ConstraintNetwork net;
+  net.variables = {{.name = "x", .lo = 0, .hi = 10}, {.name = "y", .lo = -100, .hi = 100}};
+  const double inf = std::numeric_limits<double>::infinity();
+  net.rows.push_back({.terms = {{0, 1}}, .lo = 5, .hi = inf, .label = "at least 5"});
+  net.rows.push_back({.terms = {{0, 1}, {1, 1}}, .lo = 1, .hi = 1, .label = "sum"});
+  net.rows.push_back({.terms = {{0, 1}}, .lo = -inf, .hi = 3, .label = "at most 3"});
+  PlaneMap map;
+  const InfeasibleLp lp = FindInfeasibleLp(net, InitialDomain(net), map, {});
+  ASSERT_TRUE(lp.found);
+  EXPECT_EQ(lp.passes, 0);
+  ASSERT_EQ(lp.constraints.size(), 2u);
+  EXPECT_EQ(lp.constraints[0].label, "at least 5");
+  EXPECT_EQ(lp.constraints[0].rows, "r0");
+  EXPECT_EQ(lp.constraints[1].label, "at most 3");
+  // Without either, feasible: the same network minus r2 has no infeasible LP.
+  net.rows.pop_back();
+  EXPECT_FALSE(FindInfeasibleLp(net, InitialDomain(net), map, {}).found);
 }
 
 TEST(ExportLpTest, NamesAreMadeSafeAndUnique) {

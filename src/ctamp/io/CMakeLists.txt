@@ -1,2 +1,3 @@
-ctamp_module(NAME io SOURCES solution.cc
-  DEPS ctamp_search ctamp_robot ctamp_scene ctamp_symbolic nlohmann_json::nlohmann_json)
+ctamp_module(NAME io SOURCES solution.cc results.cc
+  DEPS ctamp_search ctamp_robot ctamp_scene ctamp_symbolic ctamp_reasoner ctamp_kinmap
+       nlohmann_json::nlohmann_json)

@@ -26,6 +26,14 @@ nlohmann::json Configurations(const WorldState& world) {
           {"right", Vector(world.q[Index(Arm::kRight)])}};
 }
 
+// The path as it resolves from any folder ("" stays "").
+std::string AbsolutePath(const std::filesystem::path& file) {
+  if (file.empty()) return "";
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  return (ec ? file : absolute.lexically_normal()).string();
+}
+
 }  // namespace
 
 nlohmann::json PoseToJson(const Eigen::Isometry3d& X) {
@@ -72,8 +80,9 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
       {"format", "ctamp-solution"},
       {"version", 1},
       {"robot", {{"name", robot.name()}, {"identity", robot.identity()}}},
-      {"scene", scene.file.filename().string()},
-      {"sequence", sequence.file.filename().string()},
+      {"scene", AbsolutePath(scene.file)},
+      {"sequence", AbsolutePath(sequence.file)},
+      {"object_overrides", context.overrides ? *context.overrides : std::vector<std::string>{}},
       {"algorithm", std::string(ToString(context.options->algorithm))},
       {"seed", context.options->seed},
       {"outcome", std::string(ToString(result.summary.outcome))},

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/scene/scene.h"
@@ -28,13 +29,18 @@ struct SolutionContext {
   const Scene* scene = nullptr;
   const Sequence* sequence = nullptr;
   const SearchOptions* options = nullptr;
+  /// The initial-pose overrides ("NAME=x,y,z,yaw", ProblemSpec::objects) applied to the
+  /// scene, so that a viewer can rebuild the same scene; null: none.
+  const std::vector<std::string>* overrides = nullptr;
 };
 
 /// The deterministic counts of a summary (no times).
 nlohmann::json SummaryCountsToJson(const SearchSummary& summary);
 
 /// The whole solution document. For an unsolved result it holds the header, the outcome and
-/// the counts, and no steps.
+/// the counts, and no steps. The scene and sequence are recorded as absolute paths, so that
+/// the solution can be viewed from any folder, and the robot by its name and identity
+/// (RobotModel::identity()), so that a viewer can refuse another robot.
 nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult& result);
 
 /// Writes `json` to `file` (pretty-printed, newline-terminated) through a temporary file
