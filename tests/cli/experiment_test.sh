@@ -93,7 +93,9 @@ expect_exit 2 experiment merge "$tmp/shards/0" --out "$tmp/m"
 expect_err "shard 1/2 is missing"
 expect_exit 2 experiment merge "$tmp/shards/0" "$tmp/shards/1" "$tmp/shards/0" --out "$tmp/m"
 expect_err "$tmp/shards/0: shard.index: shard 0/2 is also"
-expect_exit 0 experiment stacking --out "$tmp/shards/seed6" "${small[@]}" --seed 6 --jobs 1 --shard 1/2
+other_seed=("${small[@]}")
+other_seed[3]=6  # --seed 6
+expect_exit 0 experiment stacking --out "$tmp/shards/seed6" "${other_seed[@]}" --jobs 1 --shard 1/2
 expect_exit 2 experiment merge "$tmp/shards/0" "$tmp/shards/seed6" --out "$tmp/m"
 expect_err "$tmp/shards/seed6: options.seed"
 cp -r "$tmp/shards/1" "$tmp/shards/killed"

@@ -16,8 +16,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kIdentity = "0123456789abcdef";
 
-// Three pairs, two of them one family: top/Oz1 and bottom/Oz2 (derived), pour; with the
-// right arm mirrored, some units are the left arm's only.
+// Four pairs, two of them one family: top/Oz1 and bottom/Oz2 (derived), side/Ox1, pour.
 KinmapOptions Options() {
   return {.resolution = 0.1,
           .angle_step = 0.3,
@@ -104,9 +103,9 @@ class MapShardsTest : public ::testing::Test {
 
 TEST_F(MapShardsTest, MergedShardsEqualTheWholeBuild) {
   const std::vector<MapBuildUnit> units = MapBuildUnits(Arms(), Options());
-  // bottom/Oz2 is derived; the right arm is mirrored for the pairs whose image is a pair.
-  ASSERT_GE(units.size(), 3u);
-  ASSERT_LT(units.size(), 6u);
+  // bottom/Oz2 is derived from top/Oz1: 3 pairs tested on each arm.
+  ASSERT_EQ(units.size(), 6u);
+  EXPECT_EQ(units[3].arm, 1);
   for (int n : {1, 2, static_cast<int>(units.size()), 7}) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
@@ -115,7 +114,7 @@ TEST_F(MapShardsTest, MergedShardsEqualTheWholeBuild) {
     const KinematicMaps merged = Merge({files.rbegin(), files.rend()}, &summary);
     ExpectSameMaps(merged, Whole());
     EXPECT_EQ(summary.pairs, 4);
-    EXPECT_TRUE(summary.mirrored);
+    EXPECT_EQ(summary.tested_pairs, 3);
     // Saved, the merged maps are the whole build's file but for the build time.
     merged.Save(dir_ / "merged.ctkm");
     const KinematicMaps loaded = KinematicMaps::Load(dir_ / "merged.ctkm", kIdentity);
