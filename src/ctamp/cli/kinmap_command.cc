@@ -269,10 +269,10 @@ int RunMerge(const MergeArgs& args) {
   KinmapSummary summary;
   const KinematicMaps maps = MergeMapShardFiles(robot, files, &summary);
   // The cache is named by the requested angle step, which the shards record.
-  const fs::path path = args.out.empty()
-                            ? MapCachePath(robot, {.resolution = maps.resolution(),
-                                                   .angle_step = LoadMapShard(files[0]).angle_step})
-                            : fs::path(args.out);
+  KinmapOptions cache_options;
+  cache_options.resolution = maps.resolution();
+  cache_options.angle_step = LoadMapShard(files[0]).angle_step;
+  const fs::path path = args.out.empty() ? MapCachePath(robot, cache_options) : fs::path(args.out);
   maps.Save(path);
   std::printf("merged %zu shards: %s\nwrote %s\n", files.size(), summary.BriefReport().c_str(),
               path.string().c_str());

@@ -199,7 +199,9 @@ TEST_F(ShardsTest, RefusesShardsOfDifferentExperimentsOptionsOrBuilds) {
       [](ExperimentResult* r, ExperimentProvenance*) { r->kind = ExperimentKind::kPickPlace; });
   EXPECT_EQ(e.field(), "experiment") << e.what();
   // A different jobs count does not change rows: it merges, with shard 0's jobs.
-  rewrite([](ExperimentResult* r, ExperimentProvenance*) { r->options.jobs = 7; });
+  ExperimentResult more_jobs = ShardOf(whole, 1, 2);
+  more_jobs.options.jobs = 7;
+  WriteShardFolder(more_jobs, Provenance(), dirs[1]);
   EXPECT_EQ(MergeShards(dirs).result.options.jobs, 2);
   // Shard 1 of 3 beside shard 0 of 2.
   WriteShardFolder(ShardOf(whole, 1, 3), Provenance(), dirs[1]);
