@@ -220,8 +220,8 @@ std::string CanonicalName(std::string name) {
 }
 
 int RunExperimentCommand(ExperimentArgs& args) {
-  if (args.name.empty()) throw InputError("NAME", 0, "", "an experiment name is required");
-  if (args.out.empty()) throw InputError("--out", 0, "", "an output folder is required");
+  if (args.name.empty()) throw InputError("NAME", 0, "", "is required (the experiment)");
+  if (args.out.empty()) throw InputError("--out", 0, "", "is required (the output folder)");
   const std::string name = CanonicalName(args.name);
   const bool all = name == "all";
   const bool scaling = name == "filter-scaling";
