@@ -15,7 +15,7 @@ maps=(--maps "$tmp/maps.ctkm")
 expect_exit 0 filter --scene "$src/data/scenes/pick_place.yaml" \
   --sequence "$src/data/sequences/pick_place.txt" "${maps[@]}" --json
 json_check "all(k in j for k in ['consistent', 'num_variables', 'num_constraints', \
-'domains_created', 'domains_kept', 'intervals', 'culprit_action', 'time_ms', 'lp_solves'])"
+'domains_created', 'domains_kept', 'intervals', 'culprit_action', 'time_s', 'lp_solves'])"
 json_check "j['consistent'] is True and j['culprit_action'] is None"
 json_check "j['num_variables'] == 12 + 6 * 4 + 3 * 4 and j['domains_created'] == 1"
 json_check "len(j['intervals']) == j['num_variables']"
@@ -50,6 +50,30 @@ if command -v dot >/dev/null; then
   grep -q "<svg" "$tmp/g.svg" || fail "no SVG beside the DOT although dot is installed"
 fi
 grep -qi "subject to" "$tmp/p.lp" || fail "--export-lp did not write an LP"
+
+# --export-lp on an inconsistent sequence writes the LP that proves it (not the feasible LP of
+# the initial domain) and names the domain and the constraint: cup2 out of the left arm's
+# reach, action 3's C_K is unreachable once a pass has put the TCP box on the cup.
+expect_exit 1 filter --scene pick_place --sequence pick_place "${maps[@]}" \
+  --object cup2=1.10,-0.7,0.80,0 --export-lp "$tmp/reject.lp" --json
+json_check "j['export_lp']['infeasible'] is True and j['export_lp']['domain'] == 1"
+json_check "[c['label'] for c in j['export_lp']['constraints']] == ['C_K(3) left top/Oz1 (no reachable cell in the TCP box)']"
+grep -qF "\\ domain 1 of 1 (every one is proved empty); INFEASIBLE" "$tmp/reject.lp" ||
+  fail "the LP's header lacks the verdict: $(head -3 "$tmp/reject.lp")"
+# The two contradictory rows (gamma >= 1, gamma <= 0 on the same variable) are in the file.
+python3 - "$tmp/reject.lp" <<'PY' || fail "the exported LP lacks its contradiction"
+import re, sys
+rows = dict(re.findall(r"^ (ck\d+_unreachable_(?:lo|hi)): (.*)$", open(sys.argv[1]).read(), re.M))
+lo = {k[:-3]: v for k, v in rows.items() if k.endswith("_lo")}
+assert lo, "no unreachable rows"
+for name, expr in lo.items():
+    var = expr.split(" >= ")[0]
+    assert expr == f"{var} >= 1" and rows[name + "_hi"] == f"{var} <= 0", (expr, rows)
+PY
+expect_exit 1 filter --scene pick_place --sequence pick_place "${maps[@]}" \
+  --object cup2=1.10,-0.7,0.80,0 --export-lp "$tmp/reject.lp"
+grep -q "wrote     $tmp/reject.lp: the infeasible LP of domain 1 of 1 after [0-9]* pass.*: C_K(3) left top/Oz1" "$tmp/out" ||
+  fail "text output lacks the LP's verdict: $(grep wrote "$tmp/out")"
 
 # Bad input: exit 2 with a message naming the file, line and field.
 expect_exit 2 filter --scene pick_place --sequence "$src/tests/data/bad/sequence/unknown_object.txt" \

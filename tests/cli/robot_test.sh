@@ -76,7 +76,7 @@ for a in json.loads(sys.argv[1])['arms']:
 
 # bad input: exit 2 with a clear message
 expect_rc 2 robot fk --arm middle --q 0,0,0,0,0,0,0
-echo "$ERR" | grep -q "not an arm" || fail "unknown arm message: $ERR"
+echo "$ERR" | grep -q "expected left or right, got .middle." || fail "unknown arm message: $ERR"
 expect_rc 2 robot fk --arm left --q 0,0,0,0,0,0
 echo "$ERR" | grep -q "expected 7 comma-separated numbers, got 6" || fail "count message: $ERR"
 expect_rc 2 robot fk --arm left --q 0,0,0,x,0,0,0

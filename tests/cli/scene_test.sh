@@ -57,7 +57,12 @@ expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --object cup9=0,0,0
 grep -q "cup9" "$tmp/err" || fail "unknown --object not named"
 expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --object cup1=0,0,0
 expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --angles 0
-expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --robot "$src/data/robots/justin_torso.urdf"
+# --robot alone takes the profile beside the URDF, as every command does; none beside it is
+# one error naming the file looked for.
+expect_exit 0 scene check "$src/data/scenes/pick_place.yaml" --robot "$src/data/robots/justin_torso.urdf"
+cp "$src/data/robots/justin_torso.urdf" "$tmp/lonely.urdf"
+expect_exit 2 scene check "$src/data/scenes/pick_place.yaml" --robot "$tmp/lonely.urdf"
+expect_err "no $tmp/lonely.profile.yaml beside the URDF"
 expect_exit 2 scene check
 expect_exit 0 scene check --help
 

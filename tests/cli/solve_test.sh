@@ -87,7 +87,7 @@ expect_err "--planner"
 expect_exit 2 solve --scene stacking --sequence stacking --algorithm bfs --maps "$maps"
 expect_err "--algorithm"
 expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --object cup1=1,2
-expect_err "--object"
+expect_err "ProblemSpec.objects: cup1: expected NAME=x,y,z,yaw"
 expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --object mug=1,2,3,0
 expect_err "mug"
 expect_exit 2 solve --scene no_such_scene --sequence stacking --maps "$maps"

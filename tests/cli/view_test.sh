@@ -6,7 +6,7 @@
 # Usage: bash view_test.sh <ctamp binary> <source dir>
 set -u
 ctamp=$(realpath "$1")
-src=$2
+src=$(realpath "$2")
 source "$(dirname "$0")/lib.sh"
 
 maps="$tmp/coarse.ctkm"

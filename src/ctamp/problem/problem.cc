@@ -87,6 +87,11 @@ Scene LoadSceneWithOverrides(const std::string& scene_arg,
   Scene scene = LoadScene(ResolveDataFile(scene_arg, DataKind::kScene));
   for (const std::string& text : overrides) {
     const ObjectOverride o = ParseObjectOverride(text);
+    if (scene.FindObject(o.object) == nullptr) {
+      std::string known;
+      for (const MovableObject& m : scene.objects) known += (known.empty() ? "" : ", ") + m.name;
+      throw InputError(kObjectsField, 0, o.object, "unknown object (the scene has: " + known + ")");
+    }
     OverrideObjectPose(&scene, o.object, o.xyz_yaw);
   }
   return scene;
