@@ -38,7 +38,7 @@ echo "$OUT" | grep -q '"ik": "numeric"' || fail "offset_arms should use the nume
 
 # fk: q2 = 90 degrees points the left arm forward: TCP at shoulder + (1.008, 0, 0).
 expect_rc 0 robot fk --arm left --q 0,1.5707963267948966,0,0,0,0,0 --json
-json_has tcp.position tcp.quaternion_wxyz flange.position joint_names.6 within_limits
+json_has tcp.position tcp.quaternion flange.position joint_names.6 within_limits
 python3 -c "
 import json, sys
 d = json.loads(sys.argv[1])

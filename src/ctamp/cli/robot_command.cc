@@ -17,6 +17,7 @@
 #include "ctamp/cli/options.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
+#include "ctamp/io/solution.h"
 #include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
@@ -81,13 +82,6 @@ Eigen::Isometry3d ParsePose(const std::string& text) {
   return X;
 }
 
-json PoseJson(const Eigen::Isometry3d& X) {
-  Eigen::Quaterniond q(X.linear());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();  // canonical sign: w >= 0
-  return {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
-          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
-
 std::string PoseText(const Eigen::Isometry3d& X) {
   Eigen::Quaterniond q(X.linear());
   if (q.w() < 0) q.coeffs() = -q.coeffs();
@@ -123,8 +117,8 @@ int RunInfo(const RobotFiles& files, bool as_json) {
              {"tip_link", c.tip_link},
              {"ik", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
              {"reach_m", c.reach},
-             {"base_pose", PoseJson(robot.ArmBasePose(a))},
-             {"tcp_offset", PoseJson(c.X_FT)},
+             {"base_pose", PoseToJson(robot.ArmBasePose(a))},
+             {"tcp_offset", PoseToJson(c.X_FT)},
              {"hand_box_size", {c.hand.size.x(), c.hand.size.y(), c.hand.size.z()}},
              {"joints", json::array()}};
     text += fmt::format("arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link,
@@ -164,9 +158,9 @@ int RunFk(const RobotFiles& files, const std::string& arm_text, const std::strin
   const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
   const Eigen::Isometry3d X_WF = robot.FlangePose(a, q);
   if (as_json) {
-    const json j{{"arm", ToString(a)},    {"joint_names", names},
-                 {"q", ToStd(q)},         {"within_limits", c.WithinLimits(q)},
-                 {"tcp", PoseJson(X_WT)}, {"flange", PoseJson(X_WF)}};
+    const json j{{"arm", ToString(a)},      {"joint_names", names},
+                 {"q", ToStd(q)},           {"within_limits", c.WithinLimits(q)},
+                 {"tcp", PoseToJson(X_WT)}, {"flange", PoseToJson(X_WF)}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format("arm {} q {}{}\n  joints {}\n  TCP    {}\n  flange {}\n", ToString(a),
