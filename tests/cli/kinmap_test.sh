@@ -28,6 +28,7 @@ expect 0 "wrote $maps" -- "$ctamp" kinmap build --resolution 0.1 --angle-step 0.
 ls "$tmp" | grep -q '\.tmp' && fail "temporary file left behind"
 
 expect 0 "justin_torso" -- "$ctamp" kinmap info "$maps"
+expect 0 "format:      version 3" -- "$ctamp" kinmap info "$maps"
 expect 0 "side/Oz1" -- "$ctamp" kinmap info "$maps"
 "$ctamp" kinmap info "$maps" --json >"$tmp/info.json" || fail "info --json"
 [[ $(json_get "$tmp/info.json" "len(d['pairs'])") == 3 ]] || fail "info --json: pairs"
@@ -92,17 +93,60 @@ expect 2 "format version 9 not supported" -- "$ctamp" kinmap info "$tmp/v9.ctkm"
 expect 2 "bad magic" -- "$ctamp" kinmap info "$src/tests/data/bad/kinmap/not_a_map.ctkm"
 expect 2 "truncated" -- "$ctamp" kinmap info "$src/tests/data/bad/kinmap/short_header.ctkm"
 expect 2 "cannot open" -- "$ctamp" kinmap info "$tmp/missing.ctkm"
-# Maps of another robot: the identity string rewritten, the checksum made valid again.
-/usr/bin/env python3 - "$maps" "$tmp/other.ctkm" <<'PY'
+# Maps of another robot: a small version-2 file (the same layout without padding, with a
+# CRC-32, which Python's zlib computes) with its identity string rewritten.
+v2=$src/tests/data/kinmap/v2_top_oz1_r0.4.ctkm
+/usr/bin/env python3 - "$v2" "$tmp/other.ctkm" <<'PY'
 import struct, sys, zlib
-data = bytearray(open(sys.argv[1], "rb").read())
+data = bytearray(open(sys.argv[1], "rb").read()[:-4])
+assert struct.unpack_from("<I", data, 8)[0] == 2
 name_len = struct.unpack_from("<I", data, 20)[0]
 ident_at = 24 + name_len + 4
 data[ident_at] = ord("0") if data[ident_at] != ord("0") else ord("1")
-struct.pack_into("<I", data, len(data) - 4, zlib.crc32(bytes(data[:-4])))
-open(sys.argv[2], "wb").write(bytes(data))
+open(sys.argv[2], "wb").write(bytes(data) + struct.pack("<I", zlib.crc32(bytes(data))))
 PY
 expect 2 "built for robot hash" -- "$ctamp" kinmap check "$tmp/other.ctkm" --samples 10
+# A version-2 file still loads.
+expect 0 "format:      version 2" -- "$ctamp" kinmap info "$v2"
+[[ $(head -c 12 "$maps" | tail -c 4 | od -A n -t u4 | tr -d ' ') == 3 ]] || fail "kinmap build did not write version 3"
+
+# A sharded build (docs/cluster.md): three shards of the same build merge into the same maps
+# as the unsharded build (the bytes but for the build time and the checksum).
+coarse=(--resolution 0.1 --angle-step 0.2 --pair top/Oz1 --pair side/Oz1 --pair pour --quiet)
+for k in 0 1 2; do
+  expect 0 "built shard $k/3" -- "$ctamp" kinmap build "${coarse[@]}" --shard $k/3 --out "$tmp/part$k.ctkmshard"
+done
+expect 0 "merged 3 shards" -- "$ctamp" kinmap merge "$tmp/part2.ctkmshard" "$tmp/part0.ctkmshard" \
+  "$tmp/part1.ctkmshard" --out "$tmp/merged.ctkm"
+/usr/bin/env python3 - "$maps" "$tmp/merged.ctkm" <<'PY' || fail "merged shards differ from the whole build"
+import struct, sys
+def body(path):
+    d = open(path, "rb").read()
+    n = struct.unpack_from("<I", d, 20)[0]
+    i = 24 + n
+    t = i + 4 + struct.unpack_from("<I", d, i)[0] + 8 + 8 + 4  # then the build time
+    return d[:t] + d[t + 8:-8]
+a, b = body(sys.argv[1]), body(sys.argv[2])
+sys.exit(0 if a == b and len(a) > 1000 else 1)
+PY
+expect 2 "shard 1/3 is missing" -- "$ctamp" kinmap merge "$tmp/part0.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+expect 2 "$tmp/part0.ctkmshard: shard.index: shard 0/3 is also" -- "$ctamp" kinmap merge \
+  "$tmp/part0.ctkmshard" "$tmp/part1.ctkmshard" "$tmp/part2.ctkmshard" "$tmp/part0.ctkmshard" --out "$tmp/m.ctkm"
+cp "$tmp/part1.ctkmshard" "$tmp/flip.ctkmshard"
+printf '\x55' | dd of="$tmp/flip.ctkmshard" bs=1 seek=300 conv=notrunc status=none
+expect 2 "$tmp/flip.ctkmshard: checksum: checksum mismatch" -- "$ctamp" kinmap merge \
+  "$tmp/part0.ctkmshard" "$tmp/flip.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+head -c 1000 "$tmp/part1.ctkmshard" >"$tmp/cut.ctkmshard"
+expect 2 "$tmp/cut.ctkmshard: size: truncated at byte 1000" -- "$ctamp" kinmap merge \
+  "$tmp/part0.ctkmshard" "$tmp/cut.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+expect 0 "" -- "$ctamp" kinmap build --resolution 0.2 --angle-step 0.2 --pair top/Oz1 --pair side/Oz1 \
+  --pair pour --quiet --shard 1/3 --out "$tmp/other.ctkmshard"
+expect 2 "$tmp/other.ctkmshard: resolution" -- "$ctamp" kinmap merge "$tmp/part0.ctkmshard" \
+  "$tmp/other.ctkmshard" "$tmp/part2.ctkmshard" --out "$tmp/m.ctkm"
+expect 2 "bad magic" -- "$ctamp" kinmap merge "$maps" --out "$tmp/m.ctkm"
+[[ -e $tmp/m.ctkm ]] && fail "a refused merge wrote a file"
+expect 2 "shard" -- "$ctamp" kinmap build "${coarse[@]}" --shard 3/3 --out "$tmp/x.ctkmshard"
+expect 2 "needs --out" -- "$ctamp" kinmap build "${coarse[@]}" --shard 0/3
 
 # Bad options.
 expect 2 "resolution" -- "$ctamp" kinmap build --resolution -1 --out "$tmp/x.ctkm" --quiet
@@ -112,8 +156,20 @@ expect 2 "left or right" -- "$ctamp" kinmap export "$maps" --arm middle --pair t
 expect 2 "no map pair" -- "$ctamp" kinmap export "$maps" --arm left --pair side/Ox1
 expect 2 "outside" -- "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 --z 9 --out "$tmp/p.png"
 expect 2 "samples" -- "$ctamp" kinmap check "$maps" --samples 0
-expect 2 "needs --profile" -- "$ctamp" kinmap build --robot "$src/data/robots/justin_torso.urdf" --out "$tmp/x.ctkm"
+cp "$src/data/robots/justin_torso.urdf" "$tmp/lonely.urdf"
+expect 2 "no $tmp/lonely.profile.yaml beside the URDF" -- "$ctamp" kinmap build --robot "$tmp/lonely.urdf" --out "$tmp/x.ctkm"
 [[ -e $tmp/x.ctkm ]] && fail "a refused build wrote a file"
+
+# A PNG that cannot be written is bad input, with the reason (no traceback, no matplotlib hint).
+expect 2 "/nonexistent/x.png: --out: cannot write: No such file or directory" -- \
+  "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 --z 0.9 --out /nonexistent/x.png
+grep -q -e Traceback -e matplotlib "$tmp/out" && fail "plot to a missing folder: $(cat "$tmp/out")"
+# A plot, with --json.
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  expect 0 '"format": "ctamp-kinmap-plot"' -- "$ctamp" kinmap plot "$maps" --arm left --pair top/Oz1 \
+    --z 0.9 --out "$tmp/slice.png" --json
+  [[ -s $tmp/slice.png ]] || fail "no PNG written"
+fi
 
 if [[ $failures -gt 0 ]]; then
   echo "kinmap_test: $failures failure(s)" >&2

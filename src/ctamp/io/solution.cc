@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "ctamp/common/atomic_file.h"
 #include "ctamp/common/error.h"
 
 namespace ctamp {
@@ -24,6 +25,14 @@ nlohmann::json ObjectPoses(const Scene& scene, const WorldState& world) {
 nlohmann::json Configurations(const WorldState& world) {
   return {{"left", Vector(world.q[Index(Arm::kLeft)])},
           {"right", Vector(world.q[Index(Arm::kRight)])}};
+}
+
+// The path as it resolves from any folder ("" stays "").
+std::string AbsolutePath(const std::filesystem::path& file) {
+  if (file.empty()) return "";
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  return (ec ? file : absolute.lexically_normal()).string();
 }
 
 }  // namespace
@@ -72,8 +81,9 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
       {"format", "ctamp-solution"},
       {"version", 1},
       {"robot", {{"name", robot.name()}, {"identity", robot.identity()}}},
-      {"scene", scene.file.filename().string()},
-      {"sequence", sequence.file.filename().string()},
+      {"scene", AbsolutePath(scene.file)},
+      {"sequence", AbsolutePath(sequence.file)},
+      {"object_overrides", context.overrides ? *context.overrides : std::vector<std::string>{}},
       {"algorithm", std::string(ToString(context.options->algorithm))},
       {"seed", context.options->seed},
       {"outcome", std::string(ToString(result.summary.outcome))},
@@ -114,16 +124,7 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
 }
 
 void WriteJsonFile(const std::filesystem::path& file, const nlohmann::json& json) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(file.string(), 0, "", "cannot open for writing");
-    out << json.dump(2) << '\n';
-    if (!out) throw InputError(file.string(), 0, "", "write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw InputError(file.string(), 0, "", "cannot rename into place: " + ec.message());
+  WriteFileAtomically(file, json.dump(2) + "\n");
 }
 
 }  // namespace ctamp

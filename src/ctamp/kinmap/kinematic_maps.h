@@ -10,12 +10,14 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "ctamp/geometry/box.h"
+#include "ctamp/kinmap/cell_array.h"
 #include "ctamp/kinmap/covering_arc.h"
 #include "ctamp/kinmap/kinematic_bounds.h"
 #include "ctamp/kinmap/map_pair.h"
@@ -23,9 +25,9 @@
 
 namespace ctamp {
 
-/// The format version Save writes and Load accepts.
-inline constexpr std::uint32_t kKinmapFormatVersion =
-    2;  // 2: the unwrapping cut behind the shoulders
+/// The format version Save writes. Load also reads version 2 (the same layout with a CRC-32
+/// instead of the XXH3-64 checksum); 2: the unwrapping cut behind the shoulders; 3: XXH3-64.
+inline constexpr std::uint32_t kKinmapFormatVersion = 3;
 
 /// The cell grid of one arm: axis-aligned in the world, cell (i, j, k) centred at
 /// resolution * (origin + (i, j, k)) and spanning ± resolution / 2 about its centre, so that the
@@ -49,9 +51,9 @@ struct MapGrid {
 /// unwrapped (continuous across neighbouring cells) and may leave [-π, π]; a cell whose
 /// gamma_max - gamma_min >= 2π admits every angle. Unreachable cells hold 0, 0.
 struct KinematicMap {
-  std::vector<std::uint8_t> reachable;
-  std::vector<float> gamma_min;  ///< rounded down from the double arc
-  std::vector<float> gamma_max;  ///< rounded up from the double arc
+  CellArray<std::uint8_t> reachable;
+  CellArray<float> gamma_min;  ///< rounded down from the double arc
+  CellArray<float> gamma_max;  ///< rounded up from the double arc
 
   int ReachableCount() const;
   /// The cell's arc; nullopt for an unreachable cell.
@@ -104,6 +106,9 @@ class KinematicMaps final : public KinematicBounds {
   const ArmMaps& arm(Arm a) const { return arms_[Index(a)]; }
   const KinematicMap& map(Arm a, int pair_index) const;
   double build_time_s() const { return build_time_s_; }
+  /// The format version of the file the maps were loaded from; kKinmapFormatVersion for maps
+  /// built or merged in this process (Save always writes that).
+  std::uint32_t format_version() const { return format_version_; }
 
   const LinearizeOptions& linearize_options() const { return linearize_options_; }
   /// @throws InputError when the options are out of range.
@@ -124,13 +129,14 @@ class KinematicMaps final : public KinematicBounds {
   /// @throws InputError for an unknown pair or a NaN bound.
   LinearBounds Linearize(Arm arm, std::string_view pair, const Box3& box) const override;
 
-  /// Writes the maps to `path` (docs/formats/kinmap.md) through a temporary file in the same
-  /// folder renamed into place, so that an interrupted write never leaves a loadable file.
+  /// Writes the maps to `path` (docs/formats/kinmap.md, the current version) through
+  /// WriteFileAtomically, so that an interrupted write never leaves a loadable file.
   /// @throws InputError when the file cannot be written.
   void Save(const std::filesystem::path& path) const;
 
-  /// Reads maps written by Save. With a non-empty `expected_identity`, also demands that they
-  /// were built for that robot.
+  /// Reads maps written by Save (format version 2 or 3), memory-mapping the file: the arrays are
+  /// copied out whole, never parsed cell by cell. With a non-empty `expected_identity`, also
+  /// demands that they were built for that robot.
   /// @throws InputError naming the file and what is wrong: missing, not a map file (magic),
   ///         version V not supported, truncated at byte N, checksum mismatch, built for robot
   ///         hash H but the robot is H', or an inconsistent header.
@@ -140,10 +146,14 @@ class KinematicMaps final : public KinematicBounds {
   /// Reads maps from the bytes of a map file, as Load does after reading it; `path` is used in
   /// messages only.
   /// @throws InputError as Load.
-  static KinematicMaps Parse(const std::string& data, const std::filesystem::path& path,
+  static KinematicMaps Parse(std::string_view data, const std::filesystem::path& path,
                              std::string_view expected_identity = {});
 
  private:
+  // Parse, with views of `data` instead of copies when `keeper` (which owns data) is given.
+  static KinematicMaps FromBytes(std::string_view data, const std::filesystem::path& path,
+                                 std::string_view expected_identity,
+                                 std::shared_ptr<const void> keeper);
   int PairIndexOrThrow(std::string_view name) const;
 
   std::string robot_name_;
@@ -153,6 +163,7 @@ class KinematicMaps final : public KinematicBounds {
   std::vector<MapPair> pairs_;
   std::array<ArmMaps, 2> arms_;
   double build_time_s_;
+  std::uint32_t format_version_ = kKinmapFormatVersion;
   LinearizeOptions linearize_options_;
 };
 

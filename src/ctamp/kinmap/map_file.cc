@@ -1,21 +1,25 @@
 // KinematicMaps::Save and ::Load: the binary map file of docs/formats/kinmap.md.
 
-#include <unistd.h>
-#include <zlib.h>
-
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <numbers>
 #include <sstream>
 
+#include "ctamp/common/atomic_file.h"
 #include "ctamp/common/error.h"
+#include "ctamp/kinmap/binary_io.h"
 #include "ctamp/kinmap/kinematic_maps.h"
 
 namespace ctamp {
 namespace {
+
+using binary_io::Crc32;
+using binary_io::Hex;
+using binary_io::MappedFile;
+using binary_io::Reader;
+using binary_io::Writer;
+using binary_io::Xxh3;
 
 static_assert(std::endian::native == std::endian::little,
               "the map file is little-endian and written with memcpy");
@@ -23,9 +27,12 @@ static_assert(std::endian::native == std::endian::little,
 constexpr char kMagic[8] = {'C', 'T', 'K', 'I', 'N', 'M', 'A', 'P'};
 // magic, version, file size.
 constexpr std::size_t kFixedHeaderBytes = 8 + 4 + 8;
-constexpr std::size_t kChecksumBytes = 4;
+// Version 2 ends in a CRC-32 (zlib), version 3 in an XXH3-64 (xxHash): the same bytes before.
+constexpr std::uint32_t kCrc32Version = 2;
+std::size_t ChecksumBytes(std::uint32_t version) { return version == kCrc32Version ? 4 : 8; }
+// Version 3 starts every cell array at a multiple of 8 bytes from the start of the file.
+constexpr std::size_t kArrayAlignment = 8;
 // Sanity limits on header counts, so that a corrupted count cannot ask for gigabytes.
-constexpr std::uint32_t kMaxStringBytes = 1 << 16;
 constexpr std::uint32_t kMaxPairs = 1024;
 constexpr int kMaxCellsPerAxis = 4096;
 // Cells of one arm's grid: far above any real map (2 m of reach at 1 cm is 8e6 cells), and
@@ -35,88 +42,26 @@ constexpr std::int64_t kMaxCellsPerGrid = std::int64_t{1} << 26;
 // enough that the sample count 2π / step is an int.
 constexpr double kMinAngleStep = 1e-4;
 
-class Writer {
- public:
-  template <typename T>
-  void Put(const T& value) {
-    const auto* bytes = reinterpret_cast<const char*>(&value);
-    out_.append(bytes, sizeof(T));
+// Every cell's flag is 0 or 1 and its arc finite and ordered; returns the number of reachable
+// cells, or -1 when some cell is invalid. Branch-free, so that it vectorises: the load of a
+// full map file checks 2.7 million cells.
+std::int64_t CheckCells(const KinematicMap& m) {
+  // Far above any unwrapped angle, and below infinity (NaN fails every comparison).
+  constexpr float kMaxAngle = 1e6f;
+  const std::size_t n = m.reachable.size();
+  const std::uint8_t* flags = m.reachable.data();
+  const float* lo = m.gamma_min.data();
+  const float* hi = m.gamma_max.data();
+  std::uint32_t reachable = 0;
+  std::uint8_t flag_bits = 0;
+  bool arcs_ok = true;
+  for (std::size_t c = 0; c < n; ++c) {
+    reachable += flags[c];
+    flag_bits |= flags[c];
+    arcs_ok &= (lo[c] >= -kMaxAngle) & (hi[c] <= kMaxAngle) & (lo[c] <= hi[c]);
   }
-  void PutString(const std::string& s) {
-    Put(static_cast<std::uint32_t>(s.size()));
-    out_.append(s);
-  }
-  template <typename T>
-  void PutArray(const std::vector<T>& v) {
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-  }
-  std::string& bytes() { return out_; }
-
- private:
-  std::string out_;
-};
-
-class Reader {
- public:
-  Reader(const std::string& file, const std::string& data) : file_(file), data_(data) {}
-
-  template <typename T>
-  T Get(const char* field) {
-    Need(sizeof(T), field);
-    T value;
-    std::memcpy(&value, data_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return value;
-  }
-  std::string GetString(const char* field) {
-    const auto n = Get<std::uint32_t>(field);
-    if (n > kMaxStringBytes) Fail(field, "string length " + std::to_string(n) + " is too large");
-    Need(n, field);
-    std::string s = data_.substr(pos_, n);
-    pos_ += n;
-    return s;
-  }
-  template <typename T>
-  std::vector<T> GetArray(std::size_t count, const char* field) {
-    Need(count * sizeof(T), field);
-    std::vector<T> v(count);
-    std::memcpy(v.data(), data_.data() + pos_, count * sizeof(T));
-    pos_ += count * sizeof(T);
-    return v;
-  }
-  double GetFinite(const char* field) {
-    const double v = Get<double>(field);
-    if (!std::isfinite(v)) Fail(field, "is not finite");
-    return v;
-  }
-  std::size_t pos() const { return pos_; }
-  [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw InputError(file_, 0, field, what + " (at byte " + std::to_string(pos_) + ")");
-  }
-
- private:
-  void Need(std::size_t n, const char* field) const {
-    if (n > data_.size() - pos_) {
-      throw InputError(file_, 0, field,
-                       "truncated at byte " + std::to_string(data_.size()) + " (needs " +
-                           std::to_string(pos_ + n) + " bytes)");
-    }
-  }
-
-  const std::string& file_;
-  const std::string& data_;
-  std::size_t pos_ = 0;
-};
-
-std::uint32_t Crc32(const char* data, std::size_t size) {
-  return static_cast<std::uint32_t>(
-      crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), size));
-}
-
-std::string Hex(std::uint32_t v) {
-  std::ostringstream s;
-  s << "0x" << std::hex << v;
-  return s.str();
+  if (flag_bits > 1 || !arcs_ok) return -1;
+  return reachable;
 }
 
 }  // namespace
@@ -147,54 +92,37 @@ void KinematicMaps::Save(const std::filesystem::path& path) const {
     w.Put(a.reach);
     for (const KinematicMap& m : a.maps) {
       w.Put(static_cast<std::uint32_t>(m.ReachableCount()));
-      w.PutArray(m.reachable);
-      w.PutArray(m.gamma_min);
-      w.PutArray(m.gamma_max);
+      // Version 3 aligns each array to 8 bytes, so that a mapped file is used in place.
+      w.PadTo(kArrayAlignment);
+      w.PutArray(m.reachable.data(), m.reachable.size());
+      w.PadTo(kArrayAlignment);
+      w.PutArray(m.gamma_min.data(), m.gamma_min.size());
+      w.PadTo(kArrayAlignment);
+      w.PutArray(m.gamma_max.data(), m.gamma_max.size());
     }
   }
   std::string& bytes = w.bytes();
-  const std::uint64_t total = bytes.size() + kChecksumBytes;
+  const std::uint64_t total = bytes.size() + ChecksumBytes(kKinmapFormatVersion);
   std::memcpy(bytes.data() + 12, &total, sizeof(total));
-  const std::uint32_t crc = Crc32(bytes.data(), bytes.size());
-  w.Put(crc);
-
-  const std::string where = path.string();
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  // A temporary file beside the target, renamed over it when complete (rename is atomic
-  // within one file system).
-  std::filesystem::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(where, 0, "", "cannot write " + tmp.string());
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw InputError(where, 0, "", "cannot write " + tmp.string() + " (disk full?)");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(where, 0, "", "cannot rename the temporary file into place: " + ec.message());
-  }
+  w.Put(Xxh3(bytes.data(), bytes.size()));
+  WriteFileAtomically(path, bytes);
 }
 
 KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
                                   std::string_view expected_identity) {
-  const std::string file = path.string();
   RequireInputFile(path, "kinematic map");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(file, 0, "", "cannot open the kinematic map file");
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(file, 0, "", "read error");
-  return Parse(data, path, expected_identity);
+  auto mapped = std::make_shared<const MappedFile>(path, "kinematic map");
+  return FromBytes(mapped->bytes(), path, expected_identity, mapped);
 }
 
-KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesystem::path& path,
+KinematicMaps KinematicMaps::Parse(std::string_view data, const std::filesystem::path& path,
                                    std::string_view expected_identity) {
+  return FromBytes(data, path, expected_identity, nullptr);
+}
+
+KinematicMaps KinematicMaps::FromBytes(std::string_view data, const std::filesystem::path& path,
+                                       std::string_view expected_identity,
+                                       std::shared_ptr<const void> keeper) {
   const std::string file = path.string();
   if (data.size() < sizeof(kMagic) || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     throw InputError(file, 0, "magic", "not a ctamp kinematic map file (bad magic)");
@@ -206,12 +134,14 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
   }
   std::uint32_t version;
   std::memcpy(&version, data.data() + 8, sizeof(version));
-  if (version != kKinmapFormatVersion) {
-    throw InputError(
-        file, 0, "version",
-        "format version " + std::to_string(version) + " not supported (this ctamp reads version " +
-            std::to_string(kKinmapFormatVersion) + "); rebuild with `ctamp kinmap build`");
+  if (version != kKinmapFormatVersion && version != kCrc32Version) {
+    throw InputError(file, 0, "version",
+                     "format version " + std::to_string(version) +
+                         " not supported (this ctamp reads versions 2 and " +
+                         std::to_string(kKinmapFormatVersion) +
+                         "); rebuild with `ctamp kinmap build`");
   }
+  const std::size_t checksum_bytes = ChecksumBytes(version);
   std::uint64_t declared;
   std::memcpy(&declared, data.data() + 12, sizeof(declared));
   if (data.size() < declared) {
@@ -219,15 +149,16 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
                      "truncated at byte " + std::to_string(data.size()) + " (the header declares " +
                          std::to_string(declared) + " bytes)");
   }
-  if (data.size() > declared || declared < kFixedHeaderBytes + kChecksumBytes) {
+  if (data.size() > declared || declared < kFixedHeaderBytes + checksum_bytes) {
     throw InputError(file, 0, "size",
                      "file has " + std::to_string(data.size()) + " bytes but the header declares " +
                          std::to_string(declared));
   }
-  const std::size_t body = data.size() - kChecksumBytes;
-  std::uint32_t stored;
-  std::memcpy(&stored, data.data() + body, sizeof(stored));
-  const std::uint32_t computed = Crc32(data.data(), body);
+  const std::size_t body = data.size() - checksum_bytes;
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, data.data() + body, checksum_bytes);
+  const std::uint64_t computed =
+      version == kCrc32Version ? Crc32(data.data(), body) : Xxh3(data.data(), body);
   if (stored != computed) {
     throw InputError(file, 0, "checksum",
                      "checksum mismatch (stored " + Hex(stored) + ", computed " + Hex(computed) +
@@ -284,18 +215,24 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
     a.maps.resize(pair_count);
     for (KinematicMap& m : a.maps) {
       const auto count = r.Get<std::uint32_t>("reachable_count");
-      m.reachable = r.GetArray<std::uint8_t>(n, "reachable");
-      m.gamma_min = r.GetArray<float>(n, "gamma_min");
-      m.gamma_max = r.GetArray<float>(n, "gamma_max");
-      std::uint32_t actual = 0;
-      for (std::size_t c = 0; c < n; ++c) {
-        if (m.reachable[c] > 1) r.Fail("reachable", "flag is neither 0 nor 1");
-        if (!std::isfinite(m.gamma_min[c]) || !std::isfinite(m.gamma_max[c]) ||
-            m.gamma_min[c] > m.gamma_max[c]) {
-          r.Fail("gamma", "cell " + std::to_string(c) + " has an invalid arc");
-        }
-        actual += m.reachable[c];
+      if (version == kCrc32Version) {
+        m.reachable = r.GetArray<std::uint8_t>(n, "reachable");
+        m.gamma_min = r.GetArray<float>(n, "gamma_min");
+        m.gamma_max = r.GetArray<float>(n, "gamma_max");
+      } else {
+        // Aligned arrays: views of the mapped file when there is one, else copies.
+        const auto array = [&](auto* tag, const char* field) {
+          using T = std::remove_pointer_t<decltype(tag)>;
+          r.SkipPadding(kArrayAlignment, field);
+          if (!keeper) return CellArray<T>(r.GetArray<T>(n, field));
+          return CellArray<T>(r.GetView<T>(n, field), n, keeper);
+        };
+        m.reachable = array(static_cast<std::uint8_t*>(nullptr), "reachable");
+        m.gamma_min = array(static_cast<float*>(nullptr), "gamma_min");
+        m.gamma_max = array(static_cast<float*>(nullptr), "gamma_max");
       }
+      const std::int64_t actual = CheckCells(m);
+      if (actual < 0) r.Fail("cells", "a reachable flag is neither 0 nor 1, or an arc is invalid");
       if (actual != count) r.Fail("reachable_count", "does not match the cells");
     }
   }
@@ -305,8 +242,10 @@ KinematicMaps KinematicMaps::Parse(const std::string& data, const std::filesyste
                      "built for robot hash " + identity + " but the robot is " +
                          std::string(expected_identity) + "; rebuild with `ctamp kinmap build`");
   }
-  return KinematicMaps(std::move(robot_name), std::move(identity), resolution, angle_step,
-                       std::move(pairs), std::move(arms), build_time_s);
+  KinematicMaps maps(std::move(robot_name), std::move(identity), resolution, angle_step,
+                     std::move(pairs), std::move(arms), build_time_s);
+  maps.format_version_ = version;
+  return maps;
 }
 
 }  // namespace ctamp
