@@ -13,6 +13,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET GLOBAL clp)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(assimp REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(Qhull REQUIRED)
 
 # OMPL 1.5 and urdfdom 3 export variables, not targets: wrap them.
 if(NOT TARGET ctamp_ext_ompl)

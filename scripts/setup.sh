@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev liburdfdom-dev libfcl-dev
+  libeigen3-dev liburdfdom-dev libfcl-dev libassimp-dev libtinyxml2-dev libqhull-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   coinor-libclp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev

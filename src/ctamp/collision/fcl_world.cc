@@ -1,10 +1,13 @@
 #include "ctamp/collision/fcl_world.h"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
@@ -13,6 +16,7 @@
 #include <cmath>
 #include <set>
 
+#include "ctamp/collision/convex_hull.h"
 #include "ctamp/common/error.h"
 
 namespace ctamp {
@@ -65,6 +69,9 @@ class PlacedObject : public fcl::CollisionObjectd {
         }
         break;
       }
+      case CollisionShape::Type::kMesh:
+        computeAABB();  // from the geometry's own local bound
+        return;
     }
     aabb.min_ = X_WS.translation() - half;
     aabb.max_ = X_WS.translation() + half;
@@ -77,8 +84,35 @@ class PlacedObject : public fcl::CollisionObjectd {
   int tag_;
 };
 
-std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const CollisionShape& s) {
+/// An FCL geometry of a mesh: a BVH model of its triangles, or a convex polytope (the mesh
+/// is then already its hull, FclCollisionWorld's constructor made it so).
+std::shared_ptr<fcl::CollisionGeometryd> MakeMeshGeometry(const TriangleMesh& mesh,
+                                                          FclWorldOptions::Meshes kind) {
+  if (kind == FclWorldOptions::Meshes::kConvexHull) {
+    auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(mesh.vertices);
+    auto faces = std::make_shared<std::vector<int>>();
+    faces->reserve(4 * mesh.triangles.size());
+    for (const auto& t : mesh.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+    return std::make_shared<fcl::Convexd>(
+        std::move(vertices), static_cast<int>(mesh.triangles.size()), std::move(faces));
+  }
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size()));
+  bvh->addSubModel(mesh.vertices, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  return bvh;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const CollisionShape& s,
+                                                      FclWorldOptions::Meshes meshes) {
   switch (s.type) {
+    case CollisionShape::Type::kMesh:
+      CTAMP_DEMAND(s.mesh != nullptr);
+      return MakeMeshGeometry(*s.mesh, meshes);
     case CollisionShape::Type::kBox:
       return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
     case CollisionShape::Type::kCylinder:
@@ -234,6 +268,15 @@ FclCollisionWorld::FclCollisionWorld(const RobotModel& robot, const Scene& scene
       e.name = links[l].name + (shapes.size() > 1 ? "#" + std::to_string(k) : "");
       e.kind = Kind::kLink;
       e.shape = shapes[k];
+      if (e.shape.type == CollisionShape::Type::kMesh &&
+          options_.meshes == FclWorldOptions::Meshes::kConvexHull) {
+        try {
+          e.shape.mesh = std::make_shared<const TriangleMesh>(ConvexHull(*e.shape.mesh));
+        } catch (const InputError& err) {
+          throw InputError(e.shape.mesh_file.string(), 0, "link '" + links[l].name + "' mesh",
+                           err.what());
+        }
+      }
       e.link = l;
       e.arm = link_arm[l];
       e.group = group[l];
@@ -276,7 +319,8 @@ FclCollisionWorld::FclCollisionWorld(const RobotModel& robot, const Scene& scene
     CollisionShape s;
     s.type = CollisionShape::Type::kBox;
     s.size = scene.bodies[b].size;
-    auto placed = std::make_unique<PlacedObject>(MakeGeometry(s), s, static_cast<int>(b));
+    auto placed =
+        std::make_unique<PlacedObject>(MakeGeometry(s, options_.meshes), s, static_cast<int>(b));
     placed->Place(scene.bodies[b].X_WB);
     model->fixed_tree.registerObject(placed.get());
     model->fixed_objects.push_back(std::move(placed));
@@ -294,6 +338,9 @@ FclCollisionWorld::FclCollisionWorld(const RobotModel& robot, const Scene& scene
       scratch->placed[i]->Place(scratch->X_WL[elements[i].link] * elements[i].shape.X_LS);
     }
   }
+  std::set<NamePair> disabled;
+  for (const auto& p : robot.srdf_disabled_pairs()) disabled.insert(Ordered(p.link1, p.link2));
+  for (const auto& p : options_.disabled_link_pairs) disabled.insert(Ordered(p.link1, p.link2));
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
@@ -303,6 +350,7 @@ FclCollisionWorld::FclCollisionWorld(const RobotModel& robot, const Scene& scene
       const bool robot_b = b.kind != Kind::kObject;
       if (robot_a && robot_b) {
         if (a.group == b.group) continue;
+        if (disabled.count(Ordered(links[a.link].name, links[b.link].name)) > 0) continue;
         if (a.arm < 0 && b.arm < 0) continue;  // torso with torso: rigid
         if (Separation(group_parent, depth, a.group, b.group) < options_.min_link_separation) {
           continue;
@@ -348,16 +396,16 @@ std::unique_ptr<FclCollisionWorld::Scratch> FclCollisionWorld::Acquire() const {
   robot_.LinkPoses(JointVector::Zero(), JointVector::Zero(), &s->X_WL);
   const auto& elements = model_->elements;
   for (std::size_t i = 0; i < elements.size(); ++i) {
-    s->placed.push_back(std::make_unique<PlacedObject>(MakeGeometry(elements[i].shape),
-                                                       elements[i].shape, static_cast<int>(i)));
+    s->placed.push_back(std::make_unique<PlacedObject>(
+        MakeGeometry(elements[i].shape, options_.meshes), elements[i].shape, static_cast<int>(i)));
     if (elements[i].kind != Kind::kObject && elements[i].arm < 0) {
       s->placed[i]->Place(s->X_WL[elements[i].link] * elements[i].shape.X_LS);
     }
   }
   for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
     const CollisionShape shape = ObjectShape(scene_.objects[o], options_.resting_tolerance);
-    s->resting.push_back(
-        std::make_unique<PlacedObject>(MakeGeometry(shape), shape, model_->object_elements[o]));
+    s->resting.push_back(std::make_unique<PlacedObject>(MakeGeometry(shape, options_.meshes), shape,
+                                                        model_->object_elements[o]));
   }
   s->active.assign(elements.size(), 0);
   return s;
@@ -534,6 +582,48 @@ std::string FclCollisionWorld::DescribeCollisions(const WorldState& state) const
   }
   return out;
 }
+
+namespace {
+
+/// The robot-robot candidate pairs, as link names, through `keep(i, j)`; sorted and unique.
+template <typename Keep>
+std::vector<NamePair> RobotLinkPairs(const RobotModel& robot, const FclCollisionWorld::Model& m,
+                                     Keep keep);
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CheckedRobotLinkPairs() const {
+  return RobotLinkPairs(robot_, *model_, [](int, int) { return true; });
+}
+
+std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingRobotLinkPairs(
+    const WorldState& state) const {
+  Lease s(*this);
+  PlaceAll(robot_, scene_, *model_, state, {true, true}, &*s);
+  return RobotLinkPairs(robot_, *model_, [&s](int i, int j) {
+    return s->placed[i]->getAABB().overlap(s->placed[j]->getAABB()) &&
+           Collide(*s->placed[i], *s->placed[j]);
+  });
+}
+
+namespace {
+
+template <typename Keep>
+std::vector<NamePair> RobotLinkPairs(const RobotModel& robot, const FclCollisionWorld::Model& m,
+                                     Keep keep) {
+  std::vector<NamePair> out;
+  for (const auto& [i, j] : m.pairs) {
+    const Element& a = m.elements[i];
+    const Element& b = m.elements[j];
+    if (a.kind == Kind::kObject || b.kind == Kind::kObject) continue;
+    if (keep(i, j)) out.push_back(Ordered(robot.links()[a.link].name, robot.links()[b.link].name));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace
 
 std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingPairs(
     const WorldState& state) const {

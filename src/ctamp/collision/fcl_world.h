@@ -31,6 +31,13 @@ struct FclWorldOptions {
   /// configuration of both arms (e.g. a shoulder sphere inside its mounting flange) are never
   /// checked.
   bool ignore_pairs_colliding_at_zero = true;
+  /// How collision meshes are checked: as FCL BVH models of their triangles (exact), or as
+  /// their convex hulls (Qhull; conservative, faster: docs/PERFORMANCE.md "Collision meshes").
+  enum class Meshes { kBvh, kConvexHull };
+  Meshes meshes = Meshes::kConvexHull;
+  /// Robot link pairs never checked against each other, beside the rules above and the robot's
+  /// SRDF pairs (RobotModel::srdf_disabled_pairs): e.g. SampleSelfCollisionPairs' result.
+  std::vector<DisabledLinkPair> disabled_link_pairs;
 
   /// @throws InputError ("FclWorldOptions") for a negative or non-finite tolerance or a
   ///         separation below 1.
@@ -52,14 +59,16 @@ struct ShapePose {
 
 /// Collision checking with FCL 0.7 (binary `collide`, never distance).
 ///
-/// Bodies: every collision shape of every robot link (both arms and the torso), each hand's box
+/// Bodies: every collision shape of every robot link (both arms and the torso; meshes as BVH
+/// models or convex hulls, FclWorldOptions::meshes), each hand's box
 /// (ArmChain::hand, in the TCP frame), the fixed bodies (in an FCL dynamic AABB tree, built
 /// once) and the movable objects as cylinders; a held object moves with its hand
 /// (WorldState::held, X_TO).
 ///
 /// Allowed contacts (pairs never checked):
-///  * robot links closer than FclWorldOptions::min_link_separation joints, and pairs that
-///    overlap at the zero configuration (see the options); fixed bodies with each other;
+///  * robot links closer than FclWorldOptions::min_link_separation joints, pairs that
+///    overlap at the zero configuration, the SRDF's and the options' disabled link pairs;
+///    fixed bodies with each other;
 ///  * the hand of an arm, and the links rigidly attached to its tip, with the object that arm
 ///    holds or is `touching`;
 ///  * an object with the object it stands on (WorldState::stands_on; also while the upper one
@@ -94,6 +103,12 @@ class FclCollisionWorld : public CollisionChecker {
   /// Every colliding pair (names as in ShapePose), sorted, each pair once with the names in
   /// order. Slower than InCollision (no early exit); for reports.
   std::vector<std::pair<std::string, std::string>> CollidingPairs(const WorldState& state) const;
+  /// The robot link pairs this world checks against each other, by link name (a hand counts
+  /// as its arm's tip link), each ordered, sorted, unique.
+  std::vector<std::pair<std::string, std::string>> CheckedRobotLinkPairs() const;
+  /// Of CheckedRobotLinkPairs, those in collision in `state` (self-collisions only).
+  std::vector<std::pair<std::string, std::string>> CollidingRobotLinkPairs(
+      const WorldState& state) const;
   /// The colliding pairs as "a / b, c / d".
   std::string DescribeCollisions(const WorldState& state) const override;
 

@@ -77,8 +77,8 @@ struct Problem {
   std::string name;
   std::string domain;
   std::vector<TypedName> objects;
-  std::vector<Atom> init;           ///< ground atoms
-  std::vector<Conjunction> goal;    ///< DNF over ground literals
+  std::vector<Atom> init;         ///< ground atoms
+  std::vector<Conjunction> goal;  ///< DNF over ground literals
 };
 
 /// Parses a domain. @throws InputError(file, line, "column C: ...", what) for a syntax error
@@ -124,7 +124,7 @@ struct GroundGoal {
 /// plans read as the files do.
 struct GroundTask {
   std::vector<std::string> atoms;
-  std::vector<int> init;  ///< the atoms true initially, sorted
+  std::vector<int> init;         ///< the atoms true initially, sorted
   std::vector<GroundGoal> goal;  ///< disjunction; empty: unsatisfiable
   std::vector<GroundAction> actions;
 };

@@ -1,6 +1,7 @@
 #include "ctamp/robot/robot_model.h"
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
@@ -18,6 +19,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
@@ -263,19 +265,71 @@ Profile ParseProfile(const std::filesystem::path& path, const std::string& text)
   return p;
 }
 
+/// The `<disable_collisions link1=".." link2=".." reason=".."/>` elements of an SRDF (MoveIt's
+/// convention), checked against the robot's links; sorted, each pair once, link1 < link2.
+std::vector<DisabledLinkPair> ParseSrdfDisabledPairs(const std::string& text,
+                                                     const std::filesystem::path& path,
+                                                     const RobotModel& robot) {
+  const std::string file = path.string();
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+    throw InputError(file, doc.ErrorLineNum(), "xml",
+                     std::string("not well-formed XML: ") + doc.ErrorStr());
+  }
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr || std::string_view(root->Name()) != "robot") {
+    throw InputError(file, root ? root->GetLineNum() : 0, "robot",
+                     "an SRDF's root element must be <robot>");
+  }
+  std::set<std::string> links;
+  for (const RobotLink& l : robot.links()) links.insert(l.name);
+  std::vector<DisabledLinkPair> pairs;
+  for (const auto* e = root->FirstChildElement("disable_collisions"); e != nullptr;
+       e = e->NextSiblingElement("disable_collisions")) {
+    std::array<std::string, 2> names;
+    for (int k = 0; k < 2; ++k) {
+      const std::string attr = k == 0 ? "link1" : "link2";
+      const char* v = e->Attribute(attr.c_str());
+      if (v == nullptr) {
+        throw InputError(file, e->GetLineNum(), "disable_collisions " + attr, "missing");
+      }
+      if (links.count(v) == 0) {
+        throw InputError(file, e->GetLineNum(), "disable_collisions " + attr,
+                         "no link '" + std::string(v) + "' in the URDF");
+      }
+      names[k] = v;
+    }
+    if (names[1] < names[0]) std::swap(names[0], names[1]);
+    const char* reason = e->Attribute("reason");
+    pairs.push_back({names[0], names[1], "srdf" + (reason ? ": " + std::string(reason) : "")});
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.link1, a.link2) < std::tie(b.link1, b.link2);
+  });
+  pairs.erase(std::unique(pairs.begin(), pairs.end(),
+                          [](const auto& a, const auto& b) {
+                            return a.link1 == b.link1 && a.link2 == b.link2;
+                          }),
+              pairs.end());
+  return pairs;
+}
+
 }  // namespace
 
 // Builds a RobotModel from parsed files; a friend so that RobotModel stays a plain value.
 class RobotModelLoader {
  public:
+  /// `mesh_bytes` receives the contents of every collision mesh file read, for the identity.
   static RobotModel Build(const std::filesystem::path& urdf_path, const std::string& urdf_text,
-                          const std::filesystem::path& profile_path, const Profile& profile);
+                          const std::filesystem::path& profile_path, const Profile& profile,
+                          const MeshPathOptions& mesh_paths, std::string* mesh_bytes);
 };
 
 RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
                                    const std::string& urdf_text,
                                    const std::filesystem::path& profile_path,
-                                   const Profile& profile) {
+                                   const Profile& profile, const MeshPathOptions& mesh_paths,
+                                   std::string* mesh_bytes) {
   const std::string ufile = urdf_path.string();
   urdf::ModelInterfaceSharedPtr model;
   std::vector<std::string> errors;
@@ -359,8 +413,44 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
                   Eigen::Vector3d(static_cast<const urdf::Sphere&>(*c->geometry).radius, 0, 0);
               break;
             }
+            case urdf::Geometry::MESH: {
+              const auto& g = static_cast<const urdf::Mesh&>(*c->geometry);
+              const Eigen::Vector3d scale(g.scale.x, g.scale.y, g.scale.z);
+              if (!scale.allFinite() || (scale.array() <= 0).any()) {
+                throw InputError(ufile, link_line(l->name), where + " mesh scale",
+                                 "must be finite and positive");
+              }
+              std::vector<std::filesystem::path> tried;
+              const std::filesystem::path file =
+                  ResolveMeshUri(g.filename, urdf_path.parent_path(), mesh_paths, &tried);
+              if (file.empty()) {
+                std::string looked;
+                for (const auto& t : tried) looked += (looked.empty() ? "" : ", ") + t.string();
+                throw InputError(ufile, link_line(l->name), where + " mesh",
+                                 "cannot find '" + g.filename + "' (looked for " + looked +
+                                     "; set --package-path or ROS_PACKAGE_PATH)");
+              }
+              TriangleMesh mesh;
+              try {
+                mesh = LoadMesh(file, scale);
+              } catch (const InputError& e) {
+                throw InputError(ufile, link_line(l->name), where + " mesh",
+                                 "'" + file.string() + "': " + e.what());
+              }
+              Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
+              for (const auto& v : mesh.vertices) {
+                lo = lo.cwiseMin(v);
+                hi = hi.cwiseMax(v);
+              }
+              shape.type = CollisionShape::Type::kMesh;
+              shape.size = (hi - lo).cwiseMax(1e-9);  // a flat mesh still has a bounding box
+              *mesh_bytes += ReadFileOrThrow(file, "mesh");
+              shape.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
+              shape.mesh_file = file;
+              break;
+            }
             default:
-              return;  // meshes are not used for collisions (docs/formats/robot_profile.md)
+              return;
           }
           if (!shape.size.allFinite()) {
             throw InputError(ufile, link_line(l->name), where + " size", "must be finite");
@@ -525,22 +615,32 @@ JointVector ArmChain::RandomWithinLimits(std::mt19937* rng) const {
   return q;
 }
 
-RobotModel RobotModel::Load(const std::filesystem::path& urdf,
-                            const std::filesystem::path& profile) {
+RobotModel RobotModel::Load(const std::filesystem::path& urdf, const std::filesystem::path& profile,
+                            const RobotLoadOptions& options) {
   const std::string urdf_text = ReadFileOrThrow(urdf, "URDF");
   const std::string profile_text = ReadFileOrThrow(profile, "robot profile");
-  return Parse(urdf_text, urdf, profile_text, profile);
+  return Parse(urdf_text, urdf, profile_text, profile, options);
 }
 
 RobotModel RobotModel::Parse(const std::string& urdf_text, const std::filesystem::path& urdf,
-                             const std::string& profile_text,
-                             const std::filesystem::path& profile) {
+                             const std::string& profile_text, const std::filesystem::path& profile,
+                             const RobotLoadOptions& options) {
   const Profile parsed = ParseProfile(profile, profile_text);
-  RobotModel robot = RobotModelLoader::Build(urdf, urdf_text, profile, parsed);
+  std::string mesh_bytes;
+  RobotModel robot =
+      RobotModelLoader::Build(urdf, urdf_text, profile, parsed, options.mesh_paths, &mesh_bytes);
+  std::string srdf_text;
+  if (!options.srdf.empty()) {
+    srdf_text = ReadFileOrThrow(options.srdf, "SRDF");
+    robot.srdf_pairs_ = ParseSrdfDisabledPairs(srdf_text, options.srdf, robot);
+  }
   std::uint64_t h = 0xcbf29ce484222325ULL;
   Fnv1a(urdf_text, &h);
   Fnv1a(std::string(1, '\0'), &h);
   Fnv1a(profile_text, &h);
+  // Robots without meshes and SRDF keep the identity they had before either existed.
+  if (!mesh_bytes.empty()) Fnv1a(mesh_bytes, &h);
+  if (!srdf_text.empty()) Fnv1a(srdf_text, &h);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   robot.identity_ = hex;

@@ -7,21 +7,30 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ctamp/robot/arm.h"
+#include "ctamp/robot/mesh.h"
 
 namespace ctamp {
 
-/// A collision primitive attached to a link.
+/// A collision shape attached to a link: a primitive or a triangle mesh.
 struct CollisionShape {
-  enum class Type { kBox, kCylinder, kSphere, kCapsule };
+  enum class Type { kBox, kCylinder, kSphere, kCapsule, kMesh };
   Type type = Type::kBox;
   /// Box: full extents (x, y, z). Cylinder and capsule: (radius, length, 0) along the shape's
-  /// z axis. Sphere: (radius, 0, 0). Metres.
+  /// z axis. Sphere: (radius, 0, 0). Mesh: the full extents of its vertices' bounding box in
+  /// the shape frame. Metres.
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  /// Mesh: the triangles (scaled, in the shape frame), shared by every copy of the shape (the
+  /// model is immutable); null for primitives.
+  std::shared_ptr<const TriangleMesh> mesh;
+  /// Mesh: the resolved file it was read from, for reports and the viewer.
+  std::filesystem::path mesh_file;
   /// The shape's frame S in its link frame L.
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
 };
@@ -75,27 +84,53 @@ struct ArmChain {
   JointVector RandomWithinLimits(std::mt19937* rng) const;
 };
 
+/// How a robot's files are read beyond the URDF and the profile.
+struct RobotLoadOptions {
+  /// Where `package://` mesh URIs are looked up (`--package-path`, ROS_PACKAGE_PATH).
+  MeshPathOptions mesh_paths;
+  /// An SRDF (MoveIt's semantic robot description) whose `<disable_collisions link1 link2/>`
+  /// pairs are never checked against each other; empty: none.
+  std::filesystem::path srdf;
+};
+
+/// Two links whose shapes are never checked against each other, and why ("srdf: Adjacent",
+/// "adjacent", "always", "never", ...). link1 < link2.
+struct DisabledLinkPair {
+  std::string link1;
+  std::string link2;
+  std::string reason;
+
+  bool operator==(const DisabledLinkPair&) const = default;
+};
+
 /// A loaded robot. Cheap to copy is not a goal; share it by const reference.
 class RobotModel {
  public:
   /// Loads a URDF and its robot profile.
   /// @throws InputError naming the file, the line or key and the field when either file is
   ///         malformed or inconsistent (missing link, an arm chain that is not 7 revolute
-  ///         joints, NaN, a negative size, an unknown key).
-  static RobotModel Load(const std::filesystem::path& urdf, const std::filesystem::path& profile);
+  ///         joints, NaN, a negative size, an unknown key), naming the link and the file for
+  ///         a collision mesh that is missing or unreadable, and the SRDF's line for a
+  ///         malformed SRDF or one naming an unknown link.
+  static RobotModel Load(const std::filesystem::path& urdf, const std::filesystem::path& profile,
+                         const RobotLoadOptions& options = {});
 
   /// Builds the robot from the texts of a URDF and of its profile, as Load does after reading
-  /// them; the paths are used in messages only.
+  /// them; the URDF's path is used in messages and to resolve relative mesh paths.
   /// @throws InputError as Load.
   static RobotModel Parse(const std::string& urdf_text, const std::filesystem::path& urdf,
-                          const std::string& profile_text, const std::filesystem::path& profile);
+                          const std::string& profile_text, const std::filesystem::path& profile,
+                          const RobotLoadOptions& options = {});
 
   /// The shipped default robot: data/robots/justin_torso.urdf and its profile.
   static RobotModel LoadDefault();
 
   const std::string& name() const { return name_; }
-  /// A hash of the URDF and profile contents: the robot's identity for map files.
+  /// A hash of the URDF, profile, collision-mesh and SRDF contents: the robot's identity for
+  /// map files and cached self-collision pairs.
   const std::string& identity() const { return identity_; }
+  /// The SRDF's disabled pairs (RobotLoadOptions::srdf), sorted; empty without an SRDF.
+  const std::vector<DisabledLinkPair>& srdf_disabled_pairs() const { return srdf_pairs_; }
   const std::vector<RobotLink>& links() const { return links_; }
   const ArmChain& arm(Arm a) const { return arms_[Index(a)]; }
 
@@ -129,6 +164,7 @@ class RobotModel {
 
   std::string name_;
   std::string identity_;
+  std::vector<DisabledLinkPair> srdf_pairs_;
   std::vector<RobotLink> links_;
   std::array<ArmChain, 2> arms_;
   std::array<Eigen::Isometry3d, 2> X_WB_;
