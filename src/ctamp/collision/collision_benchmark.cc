@@ -80,5 +80,57 @@ void BM_FullCheckFreeTwoThreads(benchmark::State& st) {
 }
 BENCHMARK(BM_FullCheckFreeTwoThreads)->Threads(2)->UseRealTime();
 
+/// The same checks on the mesh test robot (tests/data/robots/mesh_torso: every primitive of
+/// the default robot as a mesh), its meshes as FCL BVH models or as convex hulls.
+struct MeshFixture {
+  RobotModel robot;
+  Scene scene = LoadScene(std::filesystem::path(CTAMP_DATA_DIR) / "scenes" / "pick_place.yaml");
+  FclCollisionWorld world;
+  std::vector<WorldState> free_states;
+
+  static RobotModel Load() {
+    const auto dir = std::filesystem::path(CTAMP_DATA_DIR) / ".." / "tests" / "data" / "robots";
+    return RobotModel::Load(dir / "mesh_torso" / "mesh_torso.urdf",
+                            dir / "mesh_torso" / "mesh_torso.profile.yaml",
+                            {.mesh_paths = {.package_paths = {dir}}});
+  }
+
+  explicit MeshFixture(FclWorldOptions::Meshes meshes)
+      : robot(Load()), world(robot, scene, {.meshes = meshes}) {
+    std::mt19937 rng(42);
+    while (free_states.size() < 256) {
+      WorldState s = InitialWorldState(scene);
+      for (Arm a : kBothArms) s.q[Index(a)] = robot.arm(a).RandomWithinLimits(&rng);
+      if (!world.InCollision(s)) free_states.push_back(s);
+    }
+  }
+};
+
+void BM_MeshFullCheckFree(benchmark::State& st) {
+  static MeshFixture bvh(FclWorldOptions::Meshes::kBvh);
+  static MeshFixture hull(FclWorldOptions::Meshes::kConvexHull);
+  MeshFixture& f = st.range(0) == 0 ? bvh : hull;
+  st.SetLabel(st.range(0) == 0 ? "bvh" : "convex hull");
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.world.InCollision(f.free_states[i++ & 255]));
+  }
+}
+BENCHMARK(BM_MeshFullCheckFree)->Arg(0)->Arg(1);
+
+void BM_MeshLeftArmCheckFree(benchmark::State& st) {
+  static MeshFixture bvh(FclWorldOptions::Meshes::kBvh);
+  static MeshFixture hull(FclWorldOptions::Meshes::kConvexHull);
+  MeshFixture& f = st.range(0) == 0 ? bvh : hull;
+  st.SetLabel(st.range(0) == 0 ? "bvh" : "convex hull");
+  std::vector<WorldState> states = f.free_states;
+  for (WorldState& s : states) s.q[1] = states[0].q[1];
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.world.ArmInCollision(states[i++ & 255], Arm::kLeft));
+  }
+}
+BENCHMARK(BM_MeshLeftArmCheckFree)->Arg(0)->Arg(1);
+
 }  // namespace
 }  // namespace ctamp

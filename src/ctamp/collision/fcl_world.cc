@@ -339,8 +339,7 @@ FclCollisionWorld::FclCollisionWorld(const RobotModel& robot, const Scene& scene
     }
   }
   std::set<NamePair> disabled;
-  for (const auto& p : robot.srdf_disabled_pairs()) disabled.insert(Ordered(p.link1, p.link2));
-  for (const auto& p : options_.disabled_link_pairs) disabled.insert(Ordered(p.link1, p.link2));
+  for (const auto& p : robot.disabled_link_pairs()) disabled.insert(Ordered(p.link1, p.link2));
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {

@@ -35,9 +35,6 @@ struct FclWorldOptions {
   /// their convex hulls (Qhull; conservative, faster: docs/PERFORMANCE.md "Collision meshes").
   enum class Meshes { kBvh, kConvexHull };
   Meshes meshes = Meshes::kConvexHull;
-  /// Robot link pairs never checked against each other, beside the rules above and the robot's
-  /// SRDF pairs (RobotModel::srdf_disabled_pairs): e.g. SampleSelfCollisionPairs' result.
-  std::vector<DisabledLinkPair> disabled_link_pairs;
 
   /// @throws InputError ("FclWorldOptions") for a negative or non-finite tolerance or a
   ///         separation below 1.
@@ -67,7 +64,7 @@ struct ShapePose {
 ///
 /// Allowed contacts (pairs never checked):
 ///  * robot links closer than FclWorldOptions::min_link_separation joints, pairs that
-///    overlap at the zero configuration, the SRDF's and the options' disabled link pairs;
+///    overlap at the zero configuration, the robot's disabled link pairs (SRDF, sampled);
 ///    fixed bodies with each other;
 ///  * the hand of an arm, and the links rigidly attached to its tip, with the object that arm
 ///    holds or is `touching`;

@@ -83,7 +83,7 @@ std::filesystem::path SelfCollisionCachePath(const RobotModel& robot,
 
 SelfCollisionPairs LoadOrSampleSelfCollisionPairs(const RobotModel& robot,
                                                   const SelfCollisionOptions& options) {
-  if (!HasMeshes(robot) || !robot.srdf_disabled_pairs().empty()) return {};
+  if (!HasMeshes(robot) || robot.has_srdf()) return {};
   const std::filesystem::path path = SelfCollisionCachePath(robot, options);
   if (std::ifstream in(path); in) {
     try {
@@ -119,6 +119,12 @@ SelfCollisionPairs LoadOrSampleSelfCollisionPairs(const RobotModel& robot,
   std::filesystem::rename(tmp, path, ec);
   if (ec) std::filesystem::remove(tmp, ec);
   return out;
+}
+
+RobotModel WithSelfCollisionPairs(RobotModel robot, const SelfCollisionOptions& options) {
+  const SelfCollisionPairs pairs = LoadOrSampleSelfCollisionPairs(robot, options);
+  if (pairs.always.empty()) return robot;
+  return std::move(robot).WithDisabledPairs(pairs.always);
 }
 
 }  // namespace ctamp

@@ -31,7 +31,7 @@ struct SelfCollisionOptions {
 /// The sampled pairs, by link name, each sorted (link1 < link2) and in order.
 struct SelfCollisionPairs {
   /// In collision in at least always_fraction of the samples: meshes of neighbouring links
-  /// that overlap whatever the joints do. Never checked (FclWorldOptions::disabled_link_pairs).
+  /// that overlap whatever the joints do. Never checked (WithSelfCollisionPairs).
   std::vector<DisabledLinkPair> always;
   /// Checked by FclCollisionWorld and never in collision in any sample. MoveIt's setup
   /// assistant disables these too; ctamp keeps checking them, since a sample is no proof.
@@ -53,8 +53,13 @@ std::filesystem::path SelfCollisionCachePath(const RobotModel& robot,
 
 /// The pairs from the cache when it holds them for this robot identity and sample count, else
 /// sampled and written to the cache (atomically; a cache that cannot be written is only
-/// skipped). A robot without mesh collision shapes needs no sampling: the result is empty.
+/// skipped). A robot without mesh collision shapes, or whose SRDF gave the pairs, needs no
+/// sampling: the result is empty.
 SelfCollisionPairs LoadOrSampleSelfCollisionPairs(const RobotModel& robot,
                                                   const SelfCollisionOptions& options = {});
+
+/// The robot as every command uses it: `robot` with LoadOrSampleSelfCollisionPairs' `always`
+/// pairs disabled (RobotModel::WithDisabledPairs).
+RobotModel WithSelfCollisionPairs(RobotModel robot, const SelfCollisionOptions& options = {});
 
 }  // namespace ctamp

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "ctamp/collision/self_collision.h"
 #include "ctamp/filter/filter.h"
 
 namespace ctamp {
@@ -10,8 +11,8 @@ std::unique_ptr<RobotSetup> LoadRobotSetup(const std::filesystem::path& urdf,
                                            const std::filesystem::path& profile,
                                            const std::filesystem::path& maps_file,
                                            const KinmapOptions& kinmap_options) {
-  RobotModel robot =
-      urdf.empty() && profile.empty() ? RobotModel::LoadDefault() : RobotModel::Load(urdf, profile);
+  RobotModel robot = WithSelfCollisionPairs(
+      urdf.empty() && profile.empty() ? RobotModel::LoadDefault() : RobotModel::Load(urdf, profile));
   KinematicMaps maps = LoadOrBuildMaps(robot, kinmap_options, maps_file);
   auto setup = std::make_unique<RobotSetup>(
       RobotSetup{.robot = std::move(robot), .maps = std::move(maps), .ik = {}});

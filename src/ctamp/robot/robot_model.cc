@@ -632,7 +632,8 @@ RobotModel RobotModel::Parse(const std::string& urdf_text, const std::filesystem
   std::string srdf_text;
   if (!options.srdf.empty()) {
     srdf_text = ReadFileOrThrow(options.srdf, "SRDF");
-    robot.srdf_pairs_ = ParseSrdfDisabledPairs(srdf_text, options.srdf, robot);
+    robot.disabled_pairs_ = ParseSrdfDisabledPairs(srdf_text, options.srdf, robot);
+    robot.has_srdf_ = true;
   }
   std::uint64_t h = 0xcbf29ce484222325ULL;
   Fnv1a(urdf_text, &h);
@@ -645,6 +646,23 @@ RobotModel RobotModel::Parse(const std::string& urdf_text, const std::filesystem
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   robot.identity_ = hex;
   return robot;
+}
+
+RobotModel RobotModel::WithDisabledPairs(const std::vector<DisabledLinkPair>& pairs) && {
+  std::set<std::string> names;
+  for (const RobotLink& l : links_) names.insert(l.name);
+  for (const DisabledLinkPair& p : pairs) {
+    for (const std::string& n : {p.link1, p.link2}) {
+      if (names.count(n) == 0) {
+        throw InputError("disabled link pairs", 0, n, "no such link in robot '" + name_ + "'");
+      }
+    }
+    disabled_pairs_.push_back(p.link1 < p.link2 ? p : DisabledLinkPair{p.link2, p.link1, p.reason});
+  }
+  std::sort(disabled_pairs_.begin(), disabled_pairs_.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.link1, a.link2) < std::tie(b.link1, b.link2);
+  });
+  return std::move(*this);
 }
 
 RobotModel RobotModel::LoadDefault() {

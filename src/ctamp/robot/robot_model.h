@@ -129,8 +129,17 @@ class RobotModel {
   /// A hash of the URDF, profile, collision-mesh and SRDF contents: the robot's identity for
   /// map files and cached self-collision pairs.
   const std::string& identity() const { return identity_; }
-  /// The SRDF's disabled pairs (RobotLoadOptions::srdf), sorted; empty without an SRDF.
-  const std::vector<DisabledLinkPair>& srdf_disabled_pairs() const { return srdf_pairs_; }
+  /// Link pairs never checked against each other beyond the collision world's own rules: the
+  /// SRDF's (RobotLoadOptions::srdf, reason "srdf: ...") and those added by WithDisabledPairs;
+  /// sorted by link names.
+  const std::vector<DisabledLinkPair>& disabled_link_pairs() const { return disabled_pairs_; }
+  /// True when the SRDF gave the disabled pairs.
+  bool has_srdf() const { return has_srdf_; }
+
+  /// This robot with `pairs` added to disabled_link_pairs (e.g. the sampled self-collision
+  /// pairs, collision/self_collision.h); the identity is unchanged (the pairs follow from it).
+  /// @throws InputError when a pair names a link the robot does not have.
+  RobotModel WithDisabledPairs(const std::vector<DisabledLinkPair>& pairs) &&;
   const std::vector<RobotLink>& links() const { return links_; }
   const ArmChain& arm(Arm a) const { return arms_[Index(a)]; }
 
@@ -164,7 +173,8 @@ class RobotModel {
 
   std::string name_;
   std::string identity_;
-  std::vector<DisabledLinkPair> srdf_pairs_;
+  std::vector<DisabledLinkPair> disabled_pairs_;
+  bool has_srdf_ = false;
   std::vector<RobotLink> links_;
   std::array<ArmChain, 2> arms_;
   std::array<Eigen::Isometry3d, 2> X_WB_;

@@ -242,5 +242,125 @@ TEST(RobotModelTest, RejectsUnreadableFile) {
   EXPECT_NE(e.file().find("no_such_robot.urdf"), std::string::npos);
 }
 
+const std::filesystem::path kTestRobots = std::filesystem::path(CTAMP_TEST_DATA_DIR) / "robots";
+const std::filesystem::path kMeshUrdf = kTestRobots / "mesh_torso" / "mesh_torso.urdf";
+const std::filesystem::path kMeshProfile = kTestRobots / "mesh_torso" / "mesh_torso.profile.yaml";
+
+/// A fresh temporary folder.
+std::filesystem::path TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ctamp_robot_model_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(RobotModelTest, LoadsMeshCollisionsThroughPackageUris) {
+  const RobotModel robot =
+      RobotModel::Load(kMeshUrdf, kMeshProfile, {.mesh_paths = {.package_paths = {kTestRobots}}});
+  const RobotModel primitives = RobotModel::LoadDefault();
+  ASSERT_EQ(robot.links().size(), primitives.links().size());
+  int meshes = 0;
+  for (std::size_t i = 0; i < robot.links().size(); ++i) {
+    const auto& shapes = robot.links()[i].shapes;
+    ASSERT_EQ(shapes.size(), primitives.links()[i].shapes.size()) << robot.links()[i].name;
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      ASSERT_EQ(shapes[k].type, CollisionShape::Type::kMesh);
+      ASSERT_NE(shapes[k].mesh, nullptr);
+      ++meshes;
+      // Each mesh circumscribes its primitive closely: its bounding box is the primitive's
+      // (a box exactly; a cylinder's polygon up to 1/cos(pi/24); a sphere's up to ~15%). That
+      // also checks the STL scale, the COLLADA unit (millimetres) and the OBJ reader.
+      const CollisionShape& p = primitives.links()[i].shapes[k];
+      Eigen::Vector3d want = p.size;
+      if (p.type == CollisionShape::Type::kCylinder) {
+        want = Eigen::Vector3d(2 * p.size[0], 2 * p.size[0], p.size[1]);
+      } else if (p.type == CollisionShape::Type::kSphere) {
+        want = Eigen::Vector3d::Constant(2 * p.size[0]);
+      }
+      for (int d = 0; d < 3; ++d) {
+        EXPECT_GE(shapes[k].size[d], want[d] - 1e-6) << robot.links()[i].name;
+        EXPECT_LE(shapes[k].size[d], want[d] * 1.2) << robot.links()[i].name;
+      }
+      EXPECT_TRUE(shapes[k].X_LS.isApprox(p.X_LS));
+    }
+  }
+  EXPECT_EQ(meshes, 19);
+  EXPECT_NE(robot.identity(), primitives.identity());
+}
+
+TEST(RobotModelTest, AMissingMeshNamesTheLinkAndTheFile) {
+  // Without the package path, nothing resolves package://mesh_torso.
+  try {
+    RobotModel::Load(kMeshUrdf, kMeshProfile, {.mesh_paths = {.use_ros_package_path = false}});
+    FAIL() << "loaded without the package path";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), kMeshUrdf.string());
+    EXPECT_GT(e.line(), 0);
+    EXPECT_EQ(e.field(), "link 'base_plate' collision mesh");
+    EXPECT_NE(std::string(e.what()).find("package://mesh_torso/meshes/base_plate_0.stl"),
+              std::string::npos)
+        << e.what();
+  }
+  // An unreadable mesh file (relative path from the URDF's folder).
+  const auto dir = TempDir("bad_mesh");
+  std::ofstream(dir / "junk.stl") << "not a mesh";
+  std::string urdf = Slurp(kUrdf);
+  const std::string box = "<box size=\"0.5 0.6 0.04\"/>";
+  urdf.replace(urdf.find(box), box.size(), "<mesh filename=\"junk.stl\"/>");
+  std::ofstream(dir / "robot.urdf") << urdf;
+  try {
+    RobotModel::Load(dir / "robot.urdf", kProfile);
+    FAIL() << "junk mesh accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "link 'base_plate' collision mesh");
+    EXPECT_NE(std::string(e.what()).find("junk.stl"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotModelTest, ReadsSrdfDisabledCollisions) {
+  const auto dir = TempDir("srdf");
+  std::ofstream(dir / "ok.srdf")
+      << "<?xml version=\"1.0\"?>\n<robot name=\"justin_torso\">\n"
+         "  <disable_collisions link1=\"torso\" link2=\"left_arm_link2\" reason=\"Never\"/>\n"
+         "  <disable_collisions link1=\"left_arm_link4\" link2=\"left_arm_link2\"/>\n"
+         "</robot>\n";
+  const RobotModel robot = RobotModel::Load(kUrdf, kProfile, {.srdf = dir / "ok.srdf"});
+  ASSERT_EQ(robot.disabled_link_pairs().size(), 2u);
+  EXPECT_TRUE(robot.has_srdf());
+  EXPECT_EQ(robot.disabled_link_pairs()[0],
+            (DisabledLinkPair{"left_arm_link2", "left_arm_link4", "srdf"}));
+  EXPECT_EQ(robot.disabled_link_pairs()[1],
+            (DisabledLinkPair{"left_arm_link2", "torso", "srdf: Never"}));
+  EXPECT_NE(robot.identity(), RobotModel::LoadDefault().identity());
+
+  std::ofstream(dir / "bad.srdf") << "<robot name=\"x\">\n\n  <disable_collisions link1=\"torso\" "
+                                     "link2=\"elbow\"/>\n</robot>\n";
+  try {
+    RobotModel::Load(kUrdf, kProfile, {.srdf = dir / "bad.srdf"});
+    FAIL() << "unknown link accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "disable_collisions link2");
+  }
+  std::ofstream(dir / "broken.srdf") << "<robot>\n<disable_collisions";
+  EXPECT_THROW(RobotModel::Load(kUrdf, kProfile, {.srdf = dir / "broken.srdf"}), InputError);
+}
+
+TEST(RobotModelTest, WithDisabledPairsAddsPairsAndRefusesUnknownLinks) {
+  RobotModel robot = RobotModel::LoadDefault();
+  const std::string identity = robot.identity();
+  const RobotModel more =
+      std::move(robot).WithDisabledPairs({{"torso", "left_arm_link3", "always"}});
+  ASSERT_EQ(more.disabled_link_pairs().size(), 1u);
+  EXPECT_EQ(more.disabled_link_pairs()[0].link1, "left_arm_link3");
+  EXPECT_EQ(more.identity(), identity);
+  EXPECT_THROW(RobotModel::LoadDefault().WithDisabledPairs({{"torso", "nope", "x"}}), InputError);
+}
+
 }  // namespace
 }  // namespace ctamp
