@@ -1,5 +1,5 @@
 // The viewer of `ctamp view` (docs/viewer.md). Deliberately "dumb": the C++ side computes every
-// pose; this file only draws primitives (box, cylinder, sphere, capsule, all along their own z
+// pose; this file draws primitives (box, cylinder, sphere, capsule, all along their own z
 // axis like FCL's) at the poses of the current animation frame, and offers orbit controls,
 // play/pause, a time slider, the current action's sequence line and the TCP interval boxes.
 //
@@ -59,6 +59,14 @@ function makeGeometry(shape) {
       return new THREE.CapsuleGeometry(s[0], s[1], 8, 24).rotateX(Math.PI / 2);
     case 'sphere':
       return new THREE.SphereGeometry(s[0], 24, 16);
+    case 'mesh': {
+      // A collision mesh: its triangles in the shape frame (x, y, z triples and index triples).
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.Float32BufferAttribute(shape.vertices, 3));
+      g.setIndex(shape.triangles);
+      g.computeVertexNormals();
+      return g;
+    }
     default:
       throw new Error('unknown shape type ' + shape.type + ' of ' + shape.name);
   }

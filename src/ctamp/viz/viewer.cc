@@ -40,6 +40,8 @@ std::string_view TypeName(CollisionShape::Type type) {
       return "sphere";
     case CollisionShape::Type::kCapsule:
       return "capsule";
+    case CollisionShape::Type::kMesh:
+      return "mesh";
   }
   return "box";
 }
@@ -204,6 +206,18 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options, Viewer
         {"type", TypeName(shape.shape.type)},
         {"size",
          {round(shape.shape.size.x()), round(shape.shape.size.y()), round(shape.shape.size.z())}}};
+    if (shape.shape.type == CollisionShape::Type::kMesh) {
+      // The triangles in the shape frame: vertices as flat x, y, z triples (mm precision).
+      json vertices = json::array(), triangles = json::array();
+      for (const auto& v : shape.shape.mesh->vertices) {
+        for (int d = 0; d < 3; ++d) vertices.push_back(std::round(v[d] * 1e4) / 1e4);
+      }
+      for (const auto& t : shape.shape.mesh->triangles) {
+        for (int d = 0; d < 3; ++d) triangles.push_back(t[d]);
+      }
+      entry["vertices"] = std::move(vertices);
+      entry["triangles"] = std::move(triangles);
+    }
     if (shape.owner == ShapePose::Owner::kObject && shape.name == culprit_object) {
       entry["culprit"] = true;
     }
