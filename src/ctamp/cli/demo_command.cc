@@ -80,7 +80,7 @@ int RunDemo(const DemoArgs& args) {
   std::ostream& text = args.json ? discard : std::cout;
   text << "ctamp demo: stacking three cups (paper §VIII, experiment 2) with DFS and SAF\n";
   const RobotFiles robot = ResolveRobotFiles(args.robot);
-  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup(robot.urdf, robot.profile, args.maps);
+  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup(robot, args.maps);
   const Problem problem = LoadProblem({.scene = "stacking", .sequence = "stacking", .objects = {}});
   const Scene& scene = problem.scene;
   const Sequence& sequence = *problem.sequence;

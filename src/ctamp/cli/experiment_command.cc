@@ -206,8 +206,7 @@ int RunExperimentCommand(ExperimentArgs& args) {
   const RobotFiles files = ResolveRobotFiles(args.robot);
   KinmapOptions kinmap;
   kinmap.interrupt = &InterruptFlag();
-  const std::unique_ptr<RobotSetup> setup =
-      LoadRobotSetup(files.urdf, files.profile, args.maps, kinmap);
+  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup(files, args.maps, kinmap);
   const std::filesystem::path out(args.out);
   // --json: the summary of one experiment, or for `all` every summary by name.
   nlohmann::json json;

@@ -11,6 +11,12 @@ void AddRobotOptions(CLI::App* sub, RobotFiles* files) {
   sub->add_option("--profile", files->profile,
                   "robot profile YAML: arms, TCP, hand (default: FOO.profile.yaml beside "
                   "--robot FOO.urdf)");
+  sub->add_option("--package-path", files->package_paths,
+                  "a folder where package:// mesh URIs are looked up (repeatable; then "
+                  "ROS_PACKAGE_PATH)");
+  sub->add_option("--srdf", files->srdf,
+                  "MoveIt SRDF whose disable_collisions pairs are never checked (default: "
+                  "sampled pairs for a mesh robot)");
 }
 
 void AddJsonOption(CLI::App* sub, bool* json) {

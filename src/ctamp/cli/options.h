@@ -15,7 +15,8 @@
 
 namespace ctamp::cli {
 
-/// Adds --robot (the URDF) and --profile (default: the profile beside the URDF) to `sub`.
+/// Adds --robot (the URDF), --profile (default: the profile beside the URDF), --package-path
+/// (repeatable) and --srdf to `sub`.
 void AddRobotOptions(CLI::App* sub, RobotFiles* files);
 
 /// Adds --json: print the command's result as JSON (docs/formats/results.md) instead of text.

@@ -15,6 +15,7 @@
 
 #include "ctamp/cli/command.h"
 #include "ctamp/cli/options.h"
+#include "ctamp/collision/self_collision.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/problem/problem.h"
@@ -148,6 +149,39 @@ int RunInfo(const RobotFiles& files, bool as_json) {
                           jt.upper * 180 / M_PI);
     }
     j["arms"].push_back(arm);
+  }
+  // Collision model: shapes, meshes and the link pairs never checked (SRDF or sampled).
+  int shapes = 0, meshes = 0;
+  for (const RobotLink& l : robot.links()) {
+    for (const CollisionShape& s : l.shapes) {
+      ++shapes;
+      meshes += s.type == CollisionShape::Type::kMesh;
+    }
+  }
+  const SelfCollisionPairs sampled = LoadOrSampleSelfCollisionPairs(robot);
+  json pairs = json::array();
+  for (const DisabledLinkPair& p : robot.disabled_link_pairs()) {
+    pairs.push_back({{"link1", p.link1}, {"link2", p.link2}, {"reason", p.reason}});
+  }
+  j["collision"] = {{"shapes", shapes},
+                    {"meshes", meshes},
+                    {"srdf", r.srdf.string()},
+                    {"disabled_pairs", pairs},
+                    {"sampled_configurations", sampled.samples},
+                    {"never_colliding_pairs", sampled.never.size()}};
+  text +=
+      fmt::format("collision: {} shapes ({} meshes, checked as convex hulls)\n", shapes, meshes);
+  text += fmt::format("  disabled link pairs ({}{}):\n", robot.disabled_link_pairs().size(),
+                      robot.has_srdf() ? ", from the SRDF"
+                      : sampled.samples > 0
+                          ? fmt::format(", sampled in {} configurations", sampled.samples)
+                          : "");
+  for (const DisabledLinkPair& p : robot.disabled_link_pairs()) {
+    text += fmt::format("    {} / {} ({})\n", p.link1, p.link2, p.reason);
+  }
+  if (sampled.samples > 0) {
+    text += fmt::format("  {} pairs never collided in the samples; they are still checked\n",
+                        sampled.never.size());
   }
   std::cout << (as_json ? j.dump(2) + "\n" : text);
   return kExitOk;

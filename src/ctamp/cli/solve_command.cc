@@ -57,8 +57,7 @@ int RunSolve(SolveArgs& args) {
   const RobotFiles files = ResolveRobotFiles(args.robot);
   KinmapOptions kinmap;
   kinmap.interrupt = &InterruptFlag();
-  const std::unique_ptr<RobotSetup> setup =
-      LoadRobotSetup(files.urdf, files.profile, args.maps, kinmap);
+  const std::unique_ptr<RobotSetup> setup = LoadRobotSetup(files, args.maps, kinmap);
 
   std::ofstream trace_file;
   TraceSink trace;

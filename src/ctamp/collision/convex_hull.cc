@@ -24,8 +24,8 @@ TriangleMesh Hull(std::vector<double> points) {
   std::FILE* sink = std::fopen("/dev/null", "w");  // Qhull's messages; our error says enough
   qh_zero(qh, sink);
   char command[] = "qhull Qt";
-  const int status = qh_new_qhull(qh, 3, static_cast<int>(points.size() / 3), points.data(),
-                                  False, command, nullptr, sink);
+  const int status = qh_new_qhull(qh, 3, static_cast<int>(points.size() / 3), points.data(), False,
+                                  command, nullptr, sink);
   TriangleMesh hull;
   if (status == 0) {
     std::vector<int> index(points.size() / 3, -1);  // input point -> hull vertex

@@ -38,7 +38,8 @@ nlohmann::json PairsJson(const std::vector<DisabledLinkPair>& pairs) {
 
 std::vector<DisabledLinkPair> PairsFromJson(const nlohmann::json& j, const std::string& reason) {
   std::vector<DisabledLinkPair> out;
-  for (const auto& p : j) out.push_back({p.at(0).get<std::string>(), p.at(1).get<std::string>(), reason});
+  for (const auto& p : j)
+    out.push_back({p.at(0).get<std::string>(), p.at(1).get<std::string>(), reason});
   return out;
 }
 
@@ -102,15 +103,14 @@ SelfCollisionPairs LoadOrSampleSelfCollisionPairs(const RobotModel& robot,
     }
   }
   SelfCollisionPairs out = SampleSelfCollisionPairs(robot, options);
-  const nlohmann::json j = {{"format", kCacheFormat},   {"version", kCacheVersion},
-                            {"robot", robot.name()},     {"identity", robot.identity()},
-                            {"samples", out.samples},    {"seed", options.seed},
+  const nlohmann::json j = {{"format", kCacheFormat},          {"version", kCacheVersion},
+                            {"robot", robot.name()},           {"identity", robot.identity()},
+                            {"samples", out.samples},          {"seed", options.seed},
                             {"always", PairsJson(out.always)}, {"never", PairsJson(out.never)}};
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
-  const std::filesystem::path tmp =
-      path.string() + ".tmp." + std::to_string(::getpid()) + "." +
-      std::to_string(std::hash<std::string>{}(robot.identity()));
+  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." +
+                                    std::to_string(std::hash<std::string>{}(robot.identity()));
   {
     std::ofstream f(tmp);
     f << j.dump(1) << "\n";

@@ -33,8 +33,8 @@ TEST(SelfCollisionTest, PairsOverlappingInEveryConfigurationAreAlwaysInCollision
   // inside its mounting flange) collide in every sample: "always". They are exactly the
   // pairs the zero-configuration rule leaves out, here.
   const RobotModel robot = RobotModel::LoadDefault();
-  const SelfCollisionPairs pairs = SampleSelfCollisionPairs(
-      robot, {.samples = 300}, {.ignore_pairs_colliding_at_zero = false});
+  const SelfCollisionPairs pairs =
+      SampleSelfCollisionPairs(robot, {.samples = 300}, {.ignore_pairs_colliding_at_zero = false});
   ASSERT_FALSE(pairs.always.empty());
   const Scene empty;
   const FclCollisionWorld world(robot, empty);
@@ -43,7 +43,8 @@ TEST(SelfCollisionTest, PairsOverlappingInEveryConfigurationAreAlwaysInCollision
     const auto link = [](const std::string& n) { return n.substr(0, n.find('#')); };
     at_zero.emplace(std::min(link(a), link(b)), std::max(link(a), link(b)));
   }
-  for (const auto& p : Names(pairs.always)) EXPECT_TRUE(at_zero.count(p)) << p.first << "/" << p.second;
+  for (const auto& p : Names(pairs.always))
+    EXPECT_TRUE(at_zero.count(p)) << p.first << "/" << p.second;
   // Never and always are disjoint, and the far-apart shoulders never meet.
   for (const auto& p : Names(pairs.never)) EXPECT_FALSE(Names(pairs.always).count(p));
   EXPECT_TRUE(Names(pairs.never).count({"left_arm_link2", "right_arm_link2"}));

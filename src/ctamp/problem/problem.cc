@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "ctamp/collision/self_collision.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 
@@ -33,7 +34,12 @@ fs::path ResolveDataFile(const std::string& name_or_path, DataKind kind) {
 
 RobotFiles ResolveRobotFiles(const RobotFiles& files) {
   const fs::path dir = DataDir() / "robots";
-  if (files.IsDefault()) return {.urdf = dir / kDefaultUrdf, .profile = dir / kDefaultProfile};
+  RobotFiles out = files;  // the package paths and the SRDF as given
+  if (files.IsDefault()) {
+    out.urdf = dir / kDefaultUrdf;
+    out.profile = dir / kDefaultProfile;
+    return out;
+  }
   if (files.urdf.empty()) {
     throw InputError("RobotFiles.urdf", 0, "urdf",
                      "a profile (" + files.profile.string() + ") needs the robot's URDF too");
@@ -48,12 +54,15 @@ RobotFiles ResolveRobotFiles(const RobotFiles& files) {
         "RobotFiles.profile", 0, "profile",
         "not given, and no " + beside.string() + " beside the URDF " + files.urdf.string());
   }
-  return {.urdf = files.urdf, .profile = beside};
+  out.profile = beside;
+  return out;
 }
 
 RobotModel LoadRobot(const RobotFiles& files) {
   const RobotFiles resolved = ResolveRobotFiles(files);
-  return RobotModel::Load(resolved.urdf, resolved.profile);
+  return WithSelfCollisionPairs(
+      RobotModel::Load(resolved.urdf, resolved.profile,
+                       {.mesh_paths = {.package_paths = files.package_paths}, .srdf = files.srdf}));
 }
 
 ObjectOverride ParseObjectOverride(const std::string& text) {

@@ -29,10 +29,15 @@ enum class DataKind {
 /// returned as given; otherwise the text itself (the loader then reports the missing file).
 std::filesystem::path ResolveDataFile(const std::string& name_or_path, DataKind kind);
 
-/// The two files of a robot. Both empty: the shipped default robot.
+/// The files of a robot. URDF and profile both empty: the shipped default robot.
 struct RobotFiles {
   std::filesystem::path urdf;     ///< the URDF; empty: the default robot
   std::filesystem::path profile;  ///< the profile; empty: `<urdf stem>.profile.yaml` beside it
+  /// Folders where `package://` mesh URIs are looked up, before ROS_PACKAGE_PATH's
+  /// (RobotLoadOptions::mesh_paths).
+  std::vector<std::filesystem::path> package_paths;
+  /// MoveIt's SRDF: its `disable_collisions` pairs; empty: none (sampled pairs instead).
+  std::filesystem::path srdf;
   /// True when neither file is named.
   bool IsDefault() const { return urdf.empty() && profile.empty(); }
 };
@@ -44,8 +49,9 @@ struct RobotFiles {
 ///         when no profile is given and none lies beside the URDF.
 RobotFiles ResolveRobotFiles(const RobotFiles& files);
 
-/// The robot of `files`: ResolveRobotFiles, then RobotModel::Load. Every command that loads a robot
-/// goes through this.
+/// The robot of `files`: ResolveRobotFiles, then RobotModel::Load with the package paths and
+/// the SRDF, then WithSelfCollisionPairs (the sampled self-collision pairs of a mesh robot,
+/// cached). Every command that loads a robot goes through this.
 /// @throws InputError as ResolveRobotFiles and RobotModel::Load.
 RobotModel LoadRobot(const RobotFiles& files);
 

@@ -100,5 +100,13 @@ TEST(ProblemTest, LoadsAProblemWithOverrides) {
   EXPECT_FALSE(LoadProblem({.scene = "pick_place"}).sequence.has_value());
 }
 
+TEST(ProblemTest, ResolvingRobotFilesKeepsThePackagePathsAndTheSrdf) {
+  const RobotFiles given{.package_paths = {"/a", "/b"}, .srdf = "robot.srdf"};
+  const RobotFiles resolved = ResolveRobotFiles(given);
+  EXPECT_FALSE(resolved.urdf.empty());
+  EXPECT_EQ(resolved.package_paths, given.package_paths);
+  EXPECT_EQ(resolved.srdf, given.srdf);
+}
+
 }  // namespace
 }  // namespace ctamp

@@ -2,7 +2,6 @@
 
 #include <chrono>
 
-#include "ctamp/collision/self_collision.h"
 #include "ctamp/filter/filter.h"
 
 namespace ctamp {
@@ -11,8 +10,13 @@ std::unique_ptr<RobotSetup> LoadRobotSetup(const std::filesystem::path& urdf,
                                            const std::filesystem::path& profile,
                                            const std::filesystem::path& maps_file,
                                            const KinmapOptions& kinmap_options) {
-  RobotModel robot = WithSelfCollisionPairs(
-      urdf.empty() && profile.empty() ? RobotModel::LoadDefault() : RobotModel::Load(urdf, profile));
+  return LoadRobotSetup(RobotFiles{.urdf = urdf, .profile = profile}, maps_file, kinmap_options);
+}
+
+std::unique_ptr<RobotSetup> LoadRobotSetup(const RobotFiles& files,
+                                           const std::filesystem::path& maps_file,
+                                           const KinmapOptions& kinmap_options) {
+  RobotModel robot = LoadRobot(files);
   KinematicMaps maps = LoadOrBuildMaps(robot, kinmap_options, maps_file);
   auto setup = std::make_unique<RobotSetup>(
       RobotSetup{.robot = std::move(robot), .maps = std::move(maps), .ik = {}});

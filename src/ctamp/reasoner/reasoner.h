@@ -13,6 +13,7 @@
 #include "ctamp/constraints/build_network.h"
 #include "ctamp/kinmap/robot_maps.h"
 #include "ctamp/motion/ompl_path_planner.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/search/search.h"
 
@@ -26,9 +27,14 @@ struct RobotSetup {
   std::array<std::unique_ptr<IkSolver>, 2> ik;
 };
 
-/// Loads a robot and its maps (LoadOrBuildMaps: `maps_file`, or the cache, building when
-/// missing). Empty urdf/profile paths mean the shipped default robot.
-/// @throws InputError for a bad robot, profile or map file.
+/// Loads a robot (LoadRobot: meshes, SRDF, sampled self-collision pairs) and its maps
+/// (LoadOrBuildMaps: `maps_file`, or the cache, building when missing).
+/// @throws InputError for a bad robot, profile, mesh, SRDF or map file.
+std::unique_ptr<RobotSetup> LoadRobotSetup(const RobotFiles& files,
+                                           const std::filesystem::path& maps_file,
+                                           const KinmapOptions& kinmap_options = {});
+
+/// LoadRobotSetup of a URDF and profile alone; both empty: the shipped default robot.
 std::unique_ptr<RobotSetup> LoadRobotSetup(const std::filesystem::path& urdf,
                                            const std::filesystem::path& profile,
                                            const std::filesystem::path& maps_file,
