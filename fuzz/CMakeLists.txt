@@ -4,11 +4,12 @@
 #  * CTAMP_FUZZ=ON (clang, `make fuzz`): fuzz/<name>_fuzzer, libFuzzer executables.
 #  * otherwise, with the tests: <name>_replay, the same entry point with replay_main.cc, and
 #    the ctest test fuzz.replay.<name> replaying every seed and regression input.
-set(CTAMP_FUZZ_TARGETS sequence scene robot_profile kinmap)
+set(CTAMP_FUZZ_TARGETS sequence scene robot_profile kinmap mesh)
 set(fuzz_deps_sequence ctamp_symbolic ctamp_scene)
 set(fuzz_deps_scene ctamp_scene)
 set(fuzz_deps_robot_profile ctamp_robot)
 set(fuzz_deps_kinmap ctamp_kinmap ZLIB::ZLIB)
+set(fuzz_deps_mesh ctamp_robot)
 
 foreach(t IN LISTS CTAMP_FUZZ_TARGETS)
   if(CTAMP_FUZZ)

@@ -104,6 +104,12 @@ TriangleMesh LoadMesh(const std::filesystem::path& file, const Eigen::Vector3d& 
   for (const auto& v : mesh.vertices) {
     if (!v.allFinite()) throw InputError(file.string(), 0, "mesh", "has a non-finite vertex");
   }
+  const int n = static_cast<int>(mesh.vertices.size());
+  for (const auto& t : mesh.triangles) {
+    if ((t.array() < 0).any() || (t.array() >= n).any()) {
+      throw InputError(file.string(), 0, "mesh", "a face refers to a vertex it does not have");
+    }
+  }
   return mesh;
 }
 

@@ -426,16 +426,22 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
               if (file.empty()) {
                 std::string looked;
                 for (const auto& t : tried) looked += (looked.empty() ? "" : ", ") + t.string();
-                throw InputError(ufile, link_line(l->name), where + " mesh",
-                                 "cannot find '" + g.filename + "' (looked for " + looked +
-                                     "; set --package-path or ROS_PACKAGE_PATH)");
+                throw InputError(
+                    ufile, link_line(l->name), where + " mesh",
+                    "cannot find '" + g.filename + "' (" +
+                        (looked.empty() ? "no package folder given" : "looked for " + looked) +
+                        "; set --package-path or ROS_PACKAGE_PATH)");
               }
               TriangleMesh mesh;
               try {
                 mesh = LoadMesh(file, scale);
               } catch (const InputError& e) {
+                // LoadMesh's message starts with the file and field, named here already.
+                std::string why = e.what();
+                const std::string prefix = file.string() + ": mesh: ";
+                if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
                 throw InputError(ufile, link_line(l->name), where + " mesh",
-                                 "'" + file.string() + "': " + e.what());
+                                 "'" + file.string() + "': " + why);
               }
               Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
               for (const auto& v : mesh.vertices) {
