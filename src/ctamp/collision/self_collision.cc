@@ -1,7 +1,5 @@
 #include "ctamp/collision/self_collision.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -10,6 +8,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "ctamp/common/atomic_file.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 
@@ -107,17 +106,11 @@ SelfCollisionPairs LoadOrSampleSelfCollisionPairs(const RobotModel& robot,
                             {"robot", robot.name()},           {"identity", robot.identity()},
                             {"samples", out.samples},          {"seed", options.seed},
                             {"always", PairsJson(out.always)}, {"never", PairsJson(out.never)}};
-  std::error_code ec;
-  std::filesystem::create_directories(path.parent_path(), ec);
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." +
-                                    std::to_string(std::hash<std::string>{}(robot.identity()));
-  {
-    std::ofstream f(tmp);
-    f << j.dump(1) << "\n";
-    if (!f) return out;  // the cache is an optimisation: an unwritable one is skipped
+  try {
+    WriteFileAtomically(path, j.dump(1) + "\n");
+  } catch (const InputError&) {
+    // The cache is an optimisation: one that cannot be written is skipped.
   }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) std::filesystem::remove(tmp, ec);
   return out;
 }
 
