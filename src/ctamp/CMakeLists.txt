@@ -1,8 +1,8 @@
 # The modules, bottom-up: each folder is one library ctamp_<folder> (see its CMakeLists.txt),
 # and may depend only on the folders listed before it.
 set(CTAMP_MODULE_ORDER
-  common geometry robot scene collision symbolic kinmap constraints filter motion search
-  reasoner io experiments viz)
+  common pddl geometry robot scene collision symbolic kinmap constraints filter motion search
+  reasoner task io experiments viz)
 foreach(m IN LISTS CTAMP_MODULE_ORDER)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})

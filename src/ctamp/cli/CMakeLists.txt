@@ -1,6 +1,7 @@
 # The `ctamp` executable: main.cc parses and dispatches, one *_command.cc per command family.
 add_executable(ctamp_cli main.cc kinmap_command.cc filter_command.cc robot_command.cc scene_command.cc solve_command.cc demo_command.cc inputs.cc experiment_command.cc)
 target_sources(ctamp_cli PRIVATE view_command.cc)
+target_sources(ctamp_cli PRIVATE plan_command.cc)
 target_include_directories(ctamp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(ctamp_cli PRIVATE ctamp CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(ctamp_cli PRIVATE -Wall -Wextra -Wpedantic)

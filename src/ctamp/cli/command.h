@@ -50,5 +50,7 @@ void AddSolveCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddExperimentCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
+/// `plan` and `pddl` (plan_command.cc).
+void AddPlanCommand(CLI::App& app);
 
 }  // namespace ctamp::cli

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   AddDemoCommand(app);
   AddExperimentCommand(app);
   AddViewCommand(app);
+  AddPlanCommand(app);
 
   try {
     app.parse(argc, argv);

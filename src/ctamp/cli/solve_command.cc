@@ -14,7 +14,9 @@
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
 #include "ctamp/io/solution.h"
+#include "ctamp/pddl/pddl.h"
 #include "ctamp/reasoner/reasoner.h"
+#include "ctamp/task/domain.h"
 
 namespace ctamp::cli {
 namespace {
@@ -23,6 +25,7 @@ struct SolveArgs {
   RobotFiles robot;
   std::string scene;
   std::string sequence;
+  std::string plan;
   std::vector<std::string> objects;
   std::string maps;
   std::string algorithm = "saf";
@@ -63,8 +66,13 @@ int RunSolve(SolveArgs& args) {
   args.search.interrupt = &InterruptFlag();
 
   const Scene scene = LoadSceneArg(args.scene, args.objects);
+  if (args.sequence.empty() == args.plan.empty()) {
+    throw InputError("--sequence", 0, "", "give exactly one of --sequence and --plan");
+  }
   const Sequence sequence =
-      LoadSequence(ResolveDataFile(args.sequence, "sequences", ".txt"), scene);
+      args.plan.empty()
+          ? LoadSequence(ResolveDataFile(args.sequence, "sequences", ".txt"), scene)
+          : task::SequenceFromPlan(pddl::LoadPlan(args.plan), scene, args.plan);
   const RobotFiles files = args.robot.urdf.empty() && args.robot.profile.empty()
                                ? RobotFiles{}
                                : ResolveRobotFiles(args.robot);
@@ -133,8 +141,10 @@ void AddSolveCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "solve", "Instantiate a sequence: grasps, placements, configurations and paths");
   sub->add_option("--scene", args->scene, "scene YAML, or a shipped scene name")->required();
-  sub->add_option("--sequence", args->sequence, "sequence file, or a shipped sequence name")
-      ->required();
+  sub->add_option("--sequence", args->sequence, "sequence file, or a shipped sequence name");
+  sub->add_option("--plan", args->plan,
+                  "instead of --sequence: a plan file in planner output form, "
+                  "`(pick left_hand top oz1 cup1)` per line (docs/planning.md)");
   sub->add_option("--algorithm", args->algorithm, "saf (SearchAndFilter) or dfs")
       ->capture_default_str();
   sub->add_option("--planner", args->planner, "rrtconnect (OMPL RRTConnect) or rrt (OMPL RRT)")

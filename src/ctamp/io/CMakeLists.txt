@@ -1,2 +1,2 @@
-ctamp_module(NAME io SOURCES solution.cc
-  DEPS ctamp_search ctamp_robot ctamp_scene ctamp_symbolic nlohmann_json::nlohmann_json)
+ctamp_module(NAME io SOURCES solution.cc plan_result.cc
+  DEPS ctamp_search ctamp_robot ctamp_scene ctamp_symbolic ctamp_task nlohmann_json::nlohmann_json)

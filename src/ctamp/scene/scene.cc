@@ -330,7 +330,8 @@ Scene ParseRoot(const Reader& r, const YAML::Node& root, const std::filesystem::
   scene.file = file;
   scene.name = file.stem().string();
   if (!root || root.IsNull()) throw InputError(r.file(), 0, "", "the scene file is empty");
-  r.ExpectMap(root, "", {"name", "bodies", "locations", "objects", "initial_q"});
+  // `goal` belongs to the task planner (task/goal.h, docs/planning.md); a scene ignores it.
+  r.ExpectMap(root, "", {"name", "bodies", "locations", "objects", "initial_q", "goal"});
   if (const YAML::Node n = root["name"]) scene.name = r.String(n, "name");
 
   std::set<std::string> body_names;

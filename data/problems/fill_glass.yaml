@@ -1,0 +1,44 @@
+# Filling the glass (§VII-C.2, §VIII Exp. 3) from a goal: the glass filled, the bottle still in
+# a hand. Pouring from where the glass stands is out of the right arm's reach, so the planner
+# has to find the six actions of data/sequences/fill_glass.txt: move the glass, move the left
+# arm away, pick the bottle, pour_prepare, pour. The scene is data/scenes/fill_glass.yaml.
+# `ctamp plan --scene fill_glass`. Format: docs/formats/scene.md, goals: docs/planning.md.
+name: fill_glass
+bodies:
+  table:
+    size: [0.70, 1.60, 0.05]
+    position: [0.80, 0.00, 0.775]
+locations:
+  table:
+    body: table
+    position: [0.80, 0.00]
+    size: [0.62, 1.52]
+objects:
+  glass:
+    kind: glass
+    radius: 0.035
+    height: 0.12
+    grasps:
+      top: {delta: 0.11, epsilon: 0.01}
+      side: {delta: 0.07, epsilon: 0.045}
+    location: table
+    orientation: Oz1
+    pose: {x: 0.62, y: 0.30, yaw_deg: 0}
+  bottle:
+    kind: bottle
+    radius: 0.04
+    height: 0.28
+    grasps:
+      side: {delta: 0.12, epsilon: 0.05}
+    location: table
+    orientation: Oz1
+    pose: {x: 0.62, y: -0.32, yaw_deg: 0}
+    # Before pouring, the right TCP (holding the bottle 0.12 m above its base) stands beside
+    # the glass on its right (-y) and above its rim, so that turning the bottle 90 degrees
+    # about x brings its mouth over the glass.
+    pour:
+      tcp_offset_min: [-0.03, -0.20, 0.17]
+      tcp_offset_max: [0.03, -0.13, 0.24]
+goal:
+  - {filled: glass}
+  - {held: bottle}

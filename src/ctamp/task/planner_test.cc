@@ -1,0 +1,363 @@
+// The task planner on hand-built STRIPS tasks with a scripted geometric checker: optimal plan
+// lengths against breadth-first search, and the loop's bookkeeping (prefix pruning, no-goods,
+// outcomes).
+
+#include "ctamp/task/planner.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <deque>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "ctamp/common/error.h"
+
+namespace ctamp::task {
+namespace {
+
+// A task builder: named atoms and actions.
+class TaskBuilder {
+ public:
+  int Atom(const std::string& name) {
+    const auto it = std::find(task_.atoms.begin(), task_.atoms.end(), name);
+    if (it != task_.atoms.end()) return static_cast<int>(it - task_.atoms.begin());
+    task_.atoms.push_back(name);
+    return static_cast<int>(task_.atoms.size()) - 1;
+  }
+  int Action(const std::string& name, std::vector<std::string> pre, std::vector<std::string> add,
+             std::vector<std::string> del, std::vector<std::string> pre_neg = {}) {
+    pddl::GroundAction a;
+    a.name = name;
+    for (const auto& p : pre) a.pre.push_back(Atom(p));
+    for (const auto& p : pre_neg) a.pre_neg.push_back(Atom(p));
+    for (const auto& p : add) a.add.push_back(Atom(p));
+    for (const auto& p : del) a.del.push_back(Atom(p));
+    task_.actions.push_back(a);
+    return static_cast<int>(task_.actions.size()) - 1;
+  }
+  void Init(const std::vector<std::string>& atoms) {
+    for (const auto& a : atoms) task_.init.push_back(Atom(a));
+    std::sort(task_.init.begin(), task_.init.end());
+  }
+  void Goal(const std::vector<std::string>& pos, const std::vector<std::string>& neg = {}) {
+    pddl::GroundGoal g;
+    for (const auto& p : pos) g.pos.push_back(Atom(p));
+    for (const auto& p : neg) g.neg.push_back(Atom(p));
+    task_.goal.push_back(g);
+  }
+  const pddl::GroundTask& task() const { return task_; }
+
+ private:
+  pddl::GroundTask task_;
+};
+
+// Plain breadth-first search: the optimal plan length, -1 when none within max_length.
+int BfsLength(const pddl::GroundTask& task, int max_length) {
+  using S = std::set<int>;
+  const auto goal = [&](const S& s) {
+    for (const auto& g : task.goal) {
+      bool ok = true;
+      for (int p : g.pos) ok = ok && s.contains(p);
+      for (int p : g.neg) ok = ok && !s.contains(p);
+      if (ok) return true;
+    }
+    return false;
+  };
+  std::map<S, int> seen;
+  std::deque<S> queue;
+  const S init(task.init.begin(), task.init.end());
+  seen[init] = 0;
+  queue.push_back(init);
+  while (!queue.empty()) {
+    const S s = queue.front();
+    queue.pop_front();
+    const int d = seen[s];
+    if (goal(s)) return d;
+    if (d == max_length) continue;
+    for (const auto& a : task.actions) {
+      bool ok = true;
+      for (int p : a.pre) ok = ok && s.contains(p);
+      for (int p : a.pre_neg) ok = ok && !s.contains(p);
+      if (!ok) continue;
+      S next = s;
+      for (int p : a.del) next.erase(p);
+      for (int p : a.add) next.insert(p);
+      if (!seen.contains(next)) {
+        seen[next] = d + 1;
+        queue.push_back(next);
+      }
+    }
+  }
+  return -1;
+}
+
+// Does `plan` reach the goal from the initial state? (Every step applicable.)
+bool Valid(const pddl::GroundTask& task, const std::vector<int>& plan) {
+  std::set<int> s(task.init.begin(), task.init.end());
+  for (int i : plan) {
+    const auto& a = task.actions[i];
+    for (int p : a.pre) {
+      if (!s.contains(p)) return false;
+    }
+    for (int p : a.pre_neg) {
+      if (s.contains(p)) return false;
+    }
+    for (int p : a.del) s.erase(p);
+    for (int p : a.add) s.insert(p);
+  }
+  for (const auto& g : task.goal) {
+    bool ok = true;
+    for (int p : g.pos) ok = ok && s.contains(p);
+    for (int p : g.neg) ok = ok && !s.contains(p);
+    if (ok) return true;
+  }
+  return false;
+}
+
+// A random STRIPS task over `atoms` atoms.
+pddl::GroundTask RandomTask(std::mt19937& rng, int atoms, int actions) {
+  TaskBuilder b;
+  for (int i = 0; i < atoms; ++i) b.Atom("p" + std::to_string(i));
+  std::uniform_int_distribution<int> atom(0, atoms - 1);
+  std::bernoulli_distribution coin(0.5);
+  for (int i = 0; i < actions; ++i) {
+    std::vector<std::string> pre, add, del, neg;
+    const auto name = [&] { return "p" + std::to_string(atom(rng)); };
+    pre.push_back(name());
+    if (coin(rng)) pre.push_back(name());
+    if (coin(rng) && coin(rng)) neg.push_back(name());
+    add.push_back(name());
+    if (coin(rng)) add.push_back(name());
+    if (coin(rng)) del.push_back(name());
+    b.Action("a" + std::to_string(i), pre, add, del, neg);
+  }
+  b.Init({"p0"});
+  b.Goal({"p" + std::to_string(atoms - 1), "p" + std::to_string(atoms - 2)});
+  return b.task();
+}
+
+// Checker scripted by action names: any prefix containing `bad` is inconsistent, a plan is
+// solved only when its actions' names, in order, are `feasible`.
+class ScriptedChecker : public GeometricChecker {
+ public:
+  explicit ScriptedChecker(const pddl::GroundTask& task) : task_(task) {}
+  std::set<std::string> symbolic;
+  std::set<std::string> bad;
+  std::vector<std::vector<std::string>> feasible;
+  PlanVerdict otherwise = PlanVerdict::kRejected;
+  std::atomic<bool>* interrupt_on_plan = nullptr;
+  std::vector<std::vector<std::string>> prefixes_seen;
+  std::vector<std::vector<std::string>> plans_seen;
+
+  bool IsGeometric(int action) const override { return !symbolic.contains(task_.actions[action].name); }
+  PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override {
+    *filtered = true;
+    prefixes_seen.push_back(Names(prefix));
+    for (int a : prefix) {
+      if (bad.contains(task_.actions[a].name)) return PrefixVerdict::kInconsistent;
+    }
+    return PrefixVerdict::kConsistent;
+  }
+  PlanVerdict CheckPlan(std::span<const int> plan, double) override {
+    plans_seen.push_back(Names(plan));
+    if (interrupt_on_plan != nullptr) *interrupt_on_plan = true;
+    std::vector<std::string> geometric;
+    for (int a : plan) {
+      if (IsGeometric(a)) geometric.push_back(task_.actions[a].name);
+    }
+    for (const auto& f : feasible) {
+      if (f == geometric) return PlanVerdict::kSolved;
+    }
+    return otherwise;
+  }
+  std::vector<std::string> Names(std::span<const int> actions) const {
+    std::vector<std::string> names;
+    for (int a : actions) names.push_back(task_.actions[a].name);
+    return names;
+  }
+
+ private:
+  const pddl::GroundTask& task_;
+};
+
+TEST(PlannerTest, FindsBreadthFirstOptimalLengthsOnRandomTasks) {
+  std::mt19937 rng(7);
+  int solved = 0;
+  int long_plans = 0;
+  const std::vector<PlanOptions> variants = {
+      {.max_length = 7},
+      {.max_length = 7, .partial_order_reduction = false},
+      {.max_length = 7, .hmax_pruning = false},
+      {.max_length = 7, .dead_end_memory = false},
+  };
+  for (int t = 0; t < 150; ++t) {
+    const pddl::GroundTask task = RandomTask(rng, 7, 9);
+    const int optimal = BfsLength(task, 7);
+    for (const PlanOptions& options : variants) {
+      const PlanResult r = Plan(task, nullptr, options);
+      if (optimal < 0) {
+        EXPECT_EQ(r.summary.status, PlanStatus::kInfeasible) << "task " << t;
+        continue;
+      }
+      ASSERT_EQ(r.summary.status, PlanStatus::kSolved) << "task " << t;
+      EXPECT_EQ(static_cast<int>(r.plan.size()), optimal) << "task " << t;
+      EXPECT_TRUE(Valid(task, r.plan)) << "task " << t;
+    }
+    if (optimal >= 0) ++solved;
+    if (optimal >= 3) ++long_plans;
+  }
+  // The property was exercised: solvable and unsolvable tasks, and plans of some length.
+  EXPECT_GT(solved, 20);
+  EXPECT_LT(solved, 140);
+  EXPECT_GT(long_plans, 5);
+}
+
+// A chain s0 -> s1 -> ... -> sn with the goal sn.
+pddl::GroundTask Chain(int n) {
+  TaskBuilder b;
+  for (int i = 0; i < n; ++i) {
+    b.Action("step" + std::to_string(i), {"s" + std::to_string(i)}, {"s" + std::to_string(i + 1)},
+             {"s" + std::to_string(i)});
+  }
+  b.Init({"s0"});
+  b.Goal({"s" + std::to_string(n)});
+  return b.task();
+}
+
+TEST(PlannerTest, ProvesThatNoPlanFitsTheBound) {
+  const pddl::GroundTask task = Chain(5);
+  EXPECT_EQ(InitialHmax(task), 5);
+  const PlanResult pruned = Plan(task, nullptr, {.max_length = 4});
+  EXPECT_EQ(pruned.summary.status, PlanStatus::kInfeasible);
+  EXPECT_EQ(pruned.summary.searched_length, 4);
+  EXPECT_EQ(pruned.summary.nodes_expanded, 0);  // h^max alone proves it
+  const PlanResult searched = Plan(task, nullptr, {.max_length = 4, .hmax_pruning = false});
+  EXPECT_EQ(searched.summary.status, PlanStatus::kInfeasible);
+  EXPECT_EQ(searched.summary.layers.size(), 5u);
+  EXPECT_GT(searched.summary.nodes_expanded, 0);
+  EXPECT_EQ(Plan(task, nullptr, {.max_length = 5}).plan.size(), 5u);
+}
+
+TEST(PlannerTest, NeverExtendsAnInconsistentPrefix) {
+  // Two ways: bad then finish (2 actions), or good1, good2, good3 (3 actions).
+  TaskBuilder b;
+  b.Action("bad", {"start"}, {"half"}, {"start"});
+  b.Action("finish", {"half"}, {"goal"}, {});
+  b.Action("good1", {"start"}, {"g1"}, {});
+  b.Action("good2", {"g1"}, {"g2"}, {});
+  b.Action("good3", {"g2"}, {"goal"}, {});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  ScriptedChecker checker(b.task());
+  checker.bad = {"bad"};
+  checker.feasible = {{"good1", "good2", "good3"}};
+  const PlanResult r = Plan(b.task(), &checker, {.max_length = 5});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  EXPECT_EQ(checker.Names(r.plan), (std::vector<std::string>{"good1", "good2", "good3"}));
+  EXPECT_GE(r.summary.prefixes_pruned, 1);
+  for (const auto& p : checker.prefixes_seen) {
+    const auto it = std::find(p.begin(), p.end(), "bad");
+    EXPECT_TRUE(it == p.end() || it + 1 == p.end()) << "a prefix extends bad";
+  }
+  for (const auto& p : checker.plans_seen) {
+    EXPECT_EQ(std::find(p.begin(), p.end(), "bad"), p.end()) << "a plan with bad was searched";
+  }
+}
+
+TEST(PlannerTest, RefutedPlanIsANoGoodForEveryExtension) {
+  // `a` reaches the goal; `noop` (symbolic) and `b` (geometric) keep it.
+  TaskBuilder b;
+  b.Action("a", {"start"}, {"goal"}, {"start"});
+  b.Action("noop", {"goal"}, {"tick"}, {});
+  b.Action("b", {"goal"}, {"tock"}, {});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  ScriptedChecker checker(b.task());
+  checker.symbolic = {"noop"};
+  const PlanResult r = Plan(b.task(), &checker, {.max_length = 3});
+  EXPECT_EQ(r.summary.status, PlanStatus::kInfeasible);
+  ASSERT_EQ(checker.plans_seen.size(), 1u);
+  EXPECT_EQ(checker.plans_seen[0], std::vector<std::string>{"a"});
+  EXPECT_EQ(r.summary.plans_rejected, 1);
+  EXPECT_GE(r.summary.plans_known, 2);  // [a, noop] and [a, b] in the next layer
+  for (const auto& p : checker.prefixes_seen) {
+    EXPECT_NE(p.back(), "noop") << "a prefix ending in a symbolic action was filtered";
+    EXPECT_EQ(p.size(), 1u) << "an extension of the refuted plan was filtered";
+  }
+}
+
+TEST(PlannerTest, CanonicalOrderSkipsPermutationsOfIndependentActions) {
+  TaskBuilder b;
+  for (const std::string x : {"x", "y", "z", "w"}) b.Action(x, {"start"}, {"got_" + x}, {});
+  b.Init({"start"});
+  b.Goal({"got_x", "got_y", "got_z", "got_w"});
+  ScriptedChecker with(b.task());
+  with.otherwise = PlanVerdict::kRejected;
+  const PlanResult reduced = Plan(b.task(), &with, {.max_length = 4});
+  ScriptedChecker without(b.task());
+  const PlanResult full =
+      Plan(b.task(), &without, {.max_length = 4, .partial_order_reduction = false});
+  EXPECT_EQ(reduced.summary.status, PlanStatus::kInfeasible);
+  EXPECT_EQ(full.summary.status, PlanStatus::kInfeasible);
+  // One order of the four actions instead of 4! = 24.
+  EXPECT_EQ(with.plans_seen.size(), 1u);
+  EXPECT_EQ(without.plans_seen.size(), 24u);
+  EXPECT_GT(reduced.summary.pruned_order, 0);
+  EXPECT_LT(reduced.summary.nodes_expanded, full.summary.nodes_expanded);
+}
+
+TEST(PlannerTest, ReportsUndecidedWhenASearchStopsAtALimit) {
+  const pddl::GroundTask task = Chain(2);
+  ScriptedChecker checker(task);
+  checker.otherwise = PlanVerdict::kUndecided;
+  const PlanResult r = Plan(task, &checker, {.max_length = 3});
+  EXPECT_EQ(r.summary.status, PlanStatus::kUndecided);
+  EXPECT_EQ(r.summary.plans_undecided, 1);
+}
+
+TEST(PlannerTest, StopsOnTheInterruptFlag) {
+  const pddl::GroundTask task = Chain(2);
+  ScriptedChecker checker(task);
+  std::atomic<bool> flag{false};
+  checker.interrupt_on_plan = &flag;
+  PlanOptions options{.max_length = 6};
+  options.interrupt = &flag;
+  const PlanResult r = Plan(task, &checker, options);
+  EXPECT_EQ(r.summary.status, PlanStatus::kInterrupted);
+  EXPECT_EQ(checker.plans_seen.size(), 1u);
+}
+
+// A checker whose every search takes longer than the loop's whole budget.
+class SlowChecker : public ScriptedChecker {
+ public:
+  using ScriptedChecker::ScriptedChecker;
+  PlanVerdict CheckPlan(std::span<const int> plan, double limit) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    return ScriptedChecker::CheckPlan(plan, limit);
+  }
+};
+
+TEST(PlannerTest, EndsWithTimeoutWhenTheTimeLimitRunsOut) {
+  TaskBuilder b;
+  for (const std::string x : {"x", "y", "z"}) b.Action(x, {"start"}, {"goal"}, {});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  SlowChecker checker(b.task());
+  const PlanResult r = Plan(b.task(), &checker, {.max_length = 2, .time_limit_s = 0.01});
+  EXPECT_EQ(r.summary.status, PlanStatus::kTimeout);
+  EXPECT_EQ(checker.plans_seen.size(), 1u);
+}
+
+TEST(PlannerTest, ValidateRefusesImpossibleOptions) {
+  EXPECT_THROW(PlanOptions{.max_length = -1}.Validate(), InputError);
+  EXPECT_THROW(PlanOptions{.time_limit_s = -1}.Validate(), InputError);
+  EXPECT_NO_THROW(PlanOptions{}.Validate());
+}
+
+}  // namespace
+}  // namespace ctamp::task
