@@ -80,7 +80,7 @@ TEST(DomainTest, DomainTextRoundTrips) {
 
 TEST(DomainTest, RefusesNamesThePlannerCannotHold) {
   std::string yaml =
-      "locations: {table: {position: [0.8, 0.0], size: [0.6, 1.5]}}\n"
+      "locations: {table: {position: [0.8, 0.0, 0.8], size: [0.6, 1.5]}}\n"
       "objects:\n"
       "  NAME: {kind: cup, radius: 0.04, height: 0.09, grasps: {top: {delta: 0.08, epsilon: "
       "0.01}}, location: table, orientation: Oz1, pose: {x: 0.6, y: 0.0, yaw_deg: 0}}\n";

@@ -100,7 +100,7 @@ class Searcher {
     s.bound = options_.max_length;
     State init(words_, 0);
     for (int atom : task_.init) Set(&init, atom);
-    const int h0 = Hmax(init);
+    const int h0 = options_.hmax_pruning ? Hmax(init) : 0;
     if (h0 < 0 || h0 > options_.max_length) {
       s.status = PlanStatus::kInfeasible;
       s.searched_length = options_.max_length;

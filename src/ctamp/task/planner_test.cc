@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <random>
 #include <set>
@@ -351,6 +352,26 @@ TEST(PlannerTest, EndsWithTimeoutWhenTheTimeLimitRunsOut) {
   const PlanResult r = Plan(b.task(), &checker, {.max_length = 2, .time_limit_s = 0.01});
   EXPECT_EQ(r.summary.status, PlanStatus::kTimeout);
   EXPECT_EQ(checker.plans_seen.size(), 1u);
+}
+
+// Classical planning without geometry: textbook Blocksworld (tests/data/pddl/) at the optimal
+// lengths the files state, and the plan is valid.
+TEST(PlannerTest, SolvesBlocksworldWithOptimalLength) {
+  const std::filesystem::path dir = std::filesystem::path(CTAMP_TEST_DATA_DIR) / "pddl";
+  const pddl::Domain domain = pddl::LoadDomain(dir / "blocksworld_domain.pddl");
+  for (const auto& [file, length] : std::vector<std::pair<std::string, int>>{
+           {"blocksworld_sussman.pddl", 6},
+           {"blocksworld_either_tower.pddl", 4},
+           {"blocksworld_reverse4.pddl", 8}}) {
+    const pddl::GroundTask task = pddl::Ground(domain, pddl::LoadProblem(dir / file, domain));
+    EXPECT_EQ(BfsLength(task, length), length) << file;
+    const PlanResult r = Plan(task, nullptr, {.max_length = 10});
+    ASSERT_EQ(r.summary.status, PlanStatus::kSolved) << file;
+    EXPECT_EQ(static_cast<int>(r.plan.size()), length) << file;
+    EXPECT_TRUE(Valid(task, r.plan)) << file;
+    const PlanResult short_bound = Plan(task, nullptr, {.max_length = length - 1});
+    EXPECT_EQ(short_bound.summary.status, PlanStatus::kInfeasible) << file;
+  }
 }
 
 TEST(PlannerTest, ValidateRefusesImpossibleOptions) {
