@@ -1,8 +1,10 @@
 # Filling the glass (§VII-C.2, §VIII Exp. 3) from a goal: the glass filled, the bottle still in
-# a hand. Pouring from where the glass stands is out of the right arm's reach, so the planner
-# has to find the six actions of data/sequences/fill_glass.txt: move the glass, move the left
-# arm away, pick the bottle, pour_prepare, pour. The scene is data/scenes/fill_glass.yaml.
-# `ctamp plan --scene fill_glass`. Format: docs/formats/scene.md, goals: docs/planning.md.
+# a hand. The scene is data/scenes/fill_glass.yaml with the glass moved far to the left (y 0.45)
+# and the bottle far to the right (y -0.50): the right arm, which alone reaches the bottle,
+# cannot pour into the glass where it stands, so the plan has to move the glass first with the
+# left arm, as the six actions of data/sequences/fill_glass.txt do (the geometry decides whether
+# the left arm must also move away). `ctamp plan --scene fill_glass`.
+# Format: docs/formats/scene.md, goals: docs/planning.md.
 name: fill_glass
 bodies:
   table:
@@ -23,7 +25,7 @@ objects:
       side: {delta: 0.07, epsilon: 0.045}
     location: table
     orientation: Oz1
-    pose: {x: 0.62, y: 0.30, yaw_deg: 0}
+    pose: {x: 0.62, y: 0.45, yaw_deg: 0}
   bottle:
     kind: bottle
     radius: 0.04
@@ -32,7 +34,7 @@ objects:
       side: {delta: 0.12, epsilon: 0.05}
     location: table
     orientation: Oz1
-    pose: {x: 0.62, y: -0.32, yaw_deg: 0}
+    pose: {x: 0.62, y: -0.50, yaw_deg: 0}
     # Before pouring, the right TCP (holding the bottle 0.12 m above its base) stands beside
     # the glass on its right (-y) and above its rim, so that turning the bottle 90 degrees
     # about x brings its mouth over the glass.

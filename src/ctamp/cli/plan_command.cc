@@ -108,7 +108,8 @@ class ProgressLine {
     if (drawn_ && now - last_ < std::chrono::milliseconds(100)) return;
     last_ = now;
     drawn_ = true;
-    std::fprintf(stderr, "\r\033[Kplan: length %d, %ld nodes, %d prefixes filtered, %d plans searched",
+    std::fprintf(stderr,
+                 "\r\033[Kplan: length %d, %ld nodes, %d prefixes filtered, %d plans searched",
                  p.length, p.nodes_expanded, p.prefixes_filtered, p.plans_searched);
     std::fflush(stderr);
   }
@@ -233,11 +234,13 @@ int RunPlan(PlanArgs& args) {
     args.plan.trace = [&](const task::PlanTraceEvent& e) {
       std::vector<std::string> steps;
       for (int a : e.actions) steps.push_back(pddl::PlanText(ground.actions[a]));
-      trace_file << nlohmann::json{{"what", e.what},       {"actions", steps},
-                                   {"verdict", e.verdict}, {"filtered", e.filtered},
+      trace_file << nlohmann::json{{"what", e.what},
+                                   {"actions", steps},
+                                   {"verdict", e.verdict},
+                                   {"filtered", e.filtered},
                                    {"time_s", e.time_s}}
                         .dump()
-                 << '\n';
+                 << std::endl;
     };
   }
   ProgressLine progress(!args.quiet && !args.json);
@@ -259,8 +262,8 @@ int RunPlan(PlanArgs& args) {
     MakeOutDir(args.out);
     WriteTextFile(fs::path(args.out) / "plan.pddl", PlanFileText(result.plan_text));
     if (result.sequence) {
-      std::string text = fmt::format("# A plan found by `ctamp plan` for {}.\n",
-                                     scene_file.filename().string());
+      std::string text =
+          fmt::format("# A plan found by `ctamp plan` for {}.\n", scene_file.filename().string());
       for (const Action& a : result.sequence->actions) text += a.text + '\n';
       WriteTextFile(fs::path(args.out) / "plan.txt", text);
       const SolutionContext context{.robot = &setup->robot,
@@ -287,8 +290,7 @@ int RunPlan(PlanArgs& args) {
 int RunPddl(const std::string& scene_arg, const std::string& goal, const std::string& out) {
   const fs::path scene_file = ResolveSceneOrProblem(scene_arg);
   const Scene scene = LoadScene(scene_file);
-  const pddl::Problem problem =
-      task::MakeProblem(scene, LoadGoalArg(goal, scene_file, scene));
+  const pddl::Problem problem = task::MakeProblem(scene, LoadGoalArg(goal, scene_file, scene));
   MakeOutDir(out);
   WriteTextFile(fs::path(out) / "domain.pddl", pddl::WriteDomain(task::MakeDomain()));
   WriteTextFile(fs::path(out) / "problem.pddl", pddl::WriteProblem(problem));
@@ -303,8 +305,9 @@ void AddPlanCommand(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* sub = app.add_subcommand(
       "plan", "Plan from a goal: task planning with the geometric reasoner in the loop");
-  sub->add_option("--scene", args->scene,
-                  "scene or problem YAML (with a goal: section), or a shipped problem or scene name");
+  sub->add_option(
+      "--scene", args->scene,
+      "scene or problem YAML (with a goal: section), or a shipped problem or scene name");
   sub->add_option("--goal", args->goal, "goal YAML (default: the scene's goal: section)");
   sub->add_option("--domain", args->domain, "PDDL domain (with --problem)");
   sub->add_option("--problem", args->problem,
@@ -336,7 +339,15 @@ void AddPlanCommand(CLI::App& app) {
   sub->add_option("--path-time-limit", args->search.path_time_limit_s,
                   "seconds for one path-planning call")
       ->capture_default_str();
-  sub->add_option("--maps", args->maps, "kinematic map file (default: the cache, built if missing)");
+  sub->add_option("--pick-samples", args->search.pick_samples, "grasp angles per pick")
+      ->capture_default_str();
+  sub->add_option("--place-samples", args->search.place_samples, "(x, y, θ) per place")
+      ->capture_default_str();
+  sub->add_option("--regrasp-samples", args->search.regrasp_samples,
+                  "(x, y, z, θ) per place_regrasp")
+      ->capture_default_str();
+  sub->add_option("--maps", args->maps,
+                  "kinematic map file (default: the cache, built if missing)");
   sub->add_option("--out", args->out,
                   "write DIR/plan.txt (a sequence), DIR/plan.pddl (plan-file form) and "
                   "DIR/solution.json");

@@ -70,9 +70,8 @@ int RunSolve(SolveArgs& args) {
     throw InputError("--sequence", 0, "", "give exactly one of --sequence and --plan");
   }
   const Sequence sequence =
-      args.plan.empty()
-          ? LoadSequence(ResolveDataFile(args.sequence, "sequences", ".txt"), scene)
-          : task::SequenceFromPlan(pddl::LoadPlan(args.plan), scene, args.plan);
+      args.plan.empty() ? LoadSequence(ResolveDataFile(args.sequence, "sequences", ".txt"), scene)
+                        : task::SequenceFromPlan(pddl::LoadPlan(args.plan), scene, args.plan);
   const RobotFiles files = args.robot.urdf.empty() && args.robot.profile.empty()
                                ? RobotFiles{}
                                : ResolveRobotFiles(args.robot);

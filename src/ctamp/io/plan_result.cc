@@ -51,7 +51,9 @@ nlohmann::json CandidatesResultToJson(const task::CandidatesResult& result) {
   for (const task::CandidateReport& c : result.candidates) {
     undecided = undecided || c.verdict == "undecided" || c.verdict == "interrupted";
   }
-  const char* outcome = result.solved_index >= 0 ? "solved" : undecided ? "undecided" : "infeasible";
+  const char* outcome = result.solved_index >= 0 ? "solved"
+                        : undecided              ? "undecided"
+                                                 : "infeasible";
   return {{"format", "ctamp-candidates-result"},
           {"version", 1},
           {"outcome", outcome},

@@ -19,9 +19,9 @@ namespace ctamp {
 nlohmann::json PlanResultToJson(const task::PlanSummary& summary,
                                 const std::vector<std::string>& plan);
 
-/// {"format": "ctamp-candidates-result", "version": 1, "outcome" ("solved", "infeasible" or "undecided"),
-/// "solved_index", "filtered", "time_s", "candidates": [{"file", "verdict", "culprit",
-/// "time_s"}]}.
+/// {"format": "ctamp-candidates-result", "version": 1, "outcome" ("solved", "infeasible" or
+/// "undecided"), "solved_index", "filtered", "time_s", "candidates": [{"file", "verdict",
+/// "culprit", "time_s"}]}.
 nlohmann::json CandidatesResultToJson(const task::CandidatesResult& result);
 
 }  // namespace ctamp

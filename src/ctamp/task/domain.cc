@@ -211,7 +211,8 @@ pddl::Problem MakeProblem(const Scene& scene, const Goal& goal) {
   }
   for (GraspType g : kAllGraspTypes) {
     for (Orientation o : kAllOrientations) {
-      if (GraspAllowed(g, o)) init.push_back(MakeAtom("allowed", {std::string(ToString(g)), PddlOrientation(o)}));
+      if (GraspAllowed(g, o))
+        init.push_back(MakeAtom("allowed", {std::string(ToString(g)), PddlOrientation(o)}));
     }
     for (GraspType h : kAllGraspTypes) {
       if (GraspsOpposite(g, h)) {
@@ -254,7 +255,8 @@ pddl::Problem MakeProblem(const Scene& scene, const Goal& goal) {
     switch (a.kind) {
       case GoalAtom::Kind::kOn:
         add_goal("on", {Lower(a.object), Lower(a.support)}, a.line);
-        if (a.orientation) add_goal("oriented", {Lower(a.object), PddlOrientation(*a.orientation)}, a.line);
+        if (a.orientation)
+          add_goal("oriented", {Lower(a.object), PddlOrientation(*a.orientation)}, a.line);
         break;
       case GoalAtom::Kind::kFilled:
         add_goal("filled", {Lower(a.object)}, a.line);
@@ -290,7 +292,11 @@ std::optional<std::string> SequenceLine(std::string_view name, const std::vector
   for (int i = 0; i < n; ++i) {
     const std::string& arg = args[i];
     line += ' ';
-    if (const auto o = ParseOrientation(arg.size() == 3 ? std::string(1, static_cast<char>(std::toupper(static_cast<unsigned char>(arg[0])))) + arg.substr(1) : arg)) {
+    if (const auto o = ParseOrientation(
+            arg.size() == 3 ? std::string(1, static_cast<char>(std::toupper(
+                                                 static_cast<unsigned char>(arg[0])))) +
+                                  arg.substr(1)
+                            : arg)) {
       line += ToString(*o);
     } else {
       line += SceneName(Lower(arg), scene);

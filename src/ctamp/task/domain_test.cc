@@ -47,8 +47,8 @@ TEST(DomainTest, SequenceLinesUseTheLanguageSpelling) {
             "pick left_hand top Oz1 cup1");
   EXPECT_EQ(SequenceLine("place", {"right_hand", "bottom", "tray", "oz2", "cup1"}, scene),
             "place right_hand bottom tray Oz2 cup1");
-  EXPECT_EQ(SequenceLine("pick_regrasp", {"right_hand", "bottom", "oy1", "cup1", "left_hand", "top"},
-                         scene),
+  EXPECT_EQ(SequenceLine("pick_regrasp",
+                         {"right_hand", "bottom", "oy1", "cup1", "left_hand", "top"}, scene),
             "pick_regrasp right_hand bottom Oy1 cup1");
   EXPECT_EQ(SequenceLine("cook", {"cup1"}, scene), std::nullopt);
   EXPECT_TRUE(IsGeometricAction("move_away"));
@@ -57,7 +57,8 @@ TEST(DomainTest, SequenceLinesUseTheLanguageSpelling) {
 
 TEST(DomainTest, GroundedRegraspProblemHoldsFig3AndNotTheImpossiblePlace) {
   const Scene scene = LoadScene(DataDir() / "scenes" / "regrasp.yaml");
-  const Goal goal = ParseGoal("goal:\n  - {object: cup1, on: tray, orientation: Oz2}\n", "g.yaml", scene);
+  const Goal goal =
+      ParseGoal("goal:\n  - {object: cup1, on: tray, orientation: Oz2}\n", "g.yaml", scene);
   const pddl::GroundTask task = pddl::Ground(MakeDomain(), MakeProblem(scene, goal));
   std::set<std::string> actions;
   for (const pddl::GroundAction& a : task.actions) actions.insert(pddl::PlanText(a));
@@ -91,8 +92,8 @@ TEST(DomainTest, RefusesNamesThePlannerCannotHold) {
   };
   const Goal none;
   EXPECT_NO_THROW(MakeProblem(with("Cup_1"), none));
-  EXPECT_THROW(MakeProblem(with("top"), none), InputError);     // a domain constant
-  EXPECT_THROW(MakeProblem(with("Table"), none), InputError);   // the location, up to case
+  EXPECT_THROW(MakeProblem(with("top"), none), InputError);       // a domain constant
+  EXPECT_THROW(MakeProblem(with("Table"), none), InputError);     // the location, up to case
   EXPECT_THROW(MakeProblem(with("\"1cup\""), none), InputError);  // not a PDDL name
 }
 

@@ -103,7 +103,9 @@ class GoalReader {
       const std::optional<Arm> a = arm == "left_hand"    ? std::optional(Arm::kLeft)
                                    : arm == "right_hand" ? std::optional(Arm::kRight)
                                                          : std::nullopt;
-      if (!a) Fail(node["away"], path + ".away", "unknown arm '" + arm + "'; expected left_hand or right_hand");
+      if (!a)
+        Fail(node["away"], path + ".away",
+             "unknown arm '" + arm + "'; expected left_hand or right_hand");
       atom.arm = *a;
     } else if (keys.contains("held")) {
       only({"held"}, "held");
@@ -115,7 +117,8 @@ class GoalReader {
       if (!keys.contains("on")) Fail(node, path + ".on", "missing: on which location or object");
       atom.object = Object(node["object"], path + ".object");
       atom.support = Scalar(node["on"], path + ".on");
-      if (scene_.FindLocation(atom.support) == nullptr && scene_.FindObject(atom.support) == nullptr) {
+      if (scene_.FindLocation(atom.support) == nullptr &&
+          scene_.FindObject(atom.support) == nullptr) {
         std::string list;
         for (const Location& l : scene_.locations) list += (list.empty() ? "" : ", ") + l.name;
         for (const MovableObject& o : scene_.objects) list += (list.empty() ? "" : ", ") + o.name;
@@ -173,7 +176,8 @@ class GoalReader {
           break;
       }
     }
-    if (held.size() > 2) Fail(std::next(held.begin(), 2)->second->line, "held", "two hands hold at most two objects");
+    if (held.size() > 2)
+      Fail(std::next(held.begin(), 2)->second->line, "held", "two hands hold at most two objects");
     for (const auto& [object, atom] : held) {
       if (rests.contains(object)) {
         Fail(atom->line, "held",
@@ -193,7 +197,8 @@ class GoalReader {
         if (!seen.insert(below->first).second) {
           Fail(atom->line, "on", "the stack goal through " + object + " is a cycle");
         }
-        if (orientation && below->second->orientation && *orientation != *below->second->orientation) {
+        if (orientation && below->second->orientation &&
+            *orientation != *below->second->orientation) {
           Fail(atom->line, "orientation",
                "a stacked object takes the orientation of the one below: " + object + " in " +
                    std::string(ToString(*orientation)) + " but " + below->first + " in " +

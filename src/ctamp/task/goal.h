@@ -28,8 +28,8 @@ struct GoalAtom {
     kHeld,    ///< `{held: O}`: O ends in a hand (otherwise every object must end resting)
   };
   Kind kind = Kind::kOn;
-  std::string object;  ///< kOn, kFilled (the recipient), kHeld
-  std::string support;  ///< kOn: a location or an object of the scene
+  std::string object;                      ///< kOn, kFilled (the recipient), kHeld
+  std::string support;                     ///< kOn: a location or an object of the scene
   std::optional<Orientation> orientation;  ///< kOn; nullopt: any
   Arm arm = Arm::kLeft;                    ///< kAway
   int line = 0;                            ///< 1-based line in the file

@@ -101,19 +101,25 @@ TEST(GoalTest, NamesFileLineAndFieldOfUnknownNames) {
 
 TEST(GoalTest, RefusesContradictions) {
   // Two resting places for one object.
-  const InputError two = ErrorOf("goal:\n  - {object: cup1, on: tray}\n  - {object: cup1, on: table}\n");
+  const InputError two =
+      ErrorOf("goal:\n  - {object: cup1, on: tray}\n  - {object: cup1, on: table}\n");
   EXPECT_EQ(two.line(), 3);
   EXPECT_NE(std::string(two.what()).find("line 2"), std::string::npos);
   // On itself, on a non-stackable object, two objects on one, a cycle.
   EXPECT_EQ(ErrorOf("goal:\n  - {object: cup1, on: cup1}\n").field(), "on");
-  EXPECT_NE(std::string(ErrorOf("goal:\n  - {object: cup1, on: glass}\n").what()).find("not stackable"),
-            std::string::npos);
-  EXPECT_NE(std::string(ErrorOf("goal:\n  - {object: cup2, on: cup1}\n  - {object: glass, on: cup1}\n").what())
-                .find("already"),
-            std::string::npos);
-  EXPECT_NE(std::string(ErrorOf("goal:\n  - {object: cup2, on: cup1}\n  - {object: cup1, on: cup2}\n").what())
-                .find("cycle"),
-            std::string::npos);
+  EXPECT_NE(
+      std::string(ErrorOf("goal:\n  - {object: cup1, on: glass}\n").what()).find("not stackable"),
+      std::string::npos);
+  EXPECT_NE(
+      std::string(
+          ErrorOf("goal:\n  - {object: cup2, on: cup1}\n  - {object: glass, on: cup1}\n").what())
+          .find("already"),
+      std::string::npos);
+  EXPECT_NE(
+      std::string(
+          ErrorOf("goal:\n  - {object: cup2, on: cup1}\n  - {object: cup1, on: cup2}\n").what())
+          .find("cycle"),
+      std::string::npos);
   // Stacked orientations that differ, held and resting.
   EXPECT_EQ(ErrorOf("goal:\n  - {object: cup2, on: cup1, orientation: Oz1}\n"
                     "  - {object: cup1, on: tray, orientation: Oz2}\n")

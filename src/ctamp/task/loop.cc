@@ -190,7 +190,8 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
   };
   // Map every candidate first, so that a malformed one is reported before any search.
   std::vector<Sequence> sequences;
-  for (const Candidate& c : candidates) sequences.push_back(SequenceFromPlan(c.steps, scene, c.file));
+  for (const Candidate& c : candidates)
+    sequences.push_back(SequenceFromPlan(c.steps, scene, c.file));
   const bool saf = options.search.algorithm == Algorithm::kSaf;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Clock::time_point t = Clock::now();

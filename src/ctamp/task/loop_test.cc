@@ -38,7 +38,10 @@ LoopOptions Options(int max_length) {
 
 TEST(LoopTest, RegraspsWhenTheTrayIsOutOfTheLeftArmsReach) {
   const Problem p = LoadProblem("regrasp_tray");
-  const LoopResult r = RunPlanningLoop(p.task, p.scene, e2e::SharedSetup(), Options(4));
+  LoopOptions options = Options(4);
+  // One candidate's exhaustive search takes long on the coarse maps; it becomes undecided.
+  options.plan.plan_time_limit_s = 5;
+  const LoopResult r = RunPlanningLoop(p.task, p.scene, e2e::SharedSetup(), options);
   ASSERT_EQ(r.plan.summary.status, PlanStatus::kSolved) << r.plan.summary.message;
   ASSERT_EQ(r.plan_text.size(), 4u);
   ASSERT_TRUE(r.sequence.has_value());

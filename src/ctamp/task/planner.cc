@@ -60,10 +60,10 @@ struct Op {
 
 /// The outcome of visiting a subtree.
 struct Visit {
-  bool found = false;      ///< an executable plan: unwind
-  bool stop = false;       ///< time limit or interrupt: unwind
-  bool goal_seen = false;  ///< some goal state lies in the subtree (symbolically)
-  bool geo_pruned = false; ///< part of the subtree was cut by the geometry
+  bool found = false;       ///< an executable plan: unwind
+  bool stop = false;        ///< time limit or interrupt: unwind
+  bool goal_seen = false;   ///< some goal state lies in the subtree (symbolically)
+  bool geo_pruned = false;  ///< part of the subtree was cut by the geometry
 };
 
 class Searcher {
@@ -105,9 +105,10 @@ class Searcher {
       s.status = PlanStatus::kInfeasible;
       s.searched_length = options_.max_length;
       s.message = h0 < 0 ? "the goal is unreachable even ignoring deletes"
-                         : fmt::format("every plan needs at least {} actions (h^max), more than "
-                                       "the bound {}",
-                                       h0, options_.max_length);
+                         : fmt::format(
+                               "every plan needs at least {} actions (h^max), more than "
+                               "the bound {}",
+                               h0, options_.max_length);
       return Finish();
     }
     for (int length = options_.hmax_pruning ? h0 : 0; length <= options_.max_length; ++length) {
@@ -143,9 +144,10 @@ class Searcher {
     }
     s.status = undecided_ ? PlanStatus::kUndecided : PlanStatus::kInfeasible;
     s.message = undecided_
-                    ? fmt::format("no plan up to {} actions was executable, but the search of "
-                                  "{} candidate(s) stopped at a limit",
-                                  options_.max_length, s.plans_undecided)
+                    ? fmt::format(
+                          "no plan up to {} actions was executable, but the search of "
+                          "{} candidate(s) stopped at a limit",
+                          options_.max_length, s.plans_undecided)
                     : fmt::format("no executable plan of up to {} actions", options_.max_length);
     return Finish();
   }
@@ -272,8 +274,11 @@ class Searcher {
 
   void Trace(const char* what, const std::string& verdict, bool filtered, double time_s) {
     if (options_.trace) {
-      options_.trace(PlanTraceEvent{
-          .what = what, .actions = path_, .verdict = verdict, .filtered = filtered, .time_s = time_s});
+      options_.trace(PlanTraceEvent{.what = what,
+                                    .actions = path_,
+                                    .verdict = verdict,
+                                    .filtered = filtered,
+                                    .time_s = time_s});
     }
   }
 

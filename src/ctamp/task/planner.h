@@ -67,10 +67,10 @@ struct PlanProgress {
 
 /// One line of the trace: a prefix or plan and what the geometry said.
 struct PlanTraceEvent {
-  std::string what;                ///< "prefix" or "plan"
-  std::vector<int> actions;        ///< indices into GroundTask::actions
-  std::string verdict;             ///< "consistent", "inconsistent", "solved", ...
-  bool filtered = false;           ///< prefix: a filtering ran (false: from memory)
+  std::string what;          ///< "prefix" or "plan"
+  std::vector<int> actions;  ///< indices into GroundTask::actions
+  std::string verdict;       ///< "consistent", "inconsistent", "solved", ...
+  bool filtered = false;     ///< prefix: a filtering ran (false: from memory)
   double time_s = 0;
 };
 
@@ -118,9 +118,9 @@ struct PlanSummary {
   int searched_length = 0;  ///< every plan up to this length was decided (or refuted)
   long nodes_expanded = 0;  ///< task nodes whose successors were generated
   long nodes_generated = 0;
-  long pruned_hmax = 0;     ///< successors cut by h^max
-  long pruned_order = 0;    ///< successors skipped by the canonical order
-  long pruned_dead_end = 0; ///< successors cut by the dead-end memory
+  long pruned_hmax = 0;       ///< successors cut by h^max
+  long pruned_order = 0;      ///< successors skipped by the canonical order
+  long pruned_dead_end = 0;   ///< successors cut by the dead-end memory
   int prefixes_checked = 0;   ///< prefixes given to the checker
   int prefixes_filtered = 0;  ///< of which filtered (the rest answered from memory)
   int prefixes_pruned = 0;    ///< of which inconsistent: their extensions were never built
@@ -131,9 +131,9 @@ struct PlanSummary {
   int plans_known = 0;        ///< candidates answered by a no-good or an earlier verdict
   std::vector<LayerStats> layers;
   double time_s = 0;
-  double task_time_s = 0;      ///< in the symbolic search itself
-  double filter_time_s = 0;    ///< in CheckPrefix
-  double search_time_s = 0;    ///< in CheckPlan
+  double task_time_s = 0;    ///< in the symbolic search itself
+  double filter_time_s = 0;  ///< in CheckPrefix
+  double search_time_s = 0;  ///< in CheckPlan
 
   /// Share of the geometric refutations that needed no geometric search:
   /// prefixes_pruned / (prefixes_pruned + plans_rejected + plans_undecided); 0 when none.
@@ -151,7 +151,8 @@ struct PlanResult {
 /// Plans from the task's initial state to its goal. With `checker` null the planning is purely
 /// symbolic (a classical planner: the first plan found is of optimal length).
 /// @throws InputError for invalid options; whatever the checker throws.
-PlanResult Plan(const pddl::GroundTask& task, GeometricChecker* checker, const PlanOptions& options);
+PlanResult Plan(const pddl::GroundTask& task, GeometricChecker* checker,
+                const PlanOptions& options);
 
 /// h^max of the initial state (admissible estimate of the plan length), for tests and reports;
 /// -1 when the goal is unreachable even without deletes.

@@ -155,7 +155,9 @@ class ScriptedChecker : public GeometricChecker {
   std::vector<std::vector<std::string>> prefixes_seen;
   std::vector<std::vector<std::string>> plans_seen;
 
-  bool IsGeometric(int action) const override { return !symbolic.contains(task_.actions[action].name); }
+  bool IsGeometric(int action) const override {
+    return !symbolic.contains(task_.actions[action].name);
+  }
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override {
     *filtered = true;
     prefixes_seen.push_back(Names(prefix));
@@ -359,10 +361,10 @@ TEST(PlannerTest, EndsWithTimeoutWhenTheTimeLimitRunsOut) {
 TEST(PlannerTest, SolvesBlocksworldWithOptimalLength) {
   const std::filesystem::path dir = std::filesystem::path(CTAMP_TEST_DATA_DIR) / "pddl";
   const pddl::Domain domain = pddl::LoadDomain(dir / "blocksworld_domain.pddl");
-  for (const auto& [file, length] : std::vector<std::pair<std::string, int>>{
-           {"blocksworld_sussman.pddl", 6},
-           {"blocksworld_either_tower.pddl", 4},
-           {"blocksworld_reverse4.pddl", 8}}) {
+  for (const auto& [file, length] :
+       std::vector<std::pair<std::string, int>>{{"blocksworld_sussman.pddl", 6},
+                                                {"blocksworld_either_tower.pddl", 4},
+                                                {"blocksworld_reverse4.pddl", 8}}) {
     const pddl::GroundTask task = pddl::Ground(domain, pddl::LoadProblem(dir / file, domain));
     EXPECT_EQ(BfsLength(task, length), length) << file;
     const PlanResult r = Plan(task, nullptr, {.max_length = 10});

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The task-planning loop with SAF (and prefix filtering) against the loop with DFS (no filter) on
+# the shipped problems, same bound and limits: one markdown row per run (docs/RESULTS.md, "The
+# task-planning loop"). Usage: scripts/plan_benchmark.sh [ctamp binary] [extra plan options...]
+set -u
+ctamp=${1:-build/ctamp}
+shift || true
+problems=${PROBLEMS:-"regrasp_reachable regrasp_tray regrasp_upside_down unreachable fill_glass tower_shelf stack_three"}
+echo "| problem | loop | outcome | length | time s | candidates | plans searched | prefixes filtered | prefixes pruned | rejected without search |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+for p in $problems; do
+  for algorithm in saf dfs; do
+    "$ctamp" plan --scene "$p" --algorithm "$algorithm" --json --quiet "$@" >/tmp/plan_benchmark.json 2>/dev/null
+    python3 - "$p" "$algorithm" <<'PY'
+import json, sys
+j = json.load(open('/tmp/plan_benchmark.json'))
+print(f"| {sys.argv[1]} | {sys.argv[2]} | {j['outcome']} | {j['length'] if j['outcome'] == 'solved' else '-'} | "
+      f"{j['time_s']:.2f} | {j['candidates']} | {j['plans_searched']} | {j['prefixes_filtered']} | "
+      f"{j['prefixes_pruned']} | {100 * j['rejected_without_search']:.0f}% |")
+PY
+  done
+done
