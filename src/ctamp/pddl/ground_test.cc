@@ -5,6 +5,8 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -247,6 +249,18 @@ TEST(GroundTest, StaticAndEqualityGoalsAreDecidedAtGroundingTime) {
   EXPECT_EQ(ShortestPlanLength(f), 2);
 }
 
+TEST(GroundTest, ActionsWithoutParametersGroundOnce) {
+  const GroundTask task = GroundText(
+      "(define (domain z) (:constants a) (:predicates (on) (s ?x))"
+      " (:action switch :parameters () :precondition (and (not (on)) (s a)) :effect (on))"
+      " (:action never :parameters () :precondition (not (s a)) :effect (on)))",
+      "(define (problem p) (:domain z) (:init (s a)) (:goal (on)))");
+  ASSERT_EQ(task.actions.size(), 1u);  // never: its static precondition is false
+  EXPECT_EQ(PlanText(task.actions[0]), "(switch)");
+  EXPECT_THAT(Atoms(task, task.actions[0].pre_neg), ElementsAre("(on)"));
+  EXPECT_EQ(ShortestPlanLength(task), 1);
+}
+
 // A pick-and-place domain in the untyped STRIPS style, where unary static predicates stand for
 // types: with every parameter ranging over all 30 objects, the cross product is 30^5 per
 // schema; the grounder's work must follow the static facts instead.
@@ -303,15 +317,157 @@ TEST(GroundTest, ThirtyObjectsGroundByFollowingStaticFactsNotTheCrossProduct) {
   EXPECT_EQ(summary.unreachable_actions, 2 * 13 * 8 * 5);
   // at: 8 cups x 11 places in o1; holding: 2 arms x 8 cups x 2 grasps; empty 2; free 11.
   EXPECT_EQ(task.atoms.size(), 88u + 32 + 2 + 11);
-  // The cross product is 2 x 30^5 = 48.6 million bindings; binding parameter by parameter with
-  // the static literals checked early visits under 10 thousand.
-  EXPECT_LT(summary.bindings_visited, 10000);
-  EXPECT_GT(summary.bindings_visited, 2 * 30);
+  // The cross product is 2 x 30^5 = 48.6 million bindings. Bound one parameter at a time, each
+  // static literal checked as soon as it can be, a schema visits 30 arms (2 pass), 2 x 30
+  // places (13 pass reaches), 13 x 30 grasps (39 pass), 39 x 30 orientations (91 pass
+  // allows), 91 x 30 cups (728 pass): 4380.
+  EXPECT_EQ(summary.bindings_visited, 2 * (30 + 2 * 30 + 13 * 30 + 39 * 30 + 91 * 30));
   const GroundAction* pick = Find(task, "(pick left top o1 c1 l1)");
   ASSERT_NE(pick, nullptr);
   EXPECT_THAT(Atoms(task, pick->pre), ElementsAre("(at c1 l1 o1)", "(empty left)"));
   EXPECT_EQ(Find(task, "(pick right top o1 c1 l1)"), nullptr);  // the right arm misses l1
   EXPECT_EQ(Find(task, "(pick left side o1 c1 l1)"), nullptr);  // side grasps forbid o1
+}
+
+// The state space read straight from the schemas, without grounding: in each state, every
+// binding of every schema's parameters to objects of their types, each precondition disjunct
+// evaluated on the state (static atoms included) and equality. States are sets of atom texts.
+class LiftedSpace {
+ public:
+  LiftedSpace(const Domain& d, const Problem& p) : d_(d) {
+    for (const TypedName& t : d.types) parent_[t.name] = t.type;
+    objects_ = d.constants;
+    objects_.insert(objects_.end(), p.objects.begin(), p.objects.end());
+    for (const Atom& a : p.init) init_.insert(Text(a, {}));
+    goal_ = p.goal;
+  }
+
+  // Breadth-first: the number of reachable states and the length of a shortest plan (-1: none).
+  std::pair<int, int> Explore() const {
+    std::map<std::set<std::string>, int> depth = {{init_, 0}};
+    std::deque<std::set<std::string>> queue = {init_};
+    int shortest = -1;
+    while (!queue.empty()) {
+      const std::set<std::string> s = queue.front();
+      queue.pop_front();
+      if (shortest < 0 && Holds(goal_, s, {})) shortest = depth[s];
+      for (const ActionSchema& a : d_.actions) {
+        std::map<std::string, std::string> binding;
+        Bindings(a, 0, &binding, [&] {
+          if (!Holds(a.precondition, s, binding)) return;
+          std::set<std::string> next = s;
+          for (const Literal& l : a.effect) {
+            if (l.negated) next.erase(Text(l.atom, binding));
+          }
+          for (const Literal& l : a.effect) {
+            if (!l.negated) next.insert(Text(l.atom, binding));
+          }
+          if (depth.emplace(next, depth[s] + 1).second) queue.push_back(next);
+        });
+      }
+    }
+    return {static_cast<int>(depth.size()), shortest};
+  }
+
+ private:
+  static std::string Text(const Atom& a, const std::map<std::string, std::string>& binding) {
+    std::string out = "(" + a.predicate;
+    for (const std::string& x : a.args) out += " " + (binding.count(x) ? binding.at(x) : x);
+    return out + ")";
+  }
+
+  bool Holds(const std::vector<Conjunction>& dnf, const std::set<std::string>& s,
+             const std::map<std::string, std::string>& binding) const {
+    return std::any_of(dnf.begin(), dnf.end(), [&](const Conjunction& c) {
+      return std::all_of(c.begin(), c.end(), [&](const Literal& l) {
+        bool value;
+        if (l.atom.predicate == "=") {
+          auto arg = [&](const std::string& x) { return binding.count(x) ? binding.at(x) : x; };
+          value = arg(l.atom.args[0]) == arg(l.atom.args[1]);
+        } else {
+          value = s.count(Text(l.atom, binding)) > 0;
+        }
+        return value != l.negated;
+      });
+    });
+  }
+
+  bool IsA(std::string type, const std::string& ancestor) const {
+    while (true) {
+      if (type == ancestor) return true;
+      if (!parent_.count(type)) return false;
+      type = parent_.at(type);
+    }
+  }
+
+  template <class F>
+  void Bindings(const ActionSchema& a, std::size_t i, std::map<std::string, std::string>* binding,
+                const F& f) const {
+    if (i == a.params.size()) {
+      f();
+      return;
+    }
+    for (const TypedName& o : objects_) {
+      if (!IsA(o.type, a.params[i].type)) continue;
+      (*binding)[a.params[i].name] = o.name;
+      Bindings(a, i + 1, binding, f);
+    }
+  }
+
+  const Domain& d_;
+  std::map<std::string, std::string> parent_;
+  std::vector<TypedName> objects_;
+  std::set<std::string> init_;
+  std::vector<Conjunction> goal_;
+};
+
+// The number of states reachable in the ground task, and a shortest plan's length.
+std::pair<int, int> ExploreGround(const GroundTask& task) {
+  std::map<State, int> depth = {{task.init, 0}};
+  std::deque<State> queue = {task.init};
+  int shortest = -1;
+  while (!queue.empty()) {
+    const State s = queue.front();
+    queue.pop_front();
+    if (shortest < 0 && Satisfies(task, s)) shortest = depth[s];
+    for (const GroundAction& a : task.actions) {
+      if (!Applicable(a, s)) continue;
+      State next = Apply(a, s);
+      if (depth.emplace(next, depth[s] + 1).second) queue.push_back(std::move(next));
+    }
+  }
+  return {static_cast<int>(depth.size()), shortest};
+}
+
+TEST(GroundTest, GroundingKeepsTheStateSpaceOfRandomRoomProblems) {
+  const Domain d = LoadDomain(kPddl / "rooms_domain.pddl");
+  std::mt19937 rng(7);
+  const std::vector<std::string> places = {"hall", "r1", "r2", "r3", "r4"};
+  int solvable = 0, unsolvable = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::string init = " (at " + places[std::uniform_int_distribution<int>(0, 4)(rng)] + ")";
+    for (const std::string& a : places) {
+      for (const std::string& b : places) {
+        if (std::bernoulli_distribution(0.35)(rng)) init += " (door " + a + " " + b + ")";
+      }
+      if (a != "hall" && std::bernoulli_distribution(0.2)(rng)) init += " (lit " + a + ")";
+    }
+    const std::string room = places[std::uniform_int_distribution<int>(1, 4)(rng)];
+    const std::string other = places[std::uniform_int_distribution<int>(1, 4)(rng)];
+    const std::string goal = "(or (and (visited " + room + ") (not (lit " + other +
+                             "))) (and (at hall) (lit " + room + ") (lit " + other + ")))";
+    const Problem p = ParseProblem(
+        "(define (problem r) (:domain rooms) (:objects r1 r2 r3 r4 -"
+        " room) (:init" +
+            init + ") (:goal " + goal + "))",
+        "r.pddl", d);
+    const std::pair<int, int> lifted = LiftedSpace(d, p).Explore();
+    const std::pair<int, int> ground = ExploreGround(Ground(d, p));
+    ASSERT_EQ(ground, lifted) << init << " goal " << goal;
+    (lifted.second >= 0 ? solvable : unsolvable) += 1;
+  }
+  EXPECT_GT(solvable, 10);
+  EXPECT_GT(unsolvable, 3);
 }
 
 }  // namespace
