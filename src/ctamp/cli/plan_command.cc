@@ -48,7 +48,7 @@ struct PlanArgs {
   bool no_prefix_filter = false;
   bool no_reduction = false;
   bool quiet = false;
-  task::PlanOptions plan{.max_length = 8};
+  task::PlanOptions plan;
   SearchOptions search;
 };
 

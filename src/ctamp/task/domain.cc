@@ -31,7 +31,9 @@ Eigen::Vector3d HandDirection(GraspType g, double theta) {
 
 double SampleAngle(int i) { return 2 * std::numbers::pi * i / kAngleSamples; }
 
-// The domain, written as the PDDL a user would write; MakeDomain parses it once. Rules and their
+// The domain, written as the PDDL a user would write; MakeDomain parses it once. Ground actions
+// come in the order of the constants, and the planner tries them in that order: upright and
+// upside-down orientations first, as most tasks keep objects standing. Rules and their
 // reasons: docs/planning.md. Extra trailing parameters of the ctamp kinds (pick's support,
 // pick_regrasp's giving arm and grasp) only feed the symbolic effects; SequenceLine drops them.
 constexpr std::string_view kDomainText = R"((define (domain ctamp)
@@ -40,7 +42,7 @@ constexpr std::string_view kDomainText = R"((define (domain ctamp)
           location movable - support)
   (:constants left_hand right_hand - arm
               top side bottom - grasp
-              ox1 ox2 oy1 oy2 oz1 oz2 - orientation)
+              oz1 oz2 ox1 ox2 oy1 oy2 - orientation)
   (:predicates
     (on ?x - movable ?s - support)
     (oriented ?x - movable ?o - orientation)

@@ -77,7 +77,7 @@ struct PlanTraceEvent {
 /// Options of Plan.
 struct PlanOptions {
   /// The bound: plans of at most this many actions are searched, completely. >= 0.
-  int max_length = 10;
+  int max_length = 8;
   /// Ask the checker about every prefix that ends in a geometric action.
   bool prefix_filter = true;
   /// Visit only one order of adjacent independent actions (docs/planning.md).
