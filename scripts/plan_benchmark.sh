@@ -5,15 +5,17 @@
 set -u
 ctamp=${1:-build/ctamp}
 shift || true
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
 problems=${PROBLEMS:-"regrasp_reachable regrasp_tray regrasp_upside_down unreachable fill_glass tower_shelf stack_three"}
 echo "| problem | loop | outcome | length | time s | candidates | plans searched | prefixes filtered | prefixes pruned | rejected without search |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for p in $problems; do
   for algorithm in saf dfs; do
-    "$ctamp" plan --scene "$p" --algorithm "$algorithm" --json --quiet "$@" >/tmp/plan_benchmark.json 2>/dev/null
-    python3 - "$p" "$algorithm" <<'PY'
+    "$ctamp" plan --scene "$p" --algorithm "$algorithm" --json --quiet "$@" >"$out" 2>/dev/null
+    python3 - "$p" "$algorithm" "$out" <<'PY'
 import json, sys
-j = json.load(open('/tmp/plan_benchmark.json'))
+j = json.load(open(sys.argv[3]))
 print(f"| {sys.argv[1]} | {sys.argv[2]} | {j['outcome']} | {j['length'] if j['outcome'] == 'solved' else '-'} | "
       f"{j['time_s']:.2f} | {j['candidates']} | {j['plans_searched']} | {j['prefixes_filtered']} | "
       f"{j['prefixes_pruned']} | {100 * j['rejected_without_search']:.0f}% |")
