@@ -16,7 +16,9 @@
 #include "ctamp/io/results.h"
 #include "ctamp/io/solution.h"
 #include "ctamp/problem/problem.h"
+#include "ctamp/pddl/pddl.h"
 #include "ctamp/reasoner/reasoner.h"
+#include "ctamp/task/domain.h"
 
 namespace ctamp::cli {
 namespace {
@@ -24,6 +26,7 @@ namespace {
 struct SolveArgs {
   RobotFiles robot;
   ProblemSpec problem;
+  std::string plan;  ///< a plan file instead of problem.sequence
   std::string maps;
   std::string algorithm = "saf";
   std::string planner = "rrtconnect";
@@ -51,9 +54,14 @@ int RunSolve(SolveArgs& args) {
     throw InputError("--path-checks", 0, "path_checks",
                      fmt::format("must be >= 0, got {}", args.path_checks));
   }
+  if (args.problem.sequence.empty() == args.plan.empty()) {
+    throw InputError("--sequence", 0, "", "give exactly one of --sequence and --plan");
+  }
   const Problem problem = LoadProblem(args.problem);
   const Scene& scene = problem.scene;
-  const Sequence& sequence = *problem.sequence;
+  const Sequence sequence =
+      args.plan.empty() ? *problem.sequence
+                        : task::SequenceFromPlan(pddl::LoadPlan(args.plan), scene, args.plan);
   const RobotFiles files = ResolveRobotFiles(args.robot);
   KinmapOptions kinmap;
   kinmap.interrupt = &InterruptFlag();
@@ -122,7 +130,11 @@ void AddSolveCommand(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* sub = app.add_subcommand(
       "solve", "Instantiate a sequence: grasps, placements, configurations and paths");
-  AddProblemOptions(sub, &args->problem, /*with_sequence=*/true, /*required=*/true);
+  AddProblemOptions(sub, &args->problem, /*with_sequence=*/true, /*required=*/false);
+  sub->get_option("--scene")->required();
+  sub->add_option("--plan", args->plan,
+                  "instead of --sequence: a plan file in planner output form, "
+                  "`(pick left_hand top oz1 cup1)` per line (docs/planning.md)");
   sub->add_option("--algorithm", args->algorithm, "saf (SearchAndFilter) or dfs")
       ->capture_default_str();
   sub->add_option("--planner", args->planner, "rrtconnect (OMPL RRTConnect) or rrt (OMPL RRT)")
