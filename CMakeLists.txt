@@ -70,6 +70,9 @@ if(CTAMP_BUILD_TESTS)
     add_test(NAME style.clang_format COMMAND ${CMAKE_COMMAND} -E env
       CLANG_FORMAT=${CTAMP_CLANG_FORMAT} bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
   endif()
+  # The docs stand alone: no citation of files outside the repository, no broken link.
+  add_test(NAME docs.links COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_docs.py
+    ${PROJECT_SOURCE_DIR})
 endif()
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ctamp)

@@ -1,6 +1,6 @@
 #pragma once
 
-// The three tiers of failure (STYLE.md):
+// The three tiers of failure (docs/ARCHITECTURE.md):
 //  1. the caller broke a contract (bad file, bad option): throw InputError;
 //  2. our own invariant broke: CTAMP_DEMAND aborts with a message;
 //  3. an expected outcome (no IK, LP infeasible, timeout): a status value, not this file.

@@ -2,7 +2,7 @@
 
 // The constraint network of §V and §VI: variables, linear rows and kinematic constraints,
 // built once from a sequence and never modified (the model); the domains that filtering and
-// search narrow are separate values (Domain, DomainList). See STYLE.md, model/data split.
+// search narrow are separate values (Domain, DomainList). See docs/ARCHITECTURE.md, model and data.
 
 #include <array>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 
-// The conservativeness check of the kinematic maps (DESIGN.md "Conservative means
-// conservative"): random TCP poses tested with the exact IK; every feasible pose must lie inside
+// The conservativeness check of the kinematic maps (docs/INTERPRETATIONS.md
+// "Conservative means conservative"): random TCP poses tested with the exact IK; every feasible pose must lie inside
 // its cell's arc and inside the planes Linearize returns for a box containing it.
 
 #include <array>

@@ -1,7 +1,7 @@
 #pragma once
 
 // The covering arc of a cell's feasible angles and the unwrapping of the arcs across the grid
-// (§V-E; DESIGN.md "Kinematic maps"). Angles are sampled at gamma_k = -π + k * step,
+// (§V-E; docs/INTERPRETATIONS.md "Kinematic maps"). Angles are sampled at gamma_k = -π + k * step,
 // k = 0 .. n-1, step = 2π / n.
 
 #include <Eigen/Core>

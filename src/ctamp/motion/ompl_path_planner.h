@@ -1,7 +1,7 @@
 #pragma once
 
 // PathPlanner on OMPL 1.5: RRTConnect (default) or RRT in the moving arm's 7-D joint space,
-// with validity through a CollisionChecker. Paper §VIII-B; DESIGN.md "motion".
+// with validity through a CollisionChecker. Paper §VIII-B; docs/motion.md.
 
 #include <cstdint>
 #include <string_view>

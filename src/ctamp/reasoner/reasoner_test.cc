@@ -66,7 +66,7 @@ TEST_P(TaskTest, DfsAndSafBothSolveWithValidPlans) {
   ASSERT_EQ(saf.result.summary.outcome, SearchOutcome::kSolved) << saf.result.summary.BriefReport();
   ExpectValidPlan(task, dfs.result);
   ExpectValidPlan(task, saf.result);
-  // SAF's tree is a subtree of DFS's (history-independent randomness, DESIGN.md).
+  // SAF's tree is a subtree of DFS's (history-independent randomness, docs/INTERPRETATIONS.md).
   EXPECT_LE(saf.result.summary.configs, dfs.result.summary.configs);
   EXPECT_GT(saf.num_variables, 0);
 }

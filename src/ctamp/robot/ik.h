@@ -1,7 +1,7 @@
 #pragma once
 
 // Inverse kinematics of one arm for a TCP pose in the world frame. A small backend interface
-// (STYLE.md) so that the search runs on scripted fakes in tests.
+// (docs/ARCHITECTURE.md) so that the search runs on scripted fakes in tests.
 
 #include <Eigen/Geometry>
 #include <memory>

@@ -19,7 +19,7 @@ const std::filesystem::path kUrdf = kRobots / "justin_torso.urdf";
 const std::filesystem::path kProfile = kRobots / "justin_torso.profile.yaml";
 
 constexpr double kDeg = M_PI / 180.0;
-// Distances of the default robot (DESIGN.md "Robot").
+// Distances of the default robot (docs/INTERPRETATIONS.md "Robot").
 constexpr double kTcpFromShoulder = 0.40 + 0.39 + 0.118 + 0.10;
 
 // The left shoulder and the left arm's base z axis (out of the torso, tilted 30° down).

@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kPi = M_PI;
 constexpr double kTwoPi = 2.0 * M_PI;
-// Slack on tangent roots and on the wrist-distance test (DESIGN.md pitfall 5).
+// Slack on tangent roots and on the wrist-distance test (docs/INTERPRETATIONS.md "Analytic IK", 5).
 constexpr double kRootSlack = 1e-12;
 
 inline double Wrap(double a) {
@@ -441,8 +441,8 @@ bool AnalyticSrsIk::MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d
   b->elbow = elbow;
   b->q4 = q4;
   // Reference shoulder rotation R0 = Rz(q1) Ry(q2) (q3 = 0) taking the elbow-bent arm vector
-  // v = (d_ew sin q4, 0, d_se + d_ew cos q4) to W. Any rotation doing so works (DESIGN.md
-  // pitfall 2): psi then only shifts by a constant, so the vertical shoulder-wrist line, where
+  // v = (d_ew sin q4, 0, d_se + d_ew cos q4) to W. Any rotation doing so works
+  // (docs/INTERPRETATIONS.md "Analytic IK", 2): psi then only shifts by a constant, so the vertical shoulder-wrist line, where
   // q1 = 0 is picked, needs no special case. Its sines and cosines follow from W and v without
   // trigonometry: q1 is W's azimuth, and q2 = theta - alpha with theta W's polar angle and alpha
   // v's (|v| = d up to rounding).

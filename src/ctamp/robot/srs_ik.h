@@ -6,8 +6,8 @@
 // IEEE T-RO 24(5), 2008. The self-motion is parametrised by the arm angle psi, the rotation of
 // the elbow about the shoulder-wrist line. For a fixed elbow sign every shoulder and wrist joint
 // is atan2/acos of functions A sin(psi) + B cos(psi) + C, so each joint limit maps to at most
-// a few psi intervals; the existence test is exact (no psi sampling). See DESIGN.md
-// "Analytic IK" and docs/formats/robot_profile.md "SRS detection".
+// a few psi intervals; the existence test is exact (no psi sampling). See
+// docs/INTERPRETATIONS.md "Analytic IK" and docs/formats/robot_profile.md "SRS detection".
 
 #include <Eigen/Geometry>
 #include <array>

@@ -44,7 +44,8 @@ struct GraspParams {
   double epsilon = 0;
 };
 
-/// Pouring parameters of a bottle (DESIGN.md "Pour", Fig. 13, C_Pour1): before pouring, the
+/// Pouring parameters of a bottle (docs/INTERPRETATIONS.md "Pour", Fig. 13,
+/// C_Pour1): before pouring, the
 /// position of the TCP holding the bottle relative to the target's origin, p_WT - p_WG, lies in
 /// `tcp_offset` (world axes).
 struct PourParams {

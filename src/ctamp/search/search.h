@@ -114,7 +114,8 @@ struct SearchOptions {
 struct SearchSummary {
   SearchOutcome outcome = SearchOutcome::kRejected;
   std::string message;
-  /// Configurations explored: motion planning attempted towards them (DESIGN.md).
+  /// Configurations explored: motion planning attempted towards them
+  /// (docs/INTERPRETATIONS.md "Configuration count").
   int configs = 0;
   /// Geometric instances drawn.
   int samples = 0;

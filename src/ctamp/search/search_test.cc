@@ -415,7 +415,7 @@ TEST(SearchTest, SafLookAheadPrunesWhenTheNextActionHasNoInstanceInsideTheDomain
 }
 
 // SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more
-// configurations, and returns DFS's solution (DESIGN.md, history-independent randomness): on
+// configurations, and returns DFS's solution (docs/INTERPRETATIONS.md, history-independent randomness): on
 // random reachability regions and random path failures that depend only on the two
 // configurations a path connects.
 TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
