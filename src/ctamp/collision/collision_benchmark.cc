@@ -1,6 +1,6 @@
 // Collision checks in the shipped pick-and-place scene (target: < 20 µs per full check,
-// docs/INTERPRETATIONS.md). Each benchmark cycles through 256 different random configurations so that the
-// per-arm pose cache of FclCollisionWorld never hits.
+// docs/INTERPRETATIONS.md). Each benchmark cycles through 256 different random configurations so
+// that the per-arm pose cache of FclCollisionWorld never hits.
 
 #include <benchmark/benchmark.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 
-// The collision backend interface (docs/ARCHITECTURE.md): one method to implement, so that search tests can
-// use a scripted fake. The FCL implementation is FclCollisionWorld in fcl_world.h.
+// The collision backend interface (docs/ARCHITECTURE.md): one method to implement, so that search
+// tests can use a scripted fake. The FCL implementation is FclCollisionWorld in fcl_world.h.
 
 #include <string>
 

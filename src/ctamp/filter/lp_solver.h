@@ -1,7 +1,7 @@
 #pragma once
 
-// The small LP backend the filter uses (docs/ARCHITECTURE.md: small backend interfaces with a fake each).
-// One LpSolver holds one linear program  row_lo <= A x <= row_hi, col_lo <= x <= col_hi  and
+// The small LP backend the filter uses (docs/ARCHITECTURE.md: small backend interfaces with a fake
+// each). One LpSolver holds one linear program  row_lo <= A x <= row_hi, col_lo <= x <= col_hi  and
 // minimises or maximises one column at a time, starting from the basis the previous solve
 // left behind (warm start). ClpLpSolver (COIN-OR CLP) is the implementation; tests wrap it in
 // counting or scripted fakes.

@@ -1,8 +1,9 @@
 #pragma once
 
 // The conservativeness check of the kinematic maps (docs/INTERPRETATIONS.md
-// "Conservative means conservative"): random TCP poses tested with the exact IK; every feasible pose must lie inside
-// its cell's arc and inside the planes Linearize returns for a box containing it.
+// "Conservative means conservative"): random TCP poses tested with the exact IK; every feasible
+// pose must lie inside its cell's arc and inside the planes Linearize returns for a box containing
+// it.
 
 #include <array>
 #include <cstdint>

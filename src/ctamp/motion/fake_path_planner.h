@@ -1,7 +1,7 @@
 #pragma once
 
-// A scripted PathPlanner for the search's tests (docs/ARCHITECTURE.md: every backend has a fake): a rule
-// decides the outcome of each request; solved requests get the straight segment.
+// A scripted PathPlanner for the search's tests (docs/ARCHITECTURE.md: every backend has a fake): a
+// rule decides the outcome of each request; solved requests get the straight segment.
 
 #include <functional>
 #include <mutex>

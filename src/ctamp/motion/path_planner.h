@@ -1,8 +1,8 @@
 #pragma once
 
-// The path-planning backend interface (docs/ARCHITECTURE.md): one method, so that search tests can run on
-// the scripted FakePathPlanner (fake_path_planner.h) without OMPL. The OMPL implementation is
-// OmplPathPlanner in ompl_path_planner.h. Paper §VIII-B: a path is planned in the moving arm's
+// The path-planning backend interface (docs/ARCHITECTURE.md): one method, so that search tests can
+// run on the scripted FakePathPlanner (fake_path_planner.h) without OMPL. The OMPL implementation
+// is OmplPathPlanner in ompl_path_planner.h. Paper §VIII-B: a path is planned in the moving arm's
 // joint space towards every explored configuration; smoothing comes only once a whole plan is
 // found (smoothing.h).
 
@@ -24,7 +24,8 @@ namespace ctamp {
 /// segments in joint space.
 using JointPath = std::vector<JointVector>;
 
-/// The outcome of one path-planning call. Expected outcomes, not errors (docs/ARCHITECTURE.md, tier 3).
+/// The outcome of one path-planning call. Expected outcomes, not errors (tier 3 of
+/// docs/ARCHITECTURE.md).
 enum class PathStatus {
   kSolved,        ///< waypoints hold a valid path from start to goal
   kStartInvalid,  ///< the start is in collision or outside the joint limits
@@ -61,7 +62,8 @@ struct PathRequest {
   /// once set, the call stops as at its deadline (status kTimeout).
   const std::atomic<bool>* interrupt = nullptr;
   /// The run's seed. The planner derives this call's randomness from it and from the two
-  /// configurations (PathSeed), never from earlier calls (docs/INTERPRETATIONS.md, history independence).
+  /// configurations (PathSeed), never from earlier calls (docs/INTERPRETATIONS.md, history
+  /// independence).
   std::uint64_t seed = 0;
 };
 

@@ -442,10 +442,10 @@ bool AnalyticSrsIk::MakeBranch(const Eigen::Matrix3d& R07, const Eigen::Vector3d
   b->q4 = q4;
   // Reference shoulder rotation R0 = Rz(q1) Ry(q2) (q3 = 0) taking the elbow-bent arm vector
   // v = (d_ew sin q4, 0, d_se + d_ew cos q4) to W. Any rotation doing so works
-  // (docs/INTERPRETATIONS.md "Analytic IK", 2): psi then only shifts by a constant, so the vertical shoulder-wrist line, where
-  // q1 = 0 is picked, needs no special case. Its sines and cosines follow from W and v without
-  // trigonometry: q1 is W's azimuth, and q2 = theta - alpha with theta W's polar angle and alpha
-  // v's (|v| = d up to rounding).
+  // (docs/INTERPRETATIONS.md "Analytic IK", 2): psi then only shifts by a constant, so the vertical
+  // shoulder-wrist line, where q1 = 0 is picked, needs no special case. Its sines and cosines
+  // follow from W and v without trigonometry: q1 is W's azimuth, and q2 = theta - alpha with theta
+  // W's polar angle and alpha v's (|v| = d up to rounding).
   const double sin4 = elbow * std::sqrt(std::max(0.0, 1.0 - cos4 * cos4));
   const double vx = g_.d_ew * sin4, vz = g_.d_se + g_.d_ew * cos4;
   const double v = std::sqrt(vx * vx + vz * vz);

@@ -415,8 +415,8 @@ TEST(SearchTest, SafLookAheadPrunesWhenTheNextActionHasNoInstanceInsideTheDomain
 }
 
 // SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more
-// configurations, and returns DFS's solution (docs/INTERPRETATIONS.md, history-independent randomness): on
-// random reachability regions and random path failures that depend only on the two
+// configurations, and returns DFS's solution (docs/INTERPRETATIONS.md, history-independent
+// randomness): on random reachability regions and random path failures that depend only on the two
 // configurations a path connects.
 TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
   int solved = 0;
