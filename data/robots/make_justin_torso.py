@@ -10,6 +10,16 @@ z), z-y-z (wrist, 0.39 m further), flange 0.118 m beyond the wrist centre. At q 
 straight along +z_B. Arm bases are 0.512 m apart, 1.48 m above the plate, at SHOULDER_X in
 front of the torso's vertical axis (the torso leans forward), and B's z axis points sideways
 out of the torso tilted TILT_DEG downwards (about the world x axis).
+
+Collision model of an arm: URDF has no capsule, so each arm is a chain of capsules made of
+primitives every URDF tool reads: a sphere at the shoulder, the elbow and the wrist centre, and
+a cylinder along each segment from joint centre to joint centre (reaching OVERLAP into the next
+shape), each sphere at least as wide as the cylinders that end in it. The shapes therefore leave
+no gap from the shoulder to the hand (robot_model_test.cc, DefaultArmCollisionModelIsContinuous).
+A segment's cylinder sits on the link that rotates about the segment's own axis (joint 3 for the
+upper arm, joint 5 for the forearm, joint 7 for the wrist), where its pose does not depend on
+that joint. Neighbouring segments overlap at every configuration, so the collision world never
+checks them against each other (they overlap at q = 0: FclWorldOptions).
 """
 import math
 
@@ -19,6 +29,9 @@ HALF_WIDTH = 0.256
 TILT_DEG = 30.0
 TORSO_Z = 0.80  # the torso link's origin above the plate (hip height)
 D_SE, D_EW, D_WF = 0.40, 0.39, 0.118
+# Radii of the arm's collision shapes: joint spheres and segment cylinders.
+R_SHOULDER, R_UPPER, R_ELBOW, R_FOREARM, R_WRIST, R_HAND_CYL = 0.085, 0.065, 0.07, 0.055, 0.06, 0.045
+OVERLAP = 0.01  # how far a segment's cylinder reaches past a joint centre (or into the hand box)
 LIMITS_DEG = [(-170, 170), (-120, 120), (-170, 170), (-120, 120), (-170, 170), (-45, 80),
               (-45, 135)]
 
@@ -72,18 +85,24 @@ def arm(side, sign):
     roll = -sign * math.radians(90.0 + TILT_DEG)
     out.append(fixed(f"{p}_mount", "torso", f"{p}_base", (SHOULDER_X, sign * HALF_WIDTH,
                                                           SHOULDER_Z - TORSO_Z), (roll, 0, 0)))
-    out.append(link(f"{p}_base", [shape("cylinder", (0.07, 0.06), (0, 0, -0.06))]))
+    # The mounting flange, behind the shoulder sphere.
+    out.append(link(f"{p}_base", [shape("cylinder", (0.045, 0.04), (0, 0, -0.09))]))
     offsets = [(0, 0, 0), (0, 0, 0), (0, 0, 0), (0, 0, D_SE), (0, 0, D_EW), (0, 0, 0), (0, 0, 0)]
     axes = [(0, 0, 1), (0, 1, 0), (0, 0, 1), (0, 1, 0), (0, 0, 1), (0, 1, 0), (0, 0, 1)]
+    upper = D_SE + 2 * OVERLAP  # shoulder to elbow; link3's origin is the shoulder
+    forearm = D_EW + 2 * OVERLAP  # elbow to wrist; link5's origin is the wrist
+    wrist = D_WF + 2 * OVERLAP  # wrist to flange (into the hand box); link7's origin: the wrist
     shapes = [
         [],
-        [shape("sphere", (0.085,))],
-        [shape("cylinder", (0.065, 0.28), (0, 0, 0.2))],
-        [shape("sphere", (0.07,))],
-        [shape("cylinder", (0.055, 0.28), (0, 0, 0.195))],
-        [shape("sphere", (0.06,))],
-        [shape("cylinder", (0.045, 0.09), (0, 0, 0.07))],
+        [shape("sphere", (R_SHOULDER,))],
+        [shape("cylinder", (R_UPPER, upper), (0, 0, 0.5 * D_SE))],
+        [shape("sphere", (R_ELBOW,))],
+        [shape("cylinder", (R_FOREARM, forearm), (0, 0, -0.5 * D_EW))],
+        [shape("sphere", (R_WRIST,))],
+        [shape("cylinder", (R_HAND_CYL, wrist), (0, 0, 0.5 * D_WF))],
     ]
+    assert R_SHOULDER >= R_UPPER and R_ELBOW >= max(R_UPPER, R_FOREARM)
+    assert R_WRIST >= max(R_FOREARM, R_HAND_CYL)
     parent = f"{p}_base"
     for i in range(7):
         child = f"{p}_link{i + 1}"

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "ctamp/common/error.h"
 
@@ -160,6 +163,93 @@ TEST(RobotModelTest, JacobianMatchesFiniteDifferences) {
     EXPECT_LT((v - J.block<3, 1>(0, i)).norm(), 1e-5) << i;
     EXPECT_LT((w - J.block<3, 1>(3, i)).norm(), 1e-5) << i;
   }
+}
+
+// True when the world point p_W lies inside `shape` posed at X_WS (with `slack` metres).
+bool ShapeContains(const CollisionShape& shape, const Eigen::Isometry3d& X_WS,
+                   const Eigen::Vector3d& p_W, double slack = 1e-9) {
+  const Eigen::Vector3d p = X_WS.inverse() * p_W;
+  const Eigen::Vector3d& s = shape.size;
+  switch (shape.type) {
+    case CollisionShape::Type::kBox:
+      return (p.cwiseAbs() - 0.5 * s).maxCoeff() <= slack;
+    case CollisionShape::Type::kCylinder:
+      return p.head<2>().norm() <= s[0] + slack && std::abs(p.z()) <= 0.5 * s[1] + slack;
+    case CollisionShape::Type::kSphere:
+      return p.norm() <= s[0] + slack;
+    case CollisionShape::Type::kCapsule: {
+      const double z = std::clamp(p.z(), -0.5 * s[1], 0.5 * s[1]);
+      return (p - Eigen::Vector3d(0, 0, z)).norm() <= s[0] + slack;
+    }
+  }
+  return false;
+}
+
+// The default arms' collision model has no gap (docs/INTERPRETATIONS.md "Robot"): at random
+// configurations, every point of a 3 cm tube around each arm's centre line (shoulder, elbow,
+// wrist, flange, TCP) lies inside one of that arm's link shapes or its hand box, so nothing
+// thinner than 3 cm passes through an arm between two shapes.
+TEST(RobotModelTest, DefaultArmCollisionModelIsContinuous) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  constexpr double kTube = 0.03;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Eigen::Isometry3d> X_WL;
+  int points = 0;
+  int uncovered = 0;
+  std::string first_gap;
+  for (int trial = 0; trial < 50; ++trial) {
+    const JointVector q_left = robot.arm(Arm::kLeft).RandomWithinLimits(&rng);
+    const JointVector q_right = robot.arm(Arm::kRight).RandomWithinLimits(&rng);
+    robot.LinkPoses(q_left, q_right, &X_WL);
+    for (Arm a : kBothArms) {
+      const ArmChain& chain = robot.arm(a);
+      const JointVector& q = a == Arm::kLeft ? q_left : q_right;
+      std::array<Eigen::Vector3d, kArmDofs> p_WJ, axis_W;
+      robot.JointAxes(a, q, &p_WJ, &axis_W);
+      const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
+      // Shoulder (joints 1-3), elbow (joint 4), wrist (joints 5-7), flange, TCP.
+      const std::vector<Eigen::Vector3d> line = {
+          p_WJ[0], p_WJ[3], p_WJ[4], robot.FlangePose(a, q).translation(), X_WT.translation()};
+      ASSERT_NEAR((line[1] - line[0]).norm(), 0.40, 1e-9);
+      ASSERT_NEAR((line[2] - line[1]).norm(), 0.39, 1e-9);
+      const Eigen::Isometry3d X_WH = X_WT * chain.hand.X_LS;
+      const auto covered = [&](const Eigen::Vector3d& p) {
+        if (ShapeContains(chain.hand, X_WH, p)) return true;
+        for (int li : chain.links) {
+          for (const CollisionShape& s : robot.links()[li].shapes) {
+            if (ShapeContains(s, X_WL[li] * s.X_LS, p)) return true;
+          }
+        }
+        return false;
+      };
+      for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+        const Eigen::Vector3d d = line[k + 1] - line[k];
+        const Eigen::Vector3d u = d.normalized();
+        const Eigen::Vector3d v = u.unitOrthogonal();
+        const Eigen::Vector3d w = u.cross(v);
+        for (int i = 0; i < 40; ++i) {
+          const double t = unit(rng);
+          const double angle = 2 * M_PI * unit(rng);
+          const double r = kTube * std::sqrt(unit(rng));
+          for (const Eigen::Vector3d& p :
+               {Eigen::Vector3d(line[k] + t * d),
+                Eigen::Vector3d(line[k] + t * d +
+                                r * (std::cos(angle) * v + std::sin(angle) * w))}) {
+            ++points;
+            if (covered(p)) continue;
+            if (uncovered++ == 0) {
+              first_gap = std::string(ToString(a)) + " arm, segment " + std::to_string(k) +
+                          " at t = " + std::to_string(t) + ", " +
+                          std::to_string((p - line[k] - t * d).norm()) + " m off the axis";
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(points, 50 * 2 * 4 * 40 * 2);
+  EXPECT_EQ(uncovered, 0) << "first point in no shape: " << first_gap;
 }
 
 TEST(RobotModelTest, ChainsWithinLimitsCheck) {
