@@ -107,12 +107,12 @@
   </joint>
   <link name="left_arm_link3">
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.42"/></geometry>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.36"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.42"/></geometry>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.36"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_joint4" type="revolute">
@@ -240,12 +240,12 @@
   </joint>
   <link name="right_arm_link3">
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.42"/></geometry>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.36"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.42"/></geometry>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.36"/></geometry>
     </visual>
   </link>
   <joint name="right_arm_joint4" type="revolute">

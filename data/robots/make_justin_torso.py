@@ -14,7 +14,9 @@ out of the torso tilted TILT_DEG downwards (about the world x axis).
 Collision model of an arm: URDF has no capsule, so each arm is a chain of capsules made of
 primitives every URDF tool reads: a sphere at the shoulder, the elbow and the wrist centre, and
 a cylinder along each segment from joint centre to joint centre (reaching OVERLAP into the next
-shape), each sphere at least as wide as the cylinders that end in it. The shapes therefore leave
+shape), each sphere at least as wide as the cylinders that end in it. The upper arm's cylinder
+starts UPPER_START beyond the shoulder centre, where its end still lies inside the shoulder
+sphere, so that it does not sweep the mounting flange behind the shoulder when the arm turns. The shapes therefore leave
 no gap from the shoulder to the hand (robot_model_test.cc, DefaultArmCollisionModelIsContinuous).
 A segment's cylinder sits on the link that rotates about the segment's own axis (joint 3 for the
 upper arm, joint 5 for the forearm, joint 7 for the wrist), where its pose does not depend on
@@ -32,6 +34,7 @@ D_SE, D_EW, D_WF = 0.40, 0.39, 0.118
 # Radii of the arm's collision shapes: joint spheres and segment cylinders.
 R_SHOULDER, R_UPPER, R_ELBOW, R_FOREARM, R_WRIST, R_HAND_CYL = 0.085, 0.065, 0.07, 0.055, 0.06, 0.045
 OVERLAP = 0.01  # how far a segment's cylinder reaches past a joint centre (or into the hand box)
+UPPER_START = 0.05  # where the upper arm's cylinder starts, inside the shoulder sphere
 LIMITS_DEG = [(-170, 170), (-120, 120), (-170, 170), (-120, 120), (-170, 170), (-45, 80),
               (-45, 135)]
 
@@ -89,19 +92,20 @@ def arm(side, sign):
     out.append(link(f"{p}_base", [shape("cylinder", (0.045, 0.04), (0, 0, -0.09))]))
     offsets = [(0, 0, 0), (0, 0, 0), (0, 0, 0), (0, 0, D_SE), (0, 0, D_EW), (0, 0, 0), (0, 0, 0)]
     axes = [(0, 0, 1), (0, 1, 0), (0, 0, 1), (0, 1, 0), (0, 0, 1), (0, 1, 0), (0, 0, 1)]
-    upper = D_SE + 2 * OVERLAP  # shoulder to elbow; link3's origin is the shoulder
+    upper = D_SE + OVERLAP - UPPER_START  # shoulder to elbow; link3's origin is the shoulder
     forearm = D_EW + 2 * OVERLAP  # elbow to wrist; link5's origin is the wrist
     wrist = D_WF + 2 * OVERLAP  # wrist to flange (into the hand box); link7's origin: the wrist
     shapes = [
         [],
         [shape("sphere", (R_SHOULDER,))],
-        [shape("cylinder", (R_UPPER, upper), (0, 0, 0.5 * D_SE))],
+        [shape("cylinder", (R_UPPER, upper), (0, 0, UPPER_START + 0.5 * upper))],
         [shape("sphere", (R_ELBOW,))],
         [shape("cylinder", (R_FOREARM, forearm), (0, 0, -0.5 * D_EW))],
         [shape("sphere", (R_WRIST,))],
         [shape("cylinder", (R_HAND_CYL, wrist), (0, 0, 0.5 * D_WF))],
     ]
     assert R_SHOULDER >= R_UPPER and R_ELBOW >= max(R_UPPER, R_FOREARM)
+    assert UPPER_START**2 + R_UPPER**2 <= R_SHOULDER**2  # the cylinder's end inside the sphere
     assert R_WRIST >= max(R_FOREARM, R_HAND_CYL)
     parent = f"{p}_base"
     for i in range(7):
