@@ -73,6 +73,10 @@ if(CTAMP_BUILD_TESTS)
   # The docs stand alone: no citation of files outside the repository, no broken link.
   add_test(NAME docs.links COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_docs.py
     ${PROJECT_SOURCE_DIR})
+  # The default robot's URDF is what its generator writes (the generator documents it).
+  add_test(NAME robot.urdf_generated COMMAND bash -c
+    "python3 make_justin_torso.py | diff - justin_torso.urdf"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/data/robots)
 endif()
 
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ctamp)

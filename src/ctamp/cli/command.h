@@ -19,7 +19,8 @@ inline constexpr int kExitInternal = 3;
 inline constexpr int kExitInterrupted = 130;
 
 /// Accepts the digits of a non-negative integer only. CLI11 reads "-1" into an unsigned
-/// option as 2^64 - 1; seeds take this check so that a negative seed is refused.
+/// option as 2^64 - 1; seeds take this check so that a negative seed is refused. No
+/// description: `--help` already shows the option's type (UINT), not "UINT:UINT".
 inline const CLI::Validator kNonNegativeInteger(
     [](const std::string& text) -> std::string {
       if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
@@ -27,7 +28,7 @@ inline const CLI::Validator kNonNegativeInteger(
       }
       return {};
     },
-    "UINT");
+    "");
 
 /// Makes `action` the body of subcommand `sub`; its return value becomes the exit code.
 void SetAction(CLI::App* sub, std::function<int()> action);

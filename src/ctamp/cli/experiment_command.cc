@@ -145,10 +145,11 @@ void RunScaling(const RobotSetup& setup, const ExperimentArgs& args,
     std::cout << "filter-scaling (median of " << args.scaling.repeats << " repeats)\n";
     for (const FilterScalingRow& r : rows) {
       std::cout << fmt::format(
-          "  {:<10} {:>2} actions: {:>3} variables, {:>3} constraints, "
-          "{:>2} domains: {:.3f} ms per domain ({:.3f} ms all)\n",
-          r.task, r.num_actions, r.num_variables, r.num_constraints, r.num_domains, r.filter_ms,
-          r.filter_all_ms);
+          "  {:<10} {:>2} {:<8} {:>3} variables, {:>3} constraints, "
+          "{:>2} {:<8} {:.3f} ms per domain ({:.3f} ms all)\n",
+          r.task, r.num_actions, r.num_actions == 1 ? "action:" : "actions:", r.num_variables,
+          r.num_constraints, r.num_domains,
+          r.num_domains == 1 ? "domain:" : "domains:", r.filter_ms, r.filter_all_ms);
     }
   }
   if (!args.no_plot) Plot(dir, args.quiet);
@@ -234,9 +235,11 @@ void AddExperimentCommand(CLI::App& app) {
                   "further IK solutions (other arm angles) tried when the closest collides "
                   "(0: the paper's greedy choice)")
       ->capture_default_str();
-  sub->add_flag("--no-lookahead{false}", args->options.search.lookahead,
-                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
-                "action has no instance inside the domains");
+  // A callback, not a "--no-lookahead{false}" flag: `--help` would show the "{false}".
+  sub->add_flag_callback(
+      "--no-lookahead", [args] { args->options.search.lookahead = false; },
+      "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
+      "action has no instance inside the domains");
   sub->add_flag("--seeded-order", args->options.shuffle_instances,
                 "run r draws every action's instances in an order seeded by seed + r instead of "
                 "the paper's fixed (unshifted Van der Corput / Halton) order");

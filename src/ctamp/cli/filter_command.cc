@@ -204,8 +204,8 @@ int RunFilter(const FilterArgs& args) {
     fmt::print("{}\n", j.dump(2));
   } else {
     fmt::print("scene     {} ({})\n", scene.name, scene_file.string());
-    fmt::print("sequence  {}: {} actions, {} final orientations\n", sequence_file.string(), n,
-               sequence.finals.size());
+    fmt::print("sequence  {}: {} action{}, {} final orientation{}\n", sequence_file.string(), n,
+               n == 1 ? "" : "s", sequence.finals.size(), sequence.finals.size() == 1 ? "" : "s");
     fmt::print(
         "network   {} variables, {} constraints ({} instances; {} rows, {} kinematic), "
         "{} periodic\n",

@@ -165,9 +165,11 @@ void AddSolveCommand(CLI::App& app) {
                   "further IK solutions (other arm angles) tried when the closest collides "
                   "(0: the paper's greedy choice)")
       ->capture_default_str();
-  sub->add_flag("--no-lookahead{false}", args->search.lookahead,
-                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
-                "action has no instance inside the domains");
+  // A callback, not a "--no-lookahead{false}" flag: `--help` would show the "{false}".
+  sub->add_flag_callback(
+      "--no-lookahead", [args] { args->search.lookahead = false; },
+      "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
+      "action has no instance inside the domains");
   sub->add_option("--object", args->objects,
                   "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
   sub->add_option("--maps", args->maps,

@@ -89,7 +89,8 @@ class SearchRun {
       solved = Expand(0, root);
       if (solved) {
         summary_.outcome = SearchOutcome::kSolved;
-        summary_.message = fmt::format("{} actions instantiated", steps_.size());
+        summary_.message =
+            fmt::format("{} action{} instantiated", steps_.size(), steps_.size() == 1 ? "" : "s");
       } else if (stop_ == Stop::kCutoff) {
         summary_.outcome = SearchOutcome::kCutoff;
         summary_.message = fmt::format("cut off after {} configurations", summary_.configs);
