@@ -4,7 +4,8 @@
 #  * the page reports "ok" in its status line and logs no error,
 #  * the robot is drawn (robot shapes > 0, non-background pixels in the 3-D view),
 #  * the two screenshots of the 3-D view differ;
-# then the page of a rejected sequence: status ok, the culprit object drawn in red.
+# then the page of a rejected sequence: status ok, the culprit object drawn in red, the reason
+# and the locations in the data; in every page no robot shape under the panel.
 #
 # Usage: viewer_test.sh CTAMP SOURCE_DIR [WORK_DIR]   (CTest: LABELS e2e;viewer)
 set -euo pipefail
@@ -90,6 +91,8 @@ for shot in t0 t1; do
   check "$shot: screenshot written" test -s $shot.png
   robot=$(sed -n 's/.*robot=\([0-9]*\).*/\1/p' <<<"$status")
   check "$shot: robot shapes drawn ($robot)" test "${robot:-0}" -gt 0
+  under=$(sed -n 's/.*under_panel=\([0-9]*\).*/\1/p' <<<"$status")
+  check "$shot: no robot shape under the panel (${under:-none})" test "${under:-1}" -eq 0
   if [[ -s $shot.png ]]; then
     stats=$($png_stats stats $shot.png --left $panel)
     echo "$shot: $stats"
@@ -120,7 +123,11 @@ if [[ -s rejected.json ]]; then
   echo "rejected: status '$status'"
   check "rejected: page status ok" test "${status%% *}" = ok
   check "rejected: no console errors" no_errors rejected.png.log
+  under=$(sed -n 's/.*under_panel=\([0-9]*\).*/\1/p' <<<"$status")
+  check "rejected: no robot shape under the panel (${under:-none})" test "${under:-1}" -eq 0
   check "rejected: culprit named in the page" grep -q '"culprit":{"action":3' rejected.html
+  check "rejected: the reason is in the page" grep -q '"reason":"[^"]' rejected.html
+  check "rejected: the locations are in the page" grep -q '"locations":\[{"body":"table"' rejected.html
   if [[ -s rejected.png ]]; then
     stats=$($png_stats stats rejected.png --left $panel)
     echo "rejected: $stats"

@@ -1,11 +1,14 @@
 // The viewer of `ctamp view` (docs/viewer.md). Deliberately "dumb": the C++ side computes every
 // pose; this file only draws primitives (box, cylinder, sphere, capsule, all along their own z
 // axis like FCL's) at the poses of the current animation frame, and offers orbit controls,
-// play/pause, a time slider, the current action's sequence line and the TCP interval boxes.
+// play/pause, a time slider, the current action's sequence line and the TCP interval boxes;
+// the locations as outlines on their surfaces, a floor grid, and for a rejection the culprit
+// with its reason and target.
 //
 // Input: <script type="application/json" id="ctamp-data"> (format "ctamp-viewer", written by
 // src/ctamp/viz/viewer.cc). Output for tests: <div id="status"> reads "ok shapes=N robot=R
-// frames=F t=T" after the first render, or "error: ..." when something failed.
+// frames=F t=T under_panel=K" after the first render
+// (K: robot shapes whose centre the panel covers), or "error: ..." when something failed.
 // URL fragment: #t=SECONDS or #u=FRACTION (0..1) sets the time and pauses; &boxes=1 shows the
 // TCP interval boxes.
 
@@ -15,12 +18,18 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 const kColors = {
   robot: 0x9ea3a8,
   hand: 0x4a4f55,
-  fixed: 0xc19a6b,
   culprit: 0xe53935,
+  culpritTarget: 0xff9800,
+  location: 0x263238,
   box: 0x1e88e5,
   boxCurrent: 0xff6f00,
   background: 0xeef1f4,
+  grid: 0xc5ccd3,
+  gridCentre: 0x9aa5b1,
 };
+// Fixed bodies, in scene order: the first (the table) wood, the others (rack, tray, ...) each
+// their own colour, so that a tray on the table stands out.
+const kFixedColors = [0xc19a6b, 0x78909c, 0x6d8b74, 0xb0885a, 0x8d7b9e, 0x9c6b5e];
 // Objects: distinct colours that are neither the culprit's red nor the wood of fixed bodies.
 const kObjectColors = [0x43a047, 0x1e88e5, 0xfdd835, 0x8e24aa, 0x00acc1, 0xfb8c00, 0x6d4c41];
 
@@ -64,18 +73,48 @@ function makeGeometry(shape) {
   }
 }
 
-function colorOf(shape, objectIndex) {
+function colorOf(shape, index) {
   if (shape.culprit) return kColors.culprit;
+  if (shape.culprit_target) return kColors.culpritTarget;
   switch (shape.owner) {
     case 'robot':
       return kColors.robot;
     case 'hand':
       return kColors.hand;
     case 'fixed':
-      return kColors.fixed;
+      return kFixedColors[index % kFixedColors.length];
     default:
-      return kObjectColors[objectIndex % kObjectColors.length];
+      return kObjectColors[index % kObjectColors.length];
   }
+}
+
+function hex(color) {
+  return '#' + color.toString(16).padStart(6, '0');
+}
+
+// A location's rectangle as a closed outline 2 mm above its surface (in the location's frame:
+// origin at the centre, z up).
+function locationOutline(location) {
+  const hx = location.size[0] / 2;
+  const hy = location.size[1] / 2;
+  const z = 0.002;
+  const points = [[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]].map(
+      ([x, y]) => new THREE.Vector3(x, y, z));
+  const color = location.culprit_target ? kColors.culprit : kColors.location;
+  const line = new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(points),
+                                  new THREE.LineBasicMaterial({ color }));
+  line.name = 'location:' + location.name;
+  setPose(line, location.pose, 0);
+  return line;
+}
+
+// A floor grid in the world's xy plane (z = 0, the robot's base plate), 10 cm cells.
+function floorGrid() {
+  const grid = new THREE.GridHelper(4, 40, kColors.gridCentre, kColors.grid);
+  grid.rotation.x = Math.PI / 2;  // GridHelper lies in three.js's xz plane
+  grid.position.set(0.8, 0, 0);
+  grid.name = 'floor-grid';
+  return grid;
 }
 
 function setPose(object3d, p, offset) {
@@ -136,6 +175,18 @@ function main() {
   const culpritEl = document.getElementById('culprit');
   if (data.culprit) {
     culpritEl.textContent = data.culprit.explanation;
+    if (data.culprit.reason) {
+      const reason = document.createElement('div');
+      reason.id = 'reason';
+      reason.textContent = 'reason: ' + data.culprit.reason;
+      culpritEl.appendChild(reason);
+    }
+    if (data.culprit.target_location) {
+      const target = document.createElement('div');
+      target.id = 'target';
+      target.textContent = 'target location: ' + data.culprit.target_location;
+      culpritEl.appendChild(target);
+    }
     culpritEl.hidden = false;
   }
 
@@ -160,11 +211,34 @@ function main() {
   controls.target.fromArray(data.camera.target);
   controls.update();
 
+  // The 3-D view's free part is right of the panel: shift the projection so that the camera's
+  // target appears in the middle of that part, and step back so that the scene fits in it.
+  const panel = document.getElementById('panel');
+  function frameBesidePanel() {
+    const width = container.clientWidth;
+    const height = container.clientHeight;
+    const covered = Math.min(panel.getBoundingClientRect().right, 0.6 * width);
+    camera.aspect = width / height;
+    camera.setViewOffset(width, height, -covered / 2, 0, width, height);
+    camera.updateProjectionMatrix();
+    return width / Math.max(width - covered, 1);
+  }
+  const widen = frameBesidePanel();
+  const target = new THREE.Vector3().fromArray(data.camera.target);
+  camera.position.sub(target).multiplyScalar(widen).add(target);
+  controls.update();
+
+  scene.add(floorGrid());
+  for (const location of data.locations || []) scene.add(locationOutline(location));
+
   const meshes = [];
-  let objectIndex = 0;
+  const counters = { object: 0, fixed: 0 };
+  const legendFixed = [];
   let robotShapes = 0;
   for (const shape of data.shapes) {
-    const color = colorOf(shape, shape.owner === 'object' ? objectIndex++ : 0);
+    const index = shape.owner in counters ? counters[shape.owner]++ : 0;
+    const color = colorOf(shape, index);
+    if (shape.owner === 'fixed') legendFixed.push([shape.name, color]);
     const material = new THREE.MeshStandardMaterial({
       color, roughness: 0.7, metalness: shape.owner === 'robot' ? 0.2 : 0.0 });
     const mesh = new THREE.Mesh(makeGeometry(shape), material);
@@ -173,6 +247,19 @@ function main() {
     if (shape.owner === 'robot' || shape.owner === 'hand') robotShapes++;
     scene.add(mesh);
     meshes.push(mesh);
+  }
+
+  // The legend: what each colour means, fixed bodies by name.
+  const legend = document.getElementById('legend');
+  const entries = [['robot', kColors.robot], ['hand', kColors.hand], ...legendFixed,
+                   ['location', kColors.location]];
+  if (data.culprit) entries.push(['culprit', kColors.culprit]);
+  if (data.culprit && data.culprit.target_object) entries.push(['target', kColors.culpritTarget]);
+  for (const [name, color] of entries) {
+    const swatch = document.createElement('span');
+    swatch.style.background = hex(color);
+    legend.appendChild(swatch);
+    legend.appendChild(document.createTextNode(name + ' '));
   }
 
   const boxGroup = new THREE.Group();
@@ -256,15 +343,30 @@ function main() {
   boxesCheck.addEventListener('change', () => show(time));
   controls.addEventListener('change', () => renderer.render(scene, camera));
   window.addEventListener('resize', () => {
-    camera.aspect = container.clientWidth / container.clientHeight;
-    camera.updateProjectionMatrix();
+    frameBesidePanel();
     renderer.setSize(container.clientWidth, container.clientHeight);
     show(time);
   });
 
+  // Robot shapes whose centre the panel covers in this view (0: the panel is off the robot).
+  function underPanel() {
+    const rect = panel.getBoundingClientRect();
+    const view = container.getBoundingClientRect();
+    let n = 0;
+    const p = new THREE.Vector3();
+    for (const [k, shape] of data.shapes.entries()) {
+      if (shape.owner !== 'robot' && shape.owner !== 'hand') continue;
+      meshes[k].getWorldPosition(p).project(camera);
+      const x = view.left + (p.x + 1) / 2 * view.width;
+      const y = view.top + (1 - p.y) / 2 * view.height;
+      if (x >= rect.left && x <= rect.right && y >= rect.top && y <= rect.bottom) n++;
+    }
+    return n;
+  }
+
   show(time);
   setStatus('ok shapes=' + data.shapes.length + ' robot=' + robotShapes + ' frames=' +
-            frames.length + ' t=' + time.toFixed(3));
+            frames.length + ' t=' + time.toFixed(3) + ' under_panel=' + underPanel());
 
   let last = null;
   function tick(now) {

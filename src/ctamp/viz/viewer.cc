@@ -110,10 +110,28 @@ json Camera(const std::vector<ShapePose>& shapes) {
 
 std::string OutcomeText(const ReplayResult& replay) {
   if (replay.outcome == "solved") {
-    return fmt::format("solved: {} actions, {:.1f} s of motion", replay.steps.size(),
-                       replay.duration_s);
+    return fmt::format("solved: {} action{}, {:.1f} s of motion", replay.steps.size(),
+                       replay.steps.size() == 1 ? "" : "s", replay.duration_s);
   }
   return replay.message.empty() ? replay.outcome : replay.outcome + ": " + replay.message;
+}
+
+// Where the culprit action of a rejection puts or takes its object: a place's location, the
+// object a stack puts it on, the recipient of a pour.
+struct ActionTarget {
+  std::string location;
+  std::string object;
+};
+ActionTarget CulpritTarget(const Action& action) {
+  ActionTarget target;
+  if (!action.location.empty()) {
+    target.location = action.location;
+  } else if (!action.below.empty()) {
+    target.object = action.below;
+  } else {
+    target.object = action.target;  // empty unless a pour
+  }
+  return target;
 }
 
 }  // namespace
@@ -167,6 +185,7 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options, Viewer
   // The culprit of a rejection and its object.
   json culprit = nullptr;
   std::string culprit_object;
+  ActionTarget target;
   if (replay.culprit_action > 0) {
     const int k = replay.culprit_action;
     std::string what = fmt::format("action {}", k);
@@ -181,15 +200,33 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options, Viewer
       what = fmt::format("action {} (line {}) '{}'", k, action.line, action.text);
       culprit = {
           {"action", k}, {"line", action.line}, {"text", action.text}, {"object", culprit_object}};
+      target = CulpritTarget(action);
     } else {
       culprit = {{"action", k}, {"line", 0}, {"text", ""}, {"object", ""}};
     }
+    std::string target_text;
+    if (!target.location.empty()) {
+      const Location* l = scene.FindLocation(target.location);
+      CTAMP_DEMAND(l != nullptr);
+      const Eigen::Vector3d& p = l->X_WL.translation();
+      target_text = fmt::format(
+          " Its target location {} (x {:.2f} to {:.2f}, y {:.2f} to {:.2f}, surface z {:.2f}) "
+          "is outlined in red.",
+          l->name, p.x() - l->half_size.x(), p.x() + l->half_size.x(), p.y() - l->half_size.y(),
+          p.y() + l->half_size.y(), p.z());
+    } else if (!target.object.empty()) {
+      target_text = fmt::format(" Its target object {} is shown in orange.", target.object);
+    }
+    culprit["reason"] = replay.message;
+    culprit["target_location"] = target.location;
+    culprit["target_object"] = target.object;
     culprit["explanation"] = fmt::format(
         "Rejected before any search: the constraints of actions 1 to {} have no solution "
-        "(initial filtering). {} is the first action that makes them inconsistent{}.",
+        "(initial filtering). {} is the first action that makes them inconsistent{}.{}",
         k, what,
         culprit_object.empty() ? std::string()
-                               : fmt::format("; its object {} is shown in red", culprit_object));
+                               : fmt::format("; its object {} is shown in red", culprit_object),
+        target_text);
   }
 
   ViewerSummary s;
@@ -206,6 +243,10 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options, Viewer
          {round(shape.shape.size.x()), round(shape.shape.size.y()), round(shape.shape.size.z())}}};
     if (shape.owner == ShapePose::Owner::kObject && shape.name == culprit_object) {
       entry["culprit"] = true;
+    }
+    if (shape.owner == ShapePose::Owner::kObject && !target.object.empty() &&
+        shape.name == target.object) {
+      entry["culprit_target"] = true;
     }
     if (shape.owner == ShapePose::Owner::kRobot || shape.owner == ShapePose::Owner::kHand) {
       ++s.robot_shapes;
@@ -258,6 +299,17 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options, Viewer
       lines.push_back({{"action", step.action}, {"line", step.line}, {"text", step.text}});
     }
   }
+  json locations = json::array();
+  for (const Location& l : scene.locations) {
+    std::vector<double> pose;
+    round.Pose(l.X_WL, &pose);
+    json entry = {{"name", l.name},
+                  {"body", l.body},
+                  {"size", {round(2 * l.half_size.x()), round(2 * l.half_size.y())}},
+                  {"pose", std::move(pose)}};
+    if (l.name == target.location) entry["culprit_target"] = true;
+    locations.push_back(std::move(entry));
+  }
   json boxes = json::array();
   for (const TcpBox& b : inputs.tcp_boxes) {
     if (!b.box.lo.allFinite() || !b.box.hi.allFinite()) continue;
@@ -283,6 +335,7 @@ json ViewerData(const ViewerInputs& inputs, const ViewerOptions& options, Viewer
                {"duration", round(replay.duration_s)},
                {"camera", Camera(first)},
                {"shapes", std::move(shapes)},
+               {"locations", std::move(locations)},
                {"frames", std::move(frames)},
                {"steps", std::move(steps)},
                {"lines", std::move(lines)},
@@ -334,6 +387,7 @@ std::string ViewerHtml(const json& data) {
   #time { font-variant-numeric: tabular-nums; white-space: nowrap; }
   #action { font-family: ui-monospace, monospace; margin: 6px 0; min-height: 1.3em; }
   #culprit { background: #ffebee; border-left: 3px solid #e53935; padding: 6px 8px; margin: 6px 0; }
+  #reason, #target { margin-top: 4px; font-family: ui-monospace, monospace; font-size: 12px; }
   ol { font-family: ui-monospace, monospace; font-size: 12px; padding-left: 26px; margin: 6px 0; }
   li.done { color: #7b8590; } li.current { font-weight: bold; background: #fff3e0; }
   li.culprit { color: #c62828; font-weight: bold; }
@@ -355,7 +409,7 @@ std::string ViewerHtml(const json& data) {
   <div id="action"></div>
   <div id="culprit" hidden></div>
   <ol id="lines"></ol>
-  <div id="legend"><span style="background:#9ea3a8"></span>robot <span style="background:#4a4f55"></span>hand <span style="background:#c19a6b"></span>fixed body <span style="background:#e53935"></span>culprit</div>
+  <div id="legend"></div>
 </div>
 <div id="status">loading</div>
 <script type="application/json" id="ctamp-data">)html";

@@ -98,12 +98,67 @@ TEST(ViewerTest, RejectedSolutionShowsTheCulpritAndItsObjectInRed) {
   EXPECT_NE(data["culprit"]["explanation"].get<std::string>().find("cup1"), std::string::npos);
   EXPECT_EQ((*FindShape(data, "cup1"))["culprit"], true);
   EXPECT_FALSE(FindShape(data, "cup2")->contains("culprit"));
+  // As the CLI does: the reason (the search's message) and the culprit's target location, which
+  // is outlined in red.
+  EXPECT_EQ(data["culprit"]["reason"], "initial filtering: no consistent domain");
+  EXPECT_EQ(data["culprit"]["target_location"], "rack");
+  EXPECT_NE(data["culprit"]["explanation"].get<std::string>().find("target location rack"),
+            std::string::npos);
+  int targets = 0;
+  for (const json& l : data["locations"]) {
+    if (l.value("culprit_target", false)) {
+      ++targets;
+      EXPECT_EQ(l["name"], "rack");
+    }
+  }
+  EXPECT_EQ(targets, 1);
   // A culprit beyond the sequence is bad input.
   const json beyond = t.RejectedJson(5);
   EXPECT_THROW(
       (void)ViewerData(
           {.robot = &t.robot, .scene = &t.scene, .solution = &beyond, .sequence = &t.sequence}),
       InputError);
+}
+
+TEST(ViewerTest, DataHasEveryLocationAsARectangleOnItsSurface) {
+  const TestSolution t;
+  const json solution = t.Json();
+  const json data = ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution});
+  ASSERT_EQ(data["locations"].size(), t.scene.locations.size());
+  for (std::size_t i = 0; i < t.scene.locations.size(); ++i) {
+    const Location& l = t.scene.locations[i];
+    const json& d = data["locations"][i];
+    EXPECT_EQ(d["name"], l.name);
+    EXPECT_EQ(d["body"], l.body);
+    EXPECT_NEAR(d["size"][0].get<double>(), 2 * l.half_size.x(), 1e-5);
+    EXPECT_NEAR(d["size"][1].get<double>(), 2 * l.half_size.y(), 1e-5);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(d["pose"][c].get<double>(), l.X_WL.translation()[c], 1e-5) << l.name;
+    }
+    EXPECT_FALSE(d.contains("culprit_target"));
+  }
+  // The shipped pick_place scene has the rack and the tray besides the table.
+  const auto has = [&](const std::string& name) {
+    for (const json& d : data["locations"]) {
+      if (d["name"] == name) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(has("rack") && has("tray"));
+}
+
+TEST(ViewerTest, OutcomeTextCountsActionsInTheSingular) {
+  const TestSolution t;
+  json solution = t.Json();
+  EXPECT_NE(
+      ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution})["outcome_text"]
+          .get<std::string>()
+          .find("solved: 2 actions,"),
+      std::string::npos);
+  solution["steps"].erase(1);
+  const std::string one =
+      ViewerData({.robot = &t.robot, .scene = &t.scene, .solution = &solution})["outcome_text"];
+  EXPECT_NE(one.find("solved: 1 action,"), std::string::npos) << one;
 }
 
 TEST(ViewerTest, StepsMustBelongToTheGivenSequence) {
