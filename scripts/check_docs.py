@@ -10,6 +10,9 @@ Usage: python3 scripts/check_docs.py [SOURCE_DIR]   (CTest `docs.links`)
    headings (GitHub's anchor rules).
 3. In the same files, every path written as `docs/....md` (or `<name>.md` with a section, as in
    INTERPRETATIONS.md "Robot") exists, and the quoted section is one of its headings.
+4. A code block after a line `<!-- quoted from FILE ... -->` is a quotation: each of its
+   non-empty lines occurs in FILE (leading spaces ignored), so the quote cannot drift from the
+   code it quotes.
 
 Prints one line per problem (FILE:LINE: what) and exits 1 when there is any.
 """
@@ -23,6 +26,7 @@ FORBIDDEN = re.compile(r"\b(DESIGN|STYLE|REVIEW)\.md\b|\.\./shared\b")
 SKIP_SUFFIXES = (".png", ".svg", ".ctkm", ".csv", ".json", ".gz", ".lock")
 LINK = re.compile(r"\[[^\]]*\]\(([^)\s]+)\)")
 DOC_PATH = re.compile(r"(?<![\w/.-])((?:docs|data|src|tests|scripts|viewer|examples)/[\w./-]+\.md)\b")
+QUOTED = re.compile(r"<!-- quoted from (\S+)")
 SECTION = re.compile(r"(?<![\w/.-])([\w/.-]+\.md)\s+\"([^\"]+)\"")
 
 
@@ -83,14 +87,30 @@ def main():
         path = os.path.join(root, rel)
         here = os.path.dirname(path)
         in_code = False
+        quoted = None  # (file, its lines) while inside a quotation's code block
+        pending = None  # the file named by the last quotation marker
         with open(path, encoding="utf-8") as f:
             lines = f.readlines()
         for n, line in enumerate(lines, 1):
             if line.startswith("```"):
                 in_code = not in_code
+                quoted = None
+                if in_code and pending:
+                    source = os.path.join(root, pending)
+                    if os.path.isfile(source):
+                        with open(source, encoding="utf-8") as q:
+                            quoted = (pending, {s.strip() for s in q})
+                    else:
+                        problems.append(f"{rel}:{n}: quotes a missing file: {pending}")
+                pending = None
                 continue
             if in_code:
+                if quoted and line.strip() and line.strip() not in quoted[1]:
+                    problems.append(f"{rel}:{n}: not in {quoted[0]}: {line.strip()}")
                 continue
+            mark = QUOTED.search(line)
+            if mark:
+                pending = mark.group(1)
             for target in LINK.findall(line):
                 if re.match(r"[a-z]+:", target):
                     continue  # http:, https:, mailto:
