@@ -36,7 +36,7 @@ grep -q 'prints them as `nan`' "$src/docs/formats/kinmap.md" ||
 # --help: CLI11 must not print a validator's name after the type, nor a flag's default value.
 for cmd in solve experiment demo; do
   expect_exit 0 "$cmd" --help
-  grep -q -- '--seed UINT ' "$tmp/out" || fail "$cmd --help: --seed is not shown as 'UINT'"
+  grep -qE -- '--seed UINT[ =]' "$tmp/out" || fail "$cmd --help: --seed is not shown as 'UINT'"
   ! grep -q 'UINT:UINT' "$tmp/out" || fail "$cmd --help shows 'UINT:UINT'"
   ! grep -q '{false}\|{true}' "$tmp/out" || fail "$cmd --help shows a flag's {default}"
 done
