@@ -204,10 +204,11 @@ void RunScaling(const RobotSetup& setup, const ExperimentArgs& args,
     std::cout << "filter-scaling (median of " << args.scaling.repeats << " repeats)\n";
     for (const FilterScalingRow& r : rows) {
       std::cout << fmt::format(
-          "  {:<10} {:>2} actions: {:>3} variables, {:>3} constraints, "
-          "{:>2} domains: {:.3f} ms per domain ({:.3f} ms all)\n",
-          r.task, r.num_actions, r.num_variables, r.num_constraints, r.num_domains, r.filter_ms,
-          r.filter_all_ms);
+          "  {:<10} {:>2} {:<8} {:>3} variables, {:>3} constraints, "
+          "{:>2} {:<8} {:.3f} ms per domain ({:.3f} ms all)\n",
+          r.task, r.num_actions, r.num_actions == 1 ? "action:" : "actions:", r.num_variables,
+          r.num_constraints, r.num_domains,
+          r.num_domains == 1 ? "domain:" : "domains:", r.filter_ms, r.filter_all_ms);
     }
   }
   if (!args.no_plot) Plot(dir, args.quiet || args.json);

@@ -190,8 +190,8 @@ int RunFilter(const FilterArgs& args) {
   }
   const int n = static_cast<int>(sequence.actions.size());
   fmt::print("scene     {} ({})\n", scene.name, scene.file.string());
-  fmt::print("sequence  {}: {} actions, {} final orientations\n", sequence.file.string(), n,
-             sequence.finals.size());
+  fmt::print("sequence  {}: {} action{}, {} final orientation{}\n", sequence.file.string(), n,
+             n == 1 ? "" : "s", sequence.finals.size(), sequence.finals.size() == 1 ? "" : "s");
   fmt::print(
       "network   {} variables, {} constraints ({} instances; {} rows, {} kinematic), "
       "{} periodic\n",

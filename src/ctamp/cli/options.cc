@@ -59,9 +59,11 @@ void AddSearchOptions(CLI::App* sub, SearchOptions* options) {
   sub->add_option("--path-time-limit", options->path_time_limit_s,
                   "seconds for one path-planning call")
       ->capture_default_str();
-  sub->add_flag("--no-lookahead{false}", options->lookahead,
-                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
-                "action has no instance inside the domains");
+  // A callback, not a "--no-lookahead{false}" flag: `--help` would show the "{false}".
+  sub->add_flag_callback(
+      "--no-lookahead", [options] { options->lookahead = false; },
+      "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next action has "
+      "no instance inside the domains");
 }
 
 Arm ParseArmOption(const std::string& text) {
