@@ -107,12 +107,12 @@
   </joint>
   <link name="left_arm_link3">
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
       <geometry><mesh filename="package://mesh_torso/meshes/left_arm_link3_7.stl"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.36"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_joint4" type="revolute">
@@ -141,12 +141,12 @@
   </joint>
   <link name="left_arm_link5">
     <collision>
-      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.195" rpy="0 0 0"/>
       <geometry><mesh filename="package://mesh_torso/meshes/left_arm_link5_9.stl"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.055" length="0.23"/></geometry>
+      <origin xyz="0 0 -0.195" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.41"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_joint6" type="revolute">
@@ -175,12 +175,12 @@
   </joint>
   <link name="left_arm_link7">
     <collision>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
       <geometry><mesh filename="package://mesh_torso/meshes/left_arm_link7_11.stl"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.09"/></geometry>
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.138"/></geometry>
     </visual>
   </link>
   <joint name="left_arm_flange_joint" type="fixed">
@@ -240,12 +240,12 @@
   </joint>
   <link name="right_arm_link3">
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
       <geometry><mesh filename="package://mesh_torso/meshes/right_arm_link3_14.stl"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.065" length="0.2"/></geometry>
+      <origin xyz="0 0 0.23" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065" length="0.36"/></geometry>
     </visual>
   </link>
   <joint name="right_arm_joint4" type="revolute">
@@ -274,12 +274,12 @@
   </joint>
   <link name="right_arm_link5">
     <collision>
-      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.195" rpy="0 0 0"/>
       <geometry><mesh filename="package://mesh_torso/meshes/right_arm_link5_16.stl"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 -0.165" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.055" length="0.23"/></geometry>
+      <origin xyz="0 0 -0.195" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.055" length="0.41"/></geometry>
     </visual>
   </link>
   <joint name="right_arm_joint6" type="revolute">
@@ -308,12 +308,12 @@
   </joint>
   <link name="right_arm_link7">
     <collision>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
       <geometry><mesh filename="package://mesh_torso/meshes/right_arm_link7_18.stl"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 0 0.07" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.09"/></geometry>
+      <origin xyz="0 0 0.059" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.138"/></geometry>
     </visual>
   </link>
   <joint name="right_arm_flange_joint" type="fixed">
