@@ -11,6 +11,7 @@ packages=(
   coinor-libclp-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   python3 python3-matplotlib graphviz
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
 )
 if [[ ${1:-} == fuzz ]]; then
   packages+=(clang-14 libclang-rt-14-dev)

@@ -2,7 +2,7 @@
 # and may depend only on the folders listed before it.
 set(CTAMP_MODULE_ORDER
   common geometry robot scene collision symbolic kinmap constraints filter motion search
-  reasoner io experiments viz)
+  reasoner io service experiments viz)
 foreach(m IN LISTS CTAMP_MODULE_ORDER)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})
