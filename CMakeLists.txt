@@ -62,6 +62,15 @@ set(CTAMP_INSTALL_DATA_DIR ${CMAKE_INSTALL_FULL_DATADIR}/ctamp)
 
 add_subdirectory(src/ctamp)
 add_subdirectory(fuzz)
+# Coarse kinematic maps (seconds to build) for the Python and service tests.
+set(CTAMP_TEST_MAPS ${PROJECT_BINARY_DIR}/test_maps.ctkm)
+option(CTAMP_BUILD_PYTHON "Build the Python package (python/, pybind11)" ON)
+if(CTAMP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(CTAMP_BUILD_TESTS)
+  add_subdirectory(tests/service)
+endif()
 
 # The sources follow .clang-format; checked where clang-format is installed (scripts/format.sh).
 if(CTAMP_BUILD_TESTS)

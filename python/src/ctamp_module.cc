@@ -1,0 +1,235 @@
+// The `ctamp._ctamp` extension (docs/python.md): the library's loaders, filter and solve for
+// Python. Results cross as the JSON documents of io/results.h (the same serialisers as
+// `--json` and the service), which ctamp/__init__.py turns into objects with numpy arrays.
+// Long calls release the GIL; this file and the exception translator are the module's only
+// boundary that catches.
+
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ctamp/common/error.h"
+#include "ctamp/io/results.h"
+#include "ctamp/io/solution.h"
+#include "ctamp/problem/problem.h"
+#include "ctamp/reasoner/filter_report.h"
+#include "ctamp/reasoner/reasoner.h"
+#include "ctamp/service/methods.h"
+
+namespace py = pybind11;
+
+namespace ctamp::python {
+namespace {
+
+/// A robot with its maps and IK solvers, loaded once.
+struct PyRobot {
+  std::unique_ptr<RobotSetup> setup;
+  RobotFiles files;
+};
+
+/// A scene and the overrides applied to it.
+struct PyScene {
+  Scene scene;
+  std::vector<std::string> objects;
+};
+
+/// A sequence and the scene it was parsed against (a sequence refers to the scene's objects).
+struct PySequence {
+  Sequence sequence;
+  std::shared_ptr<const PyScene> scene;
+};
+
+/// A flag another thread sets to stop a running solve.
+struct StopFlag {
+  std::atomic<bool> flag{false};
+};
+
+py::object g_input_error;
+
+void RaiseInputError(const std::string& message, const std::string& file, int line,
+                     const std::string& field) {
+  py::object error = g_input_error(message);
+  error.attr("file") = file;
+  error.attr("line") = line;
+  error.attr("field") = field;
+  PyErr_SetObject(g_input_error.ptr(), error.ptr());
+}
+
+service::Json ParseOptions(const std::string& options_json) {
+  return service::Json::parse(options_json);
+}
+
+/// A sequence is checked against the scene it was parsed with.
+void RequireSameScene(const PyScene& scene, const PySequence& sequence) {
+  if (sequence.scene.get() != &scene) {
+    throw InputError(sequence.sequence.file.string(), 0, "scene",
+                     "this sequence was parsed against another scene than the one given");
+  }
+}
+
+std::string Filter(const PyRobot& robot, const PyScene& scene, const PySequence& sequence) {
+  RequireSameScene(scene, sequence);
+  const py::gil_scoped_release release;
+  const FilterReport report = FilterSequence(scene.scene, sequence.sequence, robot.setup->maps);
+  return FilterReportToJson(report, scene.scene, sequence.sequence).dump();
+}
+
+std::pair<std::string, std::string> Solve(const PyRobot& robot, const PyScene& scene,
+                                          const PySequence& sequence,
+                                          const std::string& options_json, StopFlag* stop) {
+  RequireSameScene(scene, sequence);
+  SolveOptions options = service::SolveOptionsFromParams(ParseOptions(options_json));
+  if (stop != nullptr) options.search.interrupt = &stop->flag;
+  const py::gil_scoped_release release;
+  const SolveReport report =
+      SolveSequence(*robot.setup, scene.scene, sequence.sequence, options);
+  const SolutionContext context{.robot = &robot.setup->robot,
+                                .scene = &scene.scene,
+                                .sequence = &sequence.sequence,
+                                .options = &options.search,
+                                .overrides = &scene.objects};
+  return {SolveReportToJson(report, scene.scene, sequence.sequence, options.search).dump(),
+          SolutionToJson(context, report.result).dump()};
+}
+
+}  // namespace
+}  // namespace ctamp::python
+
+PYBIND11_MODULE(_ctamp, m) {
+  using namespace ctamp;
+  using namespace ctamp::python;
+  m.doc() = "The compiled part of ctamp; use the `ctamp` package (docs/python.md).";
+
+  g_input_error = py::reinterpret_borrow<py::object>(
+      PyErr_NewExceptionWithDoc("ctamp.InputError",
+                                "Bad input: a file, line and field name what is wrong (exit "
+                                "code 2 on the command line).",
+                                PyExc_ValueError, nullptr));
+  m.attr("InputError") = g_input_error;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      RaiseInputError(e.what(), e.file(), e.line(), e.field());
+    } catch (const service::RpcError& e) {
+      const std::string field = e.data.is_object() ? e.data.value("field", "") : "";
+      RaiseInputError(e.message, "", 0, field);
+    } catch (const service::Json::exception& e) {
+      RaiseInputError(std::string("options: ") + e.what(), "", 0, "options");
+    }
+  });
+
+  py::class_<StopFlag>(m, "StopFlag", "A flag that stops a running solve from another thread.")
+      .def(py::init<>())
+      .def(
+          "set", [](StopFlag& s) { s.flag.store(true); }, "Stop the solves given this flag.")
+      .def(
+          "clear", [](StopFlag& s) { s.flag.store(false); }, "Reset the flag.")
+      .def(
+          "is_set", [](const StopFlag& s) { return s.flag.load(); }, "True once set.");
+
+  py::class_<PyRobot>(m, "Robot", "A robot with its kinematic maps, loaded once.")
+      .def(py::init([](const std::optional<std::string>& urdf,
+                       const std::optional<std::string>& profile,
+                       const std::optional<std::string>& maps) {
+             auto robot = std::make_unique<PyRobot>();
+             robot->files = {.urdf = urdf.value_or(""), .profile = profile.value_or("")};
+             const RobotFiles files = ResolveRobotFiles(robot->files);
+             const py::gil_scoped_release release;
+             robot->setup = LoadRobotSetup(files.urdf, files.profile, maps.value_or(""));
+             return robot;
+           }),
+           py::arg("urdf") = py::none(), py::arg("profile") = py::none(),
+           py::arg("maps") = py::none(),
+           "Loads the robot (default: the shipped one) and its maps (`maps`, or the cache, "
+           "built when missing).")
+      .def_property_readonly(
+          "name", [](const PyRobot& r) { return r.setup->robot.name(); }, "The robot's name.")
+      .def_property_readonly(
+          "identity", [](const PyRobot& r) { return r.setup->robot.identity(); },
+          "The robot's identity (the maps' check).")
+      .def(
+          "info_json",
+          [](const PyRobot& r) {
+            return RobotInfoToJson(r.setup->robot, ResolveRobotFiles(r.files)).dump();
+          },
+          "`ctamp robot info --json` as a JSON string.");
+
+  py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene", "A scene (docs/formats/scene.md).")
+      .def_static(
+          "load",
+          [](const std::string& name_or_path, const std::vector<std::string>& objects) {
+            return std::make_shared<PyScene>(
+                PyScene{LoadSceneWithOverrides(name_or_path, objects), objects});
+          },
+          py::arg("name_or_path"), py::arg("objects") = std::vector<std::string>{},
+          "A scene file, or the name of a shipped scene, with NAME=x,y,z,yaw overrides.")
+      .def_static(
+          "from_yaml",
+          [](const std::string& yaml, const std::vector<std::string>& objects,
+             const std::string& file) {
+            return std::make_shared<PyScene>(
+                PyScene{service::SceneFromYaml(yaml, file, objects), objects});
+          },
+          py::arg("yaml"), py::arg("objects") = std::vector<std::string>{},
+          py::arg("file") = "<scene_yaml>", "A scene from YAML text; `file` names it in errors.")
+      .def_property_readonly(
+          "name", [](const PyScene& s) { return s.scene.name; }, "The scene's name.")
+      .def_property_readonly(
+          "file", [](const PyScene& s) { return s.scene.file.string(); }, "Its file.")
+      .def_property_readonly(
+          "objects", [](const PyScene& s) { return s.objects; }, "The overrides applied.")
+      .def_property_readonly(
+          "object_names",
+          [](const PyScene& s) {
+            std::vector<std::string> names;
+            for (const MovableObject& o : s.scene.objects) names.push_back(o.name);
+            return names;
+          },
+          "The movable objects.");
+
+  py::class_<PySequence>(m, "Sequence", "An action sequence (docs/formats/sequence.md).")
+      .def_static(
+          "load",
+          [](const std::string& name_or_path, const std::shared_ptr<PyScene>& scene) {
+            return PySequence{
+                LoadSequence(ResolveDataFile(name_or_path, DataKind::kSequence), scene->scene),
+                scene};
+          },
+          py::arg("name_or_path"), py::arg("scene"),
+          "A sequence file, or the name of a shipped sequence, against `scene`.")
+      .def_static(
+          "from_text",
+          [](const std::string& text, const std::shared_ptr<PyScene>& scene,
+             const std::string& file) {
+            return PySequence{ParseSequence(text, file, scene->scene), scene};
+          },
+          py::arg("text"), py::arg("scene"), py::arg("file") = "<sequence_text>",
+          "A sequence from its text against `scene`; `file` names it in errors.")
+      .def_property_readonly(
+          "file", [](const PySequence& s) { return s.sequence.file.string(); }, "Its file.")
+      .def_property_readonly(
+          "actions",
+          [](const PySequence& s) {
+            std::vector<std::string> texts;
+            for (const Action& a : s.sequence.actions) texts.push_back(a.text);
+            return texts;
+          },
+          "The actions' text, in order.");
+
+  m.def("filter_json", &Filter, py::arg("robot"), py::arg("scene"), py::arg("sequence"),
+        "`ctamp filter --json` for these inputs, as a JSON string (GIL released).");
+  m.def("solve_json", &Solve, py::arg("robot"), py::arg("scene"), py::arg("sequence"),
+        py::arg("options_json"), py::arg("stop") = nullptr,
+        "`ctamp solve --json` and the solution document, as JSON strings (GIL released).");
+  m.def(
+      "solve_option_names", [] { return service::SolveOptionNames(); },
+      "The keyword options solve takes.");
+}

@@ -1,0 +1,65 @@
+#pragma once
+
+// The methods of `ctamp serve` (docs/service.md): `filter`, `solve` and `robot_info`, whose
+// params use the command line's option names (`--max-configs` is "max_configs") and whose
+// results are the documents `ctamp filter --json`, `ctamp solve --json` and `ctamp robot info
+// --json` print (io/results.h). Inputs resolve through the library's loader (problem.h), the
+// same as the command line's; the Python module uses the same parameter mapping.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ctamp/problem/problem.h"
+#include "ctamp/reasoner/reasoner.h"
+#include "ctamp/scene/scene.h"
+#include "ctamp/service/dispatcher.h"
+#include "ctamp/service/security.h"
+#include "ctamp/symbolic/sequence.h"
+
+namespace ctamp::service {
+
+/// What the methods share: the robot loaded once, and where request files may lie.
+struct ServiceSetup {
+  const RobotSetup* setup = nullptr;  ///< not owned; outlives the methods
+  RobotFiles robot_files;             ///< the robot's files (for robot_info)
+  /// Request files must lie under these; null: any file (the Python module, in-process).
+  const AllowedRoots* roots = nullptr;
+};
+
+/// `filter`, `solve` and `robot_info` on `setup`.
+MethodTable MakeMethods(const ServiceSetup& setup);
+
+/// A scene and a sequence named by a request.
+struct RequestProblem {
+  Scene scene;
+  Sequence sequence;
+  std::vector<std::string> objects;  ///< the overrides applied ("NAME=x,y,z,yaw")
+};
+
+/// Loads the scene and sequence of `params`: `scene` (a path or a shipped name) or
+/// `scene_yaml` (the YAML text), `sequence` or `sequence_text`, and `object` (one override or
+/// a list). Named files must lie under `roots` (when given).
+/// @throws RpcError(kInvalidParams) for missing, doubled or mistyped params and files
+///         outside the roots; InputError for bad inputs, as the command line.
+RequestProblem LoadRequestProblem(const Json& params, const AllowedRoots* roots);
+
+/// A scene from YAML text with overrides ("NAME=x,y,z,yaw") applied, its file named `file`
+/// in errors (e.g. "<scene_yaml>").
+/// @throws InputError as ParseScene, ParseObjectOverride and OverrideObjectPose.
+Scene SceneFromYaml(const std::string& yaml, const std::string& file,
+                    const std::vector<std::string>& objects);
+
+/// The solve options of `params` (solve's command-line options without dashes, `-` as `_`:
+/// algorithm, planner, seed, max_configs, time_limit, path_time_limit, path_checks,
+/// pick_samples, place_samples, regrasp_samples, pour_samples, stack_samples,
+/// instance_seed, ik_alternatives, no_lookahead, no_smooth), defaults as the command line's.
+/// Other keys are left to the caller.
+/// @throws RpcError(kInvalidParams) naming a mistyped param; InputError as
+///         SearchOptions::Validate.
+SolveOptions SolveOptionsFromParams(const Json& params);
+
+/// The names SolveOptionsFromParams reads.
+const std::vector<std::string>& SolveOptionNames();
+
+}  // namespace ctamp::service
