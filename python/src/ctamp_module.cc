@@ -17,6 +17,7 @@
 
 #include "ctamp/common/error.h"
 #include "ctamp/io/results.h"
+#include "ctamp/io/robot_info.h"
 #include "ctamp/io/solution.h"
 #include "ctamp/problem/problem.h"
 #include "ctamp/reasoner/filter_report.h"

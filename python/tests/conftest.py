@@ -11,7 +11,7 @@ import pytest
 import ctamp
 
 # Keys that hold times, which differ between two runs of the same request.
-TIME_KEYS = ("time_s", "_time_s", "time_ms", "_ms")
+TIME_KEYS = ("time_s", "_ms", "overhead_s")
 
 
 def strip_times(document):

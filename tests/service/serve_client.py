@@ -10,7 +10,7 @@ import sys
 import time
 
 # Keys that hold times, which differ between two runs of the same request.
-TIME_SUFFIXES = ("time_s", "_ms")
+TIME_SUFFIXES = ("time_s", "_ms", "overhead_s")
 
 
 def strip_times(document):

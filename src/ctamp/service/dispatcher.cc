@@ -114,7 +114,10 @@ std::uint64_t UnsignedParam(const Json& params, std::string_view name, std::uint
                             std::uint64_t max) {
   const Json* v = Find(params, name);
   if (v == nullptr) return fallback;
-  if (!v->is_number_unsigned() || v->get<std::uint64_t>() > max) {
+  // A parsed non-negative integer is unsigned, one built in code may be signed.
+  const bool non_negative =
+      v->is_number_unsigned() || (v->is_number_integer() && v->get<std::int64_t>() >= 0);
+  if (!non_negative || v->get<std::uint64_t>() > max) {
     throw BadParam(name, "expected an integer from 0 to " + std::to_string(max));
   }
   return v->get<std::uint64_t>();

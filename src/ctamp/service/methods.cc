@@ -5,6 +5,7 @@
 
 #include "ctamp/common/error.h"
 #include "ctamp/io/results.h"
+#include "ctamp/io/robot_info.h"
 #include "ctamp/io/solution.h"
 #include "ctamp/reasoner/filter_report.h"
 

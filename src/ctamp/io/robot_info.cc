@@ -1,0 +1,56 @@
+#include "ctamp/io/robot_info.h"
+
+#include <memory>
+#include <optional>
+
+#include "ctamp/robot/ik.h"
+#include "ctamp/robot/srs_ik.h"
+
+namespace ctamp {
+namespace {
+
+using nlohmann::json;
+
+// {"position", "quaternion_wxyz"} with w >= 0, as robot info has always printed poses.
+json PoseJson(const Eigen::Isometry3d& X) {
+  Eigen::Quaterniond q(X.linear());
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  return {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+}  // namespace
+
+json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
+  json j{{"robot", robot.name()},       {"identity", robot.identity()},
+         {"urdf", files.urdf.string()}, {"profile", files.profile.string()},
+         {"links", robot.links().size()}, {"arms", json::array()}};
+  for (Arm a : kBothArms) {
+    const ArmChain& c = robot.arm(a);
+    const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
+    json arm{{"arm", ToString(a)},
+             {"base_link", c.base_link},
+             {"tip_link", c.tip_link},
+             {"ik", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+             {"reach_m", c.reach},
+             {"base_pose", PoseJson(robot.ArmBasePose(a))},
+             {"tcp_offset", PoseJson(c.X_FT)},
+             {"hand_box_size", {c.hand.size.x(), c.hand.size.y(), c.hand.size.z()}},
+             {"joints", json::array()}};
+    if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
+      arm["srs"] = {
+          {"shoulder_to_elbow_m", g->d_se},
+          {"elbow_to_wrist_m", g->d_ew},
+          {"wrist_to_tcp_m", g->X_7T.translation().norm()},
+          {"shoulder",
+           {g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z()}}};
+    }
+    for (const ArmJoint& jt : c.joints) {
+      arm["joints"].push_back({{"name", jt.name}, {"lower", jt.lower}, {"upper", jt.upper}});
+    }
+    j["arms"].push_back(arm);
+  }
+  return j;
+}
+
+}  // namespace ctamp
