@@ -57,3 +57,13 @@ if(CTAMP_BUILD_TESTS)
     set_property(TEST python.${n} APPEND PROPERTY ENVIRONMENT "CTAMP_TEST_MAPS=${CTAMP_TEST_MAPS}")
   endforeach()
 endif()
+
+if(CTAMP_BUILD_TESTS)
+  # The example runs (it exits 1 when no skeleton is solved).
+  add_test(NAME python.example
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/check_skeletons.py
+      --maps ${CTAMP_TEST_MAPS} --solve 1
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.example PROPERTIES LABELS "python" TIMEOUT ${timeout}
+    FIXTURES_REQUIRED ctamp_test_maps ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()

@@ -52,15 +52,17 @@ struct StopFlag {
   std::atomic<bool> flag{false};
 };
 
-py::object g_input_error;
+/// ctamp.InputError. A plain pointer, never released: a static py::object would be destroyed
+/// after the interpreter.
+PyObject* g_input_error = nullptr;
 
 void RaiseInputError(const std::string& message, const std::string& file, int line,
                      const std::string& field) {
-  py::object error = g_input_error(message);
+  py::object error = py::reinterpret_borrow<py::object>(g_input_error)(message);
   error.attr("file") = file;
   error.attr("line") = line;
   error.attr("field") = field;
-  PyErr_SetObject(g_input_error.ptr(), error.ptr());
+  PyErr_SetObject(g_input_error, error.ptr());
 }
 
 service::Json ParseOptions(const std::string& options_json) {
@@ -89,8 +91,7 @@ std::pair<std::string, std::string> Solve(const PyRobot& robot, const PyScene& s
   SolveOptions options = service::SolveOptionsFromParams(ParseOptions(options_json));
   if (stop != nullptr) options.search.interrupt = &stop->flag;
   const py::gil_scoped_release release;
-  const SolveReport report =
-      SolveSequence(*robot.setup, scene.scene, sequence.sequence, options);
+  const SolveReport report = SolveSequence(*robot.setup, scene.scene, sequence.sequence, options);
   const SolutionContext context{.robot = &robot.setup->robot,
                                 .scene = &scene.scene,
                                 .sequence = &sequence.sequence,
@@ -108,12 +109,11 @@ PYBIND11_MODULE(_ctamp, m) {
   using namespace ctamp::python;
   m.doc() = "The compiled part of ctamp; use the `ctamp` package (docs/python.md).";
 
-  g_input_error = py::reinterpret_borrow<py::object>(
-      PyErr_NewExceptionWithDoc("ctamp.InputError",
-                                "Bad input: a file, line and field name what is wrong (exit "
-                                "code 2 on the command line).",
-                                PyExc_ValueError, nullptr));
-  m.attr("InputError") = g_input_error;
+  g_input_error = PyErr_NewExceptionWithDoc(
+      "ctamp.InputError",
+      "Bad input: file, line and field name what is wrong (exit code 2 on the command line).",
+      PyExc_ValueError, nullptr);
+  m.attr("InputError") = py::reinterpret_borrow<py::object>(g_input_error);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

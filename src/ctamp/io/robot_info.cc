@@ -22,8 +22,8 @@ json PoseJson(const Eigen::Isometry3d& X) {
 }  // namespace
 
 json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
-  json j{{"robot", robot.name()},       {"identity", robot.identity()},
-         {"urdf", files.urdf.string()}, {"profile", files.profile.string()},
+  json j{{"robot", robot.name()},         {"identity", robot.identity()},
+         {"urdf", files.urdf.string()},   {"profile", files.profile.string()},
          {"links", robot.links().size()}, {"arms", json::array()}};
   for (Arm a : kBothArms) {
     const ArmChain& c = robot.arm(a);

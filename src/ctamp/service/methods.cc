@@ -87,10 +87,10 @@ Json RobotInfoMethod(const ServiceSetup& s, const Json& params) {
 
 const std::vector<std::string>& SolveOptionNames() {
   static const std::vector<std::string> kNames = {
-      "algorithm",       "planner",       "seed",          "max_configs",
-      "time_limit",      "path_time_limit", "path_checks", "pick_samples",
-      "place_samples",   "regrasp_samples", "pour_samples", "stack_samples",
-      "instance_seed",   "ik_alternatives", "no_lookahead", "no_smooth"};
+      "algorithm",     "planner",         "seed",         "max_configs",
+      "time_limit",    "path_time_limit", "path_checks",  "pick_samples",
+      "place_samples", "regrasp_samples", "pour_samples", "stack_samples",
+      "instance_seed", "ik_alternatives", "no_lookahead", "no_smooth"};
   return kNames;
 }
 
@@ -158,16 +158,17 @@ RequestProblem LoadRequestProblem(const Json& params, const AllowedRoots* roots)
             .sequence = std::move(*p.sequence),
             .objects = std::move(objects)};
   }
-  Scene scene = scene_text ? SceneFromYaml(StringParam(params, "scene_yaml", ""), "<scene_yaml>",
-                                           objects)
-                           : LoadSceneWithOverrides(checked("scene", DataKind::kScene), objects);
+  Scene scene = scene_text
+                    ? SceneFromYaml(StringParam(params, "scene_yaml", ""), "<scene_yaml>", objects)
+                    : LoadSceneWithOverrides(checked("scene", DataKind::kScene), objects);
   Sequence sequence =
       sequence_text
           ? ParseSequence(StringParam(params, "sequence_text", ""), "<sequence_text>", scene)
-          : LoadSequence(ResolveDataFile(checked("sequence", DataKind::kSequence),
-                                         DataKind::kSequence),
-                         scene);
-  return {.scene = std::move(scene), .sequence = std::move(sequence), .objects = std::move(objects)};
+          : LoadSequence(
+                ResolveDataFile(checked("sequence", DataKind::kSequence), DataKind::kSequence),
+                scene);
+  return {
+      .scene = std::move(scene), .sequence = std::move(sequence), .objects = std::move(objects)};
 }
 
 MethodTable MakeMethods(const ServiceSetup& setup) {

@@ -97,21 +97,29 @@ bool Server::TokenMatches(const Json& params) const {
 
 void Server::Deliver(const std::shared_ptr<Connection>& connection,
                      const std::shared_ptr<Batch>& batch, bool notification, const Json& answer) {
+  if (notification) return;  // never answered, and never counted in a batch
   if (batch != nullptr) {
-    Json array;
     {
       const std::lock_guard lock(batch->mutex);
-      if (!notification) batch->answers.push_back(answer);
-      if (--batch->remaining > 0 || batch->answers.empty()) return;
-      array = std::move(batch->answers);
+      batch->answers.push_back(answer);
     }
-    ++answers_;
-    connection->Send(Serialize(array));
+    ReleaseBatch(connection, batch);
     return;
   }
-  if (notification) return;
   ++answers_;
   connection->Send(Serialize(answer));
+}
+
+void Server::ReleaseBatch(const std::shared_ptr<Connection>& connection,
+                          const std::shared_ptr<Batch>& batch) {
+  Json array;
+  {
+    const std::lock_guard lock(batch->mutex);
+    if (--batch->remaining > 0 || batch->answers.empty()) return;
+    array = std::move(batch->answers);
+  }
+  ++answers_;
+  connection->Send(Serialize(array));
 }
 
 void Server::Finish(const std::shared_ptr<Job>& job, const Json& answer) {
@@ -168,7 +176,7 @@ void Server::HandleLine(const std::shared_ptr<Connection>& connection, std::stri
       Admit(connection, std::move(request), batch);
     }
   }
-  if (batch != nullptr) Deliver(connection, batch, true, nullptr);  // release the admission's
+  if (batch != nullptr) ReleaseBatch(connection, batch);  // the admission's own count
   if (shutdown && !shutdown_requested_.exchange(true)) {
     std::function<void()> callback;
     {

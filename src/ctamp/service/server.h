@@ -104,6 +104,8 @@ class Server {
 
   void Deliver(const std::shared_ptr<Connection>& connection, const std::shared_ptr<Batch>& batch,
                bool notification, const Json& answer);
+  void ReleaseBatch(const std::shared_ptr<Connection>& connection,
+                    const std::shared_ptr<Batch>& batch);
   void Finish(const std::shared_ptr<Job>& job, const Json& answer);
   void Admit(const std::shared_ptr<Connection>& connection, Request request,
              const std::shared_ptr<Batch>& batch);
