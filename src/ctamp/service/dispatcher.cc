@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <new>
+#include <set>
 #include <system_error>
 
 #include "ctamp/common/error.h"
@@ -47,19 +48,59 @@ std::string RedactQuoted(const std::string& text) {
   return out;
 }
 
+namespace {
+
+/// The words of the input formats (scene, sequence, robot profile) a field may name; any
+/// other part of a field (a key or a name found in the file) is file content.
+bool IsFormatWord(std::string_view word) {
+  static const std::set<std::string, std::less<>> kWords = {
+      "name",      "bodies",      "locations",    "objects",
+      "initial_q", "size",        "position",     "body",
+      "kind",      "radius",      "height",       "grasps",
+      "top",       "side",        "bottom",       "delta",
+      "epsilon",   "stackable",   "stack_height", "stack_same_orientation",
+      "location",  "orientation", "pose",         "x",
+      "y",         "z",           "yaw",          "yaw_deg",
+      "keyword",   "parameters",  "grasp",        "object",
+      "below",     "target",      "angle",        "left",
+      "right",     "file",        "yaml",         "scene",
+      "sequence",  "pour_box"};
+  return kWords.contains(word);
+}
+
+/// `field` with every dotted part that is not a format word replaced by "...".
+std::string RedactField(const std::string& field) {
+  std::string out;
+  std::size_t start = 0;
+  while (start <= field.size()) {
+    const std::size_t dot = std::min(field.find('.', start), field.size());
+    const std::string_view part = std::string_view(field).substr(start, dot - start);
+    if (!out.empty()) out += '.';
+    out += IsFormatWord(part) || part.empty() ? std::string(part) : "...";
+    start = dot + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
 RpcError InputErrorToRpc(const std::string& what, const std::string& file, int line,
                          const std::string& field, bool redact) {
-  std::string message = what;
-  if (redact && IsFileOnDisk(file)) {
-    // `file:line: field: what`: the prefix is ours, only `what` may quote the file.
-    const std::string prefix = file + ":" + std::to_string(line) + ": " + field + ": ";
-    message = message.compare(0, prefix.size(), prefix) == 0
-                  ? prefix + RedactQuoted(message.substr(prefix.size()))
-                  : RedactQuoted(message);
+  if (!redact || !IsFileOnDisk(file)) {
+    return {.code = ErrorCode::kInvalidParams,
+            .message = what,
+            .data = Json{{"file", file}, {"line", line}, {"field", field}}};
   }
-  return {.code = ErrorCode::kInvalidParams,
-          .message = std::move(message),
-          .data = Json{{"file", file}, {"line", line}, {"field", field}}};
+  // `file:line: field: what`: the file and line are the request's; the field keeps only
+  // format words and `what` loses its quoted text, which may come from the file.
+  const std::string prefix = file + ":" + std::to_string(line) + ": " + field + ": ";
+  const std::string rest =
+      what.compare(0, prefix.size(), prefix) == 0 ? what.substr(prefix.size()) : what;
+  const std::string redacted = RedactField(field);
+  return {
+      .code = ErrorCode::kInvalidParams,
+      .message = file + ":" + std::to_string(line) + ": " + redacted + ": " + RedactQuoted(rest),
+      .data = Json{{"file", file}, {"line", line}, {"field", redacted}}};
 }
 
 Json Dispatch(const MethodTable& methods, const Request& request, const RequestContext& context,

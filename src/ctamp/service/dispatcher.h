@@ -46,8 +46,10 @@ struct DispatchOptions {
 Json Dispatch(const MethodTable& methods, const Request& request, const RequestContext& context,
               const DispatchOptions& options = {});
 
-/// The -32602 error of an input error: message `file:line: field: what` (quoted text removed
-/// when `redact` and the file exists on disk), data {file, line, field}.
+/// The -32602 error of an input error: message `file:line: field: what`, data {file, line,
+/// field}. When `redact` and the file exists on disk, quoted text is removed from `what` and
+/// every part of the field that is not a word of the input formats (an unknown key, an
+/// object's name) becomes "...": nothing the file holds is repeated.
 RpcError InputErrorToRpc(const std::string& what, const std::string& file, int line,
                          const std::string& field, bool redact);
 

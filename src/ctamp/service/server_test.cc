@@ -251,7 +251,8 @@ TEST(ServerTest, AnInputErrorOfAFileOnDiskDoesNotRepeatWhatTheFileHolds) {
   std::filesystem::remove(file);
   const std::string message = error.at("message").get<std::string>();
   EXPECT_EQ(message.find("SECRET_WORD"), std::string::npos) << message;
-  EXPECT_EQ(message.rfind(file.string() + ":12: objects.cup1: unknown key", 0), 0u) << message;
+  EXPECT_EQ(message.rfind(file.string() + ":12: objects....: unknown key", 0), 0u) << message;
+  EXPECT_EQ(error.at("data").at("field"), "objects....");
   EXPECT_EQ(error.at("data").at("line"), 12);
 }
 
