@@ -18,6 +18,7 @@
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/io/robot_info.h"
+#include "ctamp/io/solution.h"
 #include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
@@ -82,13 +83,6 @@ Eigen::Isometry3d ParsePose(const std::string& text) {
   return X;
 }
 
-json PoseJson(const Eigen::Isometry3d& X) {
-  Eigen::Quaterniond q(X.linear());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();  // canonical sign: w >= 0
-  return {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
-          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
-
 std::string PoseText(const Eigen::Isometry3d& X) {
   Eigen::Quaterniond q(X.linear());
   if (q.w() < 0) q.coeffs() = -q.coeffs();
@@ -149,9 +143,9 @@ int RunFk(const RobotFiles& files, const std::string& arm_text, const std::strin
   const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
   const Eigen::Isometry3d X_WF = robot.FlangePose(a, q);
   if (as_json) {
-    const json j{{"arm", ToString(a)},    {"joint_names", names},
-                 {"q", ToStd(q)},         {"within_limits", c.WithinLimits(q)},
-                 {"tcp", PoseJson(X_WT)}, {"flange", PoseJson(X_WF)}};
+    const json j{{"arm", ToString(a)},      {"joint_names", names},
+                 {"q", ToStd(q)},           {"within_limits", c.WithinLimits(q)},
+                 {"tcp", PoseToJson(X_WT)}, {"flange", PoseToJson(X_WF)}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format("arm {} q {}{}\n  joints {}\n  TCP    {}\n  flange {}\n", ToString(a),

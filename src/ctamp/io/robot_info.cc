@@ -3,23 +3,13 @@
 #include <memory>
 #include <optional>
 
+#include "ctamp/io/solution.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/srs_ik.h"
 
 namespace ctamp {
-namespace {
 
 using nlohmann::json;
-
-// {"position", "quaternion_wxyz"} with w >= 0, as robot info has always printed poses.
-json PoseJson(const Eigen::Isometry3d& X) {
-  Eigen::Quaterniond q(X.linear());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  return {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
-          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-}
-
-}  // namespace
 
 json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
   json j{{"robot", robot.name()},         {"identity", robot.identity()},
@@ -33,8 +23,8 @@ json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
              {"tip_link", c.tip_link},
              {"ik", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
              {"reach_m", c.reach},
-             {"base_pose", PoseJson(robot.ArmBasePose(a))},
-             {"tcp_offset", PoseJson(c.X_FT)},
+             {"base_pose", PoseToJson(robot.ArmBasePose(a))},
+             {"tcp_offset", PoseToJson(c.X_FT)},
              {"hand_box_size", {c.hand.size.x(), c.hand.size.y(), c.hand.size.z()}},
              {"joints", json::array()}};
     if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {

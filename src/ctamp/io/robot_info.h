@@ -1,8 +1,9 @@
 #pragma once
 
-// `ctamp robot info --json` (docs/cli/robot.md): the robot's name, identity and files, and per
-// arm its links, IK kind, reach, base pose, TCP offset, hand box, SRS geometry and joint
-// limits. The command line and the service's `robot_info` both write it with this function.
+// `ctamp robot info --json` (docs/cli/robot.md; poses as PoseToJson): the robot's name, identity
+// and files, and per arm its links, IK kind, reach, base pose, TCP offset, hand box, SRS geometry
+// and joint limits. The command line and the service's `robot_info` both write it with this
+// function.
 
 #include <nlohmann/json.hpp>
 
