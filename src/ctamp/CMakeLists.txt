@@ -2,7 +2,7 @@
 # and may depend only on the folders listed before it.
 set(CTAMP_MODULE_ORDER
   common pddl geometry robot scene collision symbolic problem kinmap constraints filter motion search
-  reasoner task io experiments viz)
+  reasoner task io service experiments viz)
 foreach(m IN LISTS CTAMP_MODULE_ORDER)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})

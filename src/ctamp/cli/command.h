@@ -44,5 +44,6 @@ void AddExperimentCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
 /// `plan` and `pddl` (plan_command.cc).
 void AddPlanCommand(CLI::App& app);
+void AddServeCommand(CLI::App& app);
 
 }  // namespace ctamp::cli

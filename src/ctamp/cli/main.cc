@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   AddExperimentCommand(app);
   AddViewCommand(app);
   AddPlanCommand(app);
+  AddServeCommand(app);
 
   try {
     app.parse(argc, argv);

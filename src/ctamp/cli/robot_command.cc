@@ -15,9 +15,9 @@
 
 #include "ctamp/cli/command.h"
 #include "ctamp/cli/options.h"
-#include "ctamp/collision/self_collision.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
+#include "ctamp/io/robot_info.h"
 #include "ctamp/io/solution.h"
 #include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
@@ -104,33 +104,19 @@ JointVector MidRange(const ArmChain& c) { return 0.5 * (c.LowerLimits() + c.Uppe
 int RunInfo(const RobotFiles& files, bool as_json) {
   const RobotModel robot = LoadRobot(files);
   const RobotFiles r = ResolveRobotFiles(files);
-  json j{{"robot", robot.name()},         {"identity", robot.identity()},
-         {"urdf", r.urdf.string()},       {"profile", r.profile.string()},
-         {"links", robot.links().size()}, {"arms", json::array()}};
+  if (as_json) {
+    std::cout << RobotInfoToJson(robot, r).dump(2) << "\n";
+    return kExitOk;
+  }
   std::string text =
       fmt::format("robot {} (identity {})\n  urdf    {}\n  profile {}\n  {} links\n", robot.name(),
                   robot.identity(), r.urdf.string(), r.profile.string(), robot.links().size());
   for (Arm a : kBothArms) {
     const ArmChain& c = robot.arm(a);
     const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
-    json arm{{"arm", ToString(a)},
-             {"base_link", c.base_link},
-             {"tip_link", c.tip_link},
-             {"ik", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
-             {"reach_m", c.reach},
-             {"base_pose", PoseToJson(robot.ArmBasePose(a))},
-             {"tcp_offset", PoseToJson(c.X_FT)},
-             {"hand_box_size", {c.hand.size.x(), c.hand.size.y(), c.hand.size.z()}},
-             {"joints", json::array()}};
     text += fmt::format("arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link,
                         c.tip_link, ik->IsAnalytic() ? "analytic (SRS)" : "numeric", c.reach);
     if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
-      arm["srs"] = {
-          {"shoulder_to_elbow_m", g->d_se},
-          {"elbow_to_wrist_m", g->d_ew},
-          {"wrist_to_tcp_m", g->X_7T.translation().norm()},
-          {"shoulder",
-           {g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z()}}};
       text += fmt::format(
           "  SRS: shoulder {:.3f} {:.3f} {:.3f}, upper arm {:.3f} m, forearm {:.3f} m, wrist to "
           "TCP {:.3f} m\n",
@@ -138,46 +124,27 @@ int RunInfo(const RobotFiles& files, bool as_json) {
           g->d_ew, g->X_7T.translation().norm());
     }
     for (const ArmJoint& jt : c.joints) {
-      arm["joints"].push_back({{"name", jt.name}, {"lower", jt.lower}, {"upper", jt.upper}});
       text += fmt::format("  {:<20} [{:8.2f}, {:8.2f}] deg\n", jt.name, jt.lower * 180 / M_PI,
                           jt.upper * 180 / M_PI);
     }
-    j["arms"].push_back(arm);
   }
   // Collision model: shapes, meshes and the link pairs never checked (SRDF or sampled).
-  int shapes = 0, meshes = 0;
-  for (const RobotLink& l : robot.links()) {
-    for (const CollisionShape& s : l.shapes) {
-      ++shapes;
-      meshes += s.type == CollisionShape::Type::kMesh;
-    }
-  }
-  const SelfCollisionPairs sampled = LoadOrSampleSelfCollisionPairs(robot);
-  json pairs = json::array();
-  for (const DisabledLinkPair& p : robot.disabled_link_pairs()) {
-    pairs.push_back({{"link1", p.link1}, {"link2", p.link2}, {"reason", p.reason}});
-  }
-  j["collision"] = {{"shapes", shapes},
-                    {"meshes", meshes},
-                    {"srdf", r.srdf.string()},
-                    {"disabled_pairs", pairs},
-                    {"sampled_configurations", sampled.samples},
-                    {"never_colliding_pairs", sampled.never.size()}};
-  text +=
-      fmt::format("collision: {} shapes ({} meshes, checked as convex hulls)\n", shapes, meshes);
+  const RobotCollisionSummary collision = SummarizeRobotCollision(robot);
+  text += fmt::format("collision: {} shapes ({} meshes, checked as convex hulls)\n",
+                      collision.shapes, collision.meshes);
   text += fmt::format("  disabled link pairs ({}{}):\n", robot.disabled_link_pairs().size(),
                       robot.has_srdf() ? ", from the SRDF"
-                      : sampled.samples > 0
-                          ? fmt::format(", sampled in {} configurations", sampled.samples)
+                      : collision.sampled.samples > 0
+                          ? fmt::format(", sampled in {} configurations", collision.sampled.samples)
                           : "");
   for (const DisabledLinkPair& p : robot.disabled_link_pairs()) {
     text += fmt::format("    {} / {} ({})\n", p.link1, p.link2, p.reason);
   }
-  if (sampled.samples > 0) {
+  if (collision.sampled.samples > 0) {
     text += fmt::format("  {} pairs never collided in the samples; they are still checked\n",
-                        sampled.never.size());
+                        collision.sampled.never.size());
   }
-  std::cout << (as_json ? j.dump(2) + "\n" : text);
+  std::cout << text;
   return kExitOk;
 }
 
