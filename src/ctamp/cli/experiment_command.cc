@@ -44,7 +44,9 @@ std::vector<Algorithm> ParseAlgorithms(const std::string& text) {
   std::string item;
   while (std::getline(in, item, ',')) {
     const std::optional<Algorithm> a = ParseAlgorithm(item);
-    if (!a) throw InputError("--algorithms", 0, "", "expected dfs and/or saf, got '" + item + "'");
+    if (!a)
+      throw InputError("--algorithms", 0, "",
+                       "expected dfs, saf-paper and/or saf, got '" + item + "'");
     out.push_back(*a);
   }
   return out;
@@ -210,7 +212,7 @@ void AddExperimentCommand(CLI::App& app) {
   sub->add_option("--max-configs", args->options.max_configs,
                   "cutoff on configurations (-1: none for 1-3, 500 for the rejections)")
       ->capture_default_str();
-  sub->add_option("--algorithms", args->algorithms, "comma-separated: dfs,saf")
+  sub->add_option("--algorithms", args->algorithms, "comma-separated: dfs,saf-paper,saf")
       ->capture_default_str();
   sub->add_option("--jobs", args->options.jobs, "instances solved in parallel")
       ->capture_default_str();
@@ -231,12 +233,18 @@ void AddExperimentCommand(CLI::App& app) {
                   "TCP positions per pour_prepare")
       ->capture_default_str();
   sub->add_option("--ik-alternatives", args->options.search.ik_alternatives,
-                  "further IK solutions (other arm angles) tried when the closest collides "
-                  "(0: the paper's greedy choice)")
+                  "collision-aware IK choice: further IK solutions (other arm angles) tried when "
+                  "the closest collides (0: the paper's greedy choice)")
       ->capture_default_str();
   sub->add_flag("--no-lookahead{false}", args->options.search.lookahead,
-                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
-                "action has no instance inside the domains");
+                "saf: no look-ahead (prune an instance whose next action has no instance inside "
+                "the domains)");
+  sub->add_flag("--no-filter-after-checks{false}", args->options.search.filter_after_checks,
+                "saf: filter before the IK and collision tests, as Algorithm 2");
+  sub->add_flag("--no-adaptive-filter{false}", args->options.search.adaptive_filter,
+                "saf: filter every assignment, also where the search has not backtracked");
+  sub->add_flag("--no-backjump{false}", args->options.search.backjump,
+                "saf: chronological backtracking instead of culprit-directed backjumping");
   sub->add_flag("--seeded-order", args->options.shuffle_instances,
                 "run r draws every action's instances in an order seeded by seed + r instead of "
                 "the paper's fixed (unshifted Van der Corput / Halton) order");

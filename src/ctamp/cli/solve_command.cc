@@ -53,7 +53,8 @@ nlohmann::json ReportJson(const SolveReport& report) {
 int RunSolve(SolveArgs& args) {
   const std::optional<Algorithm> algorithm = ParseAlgorithm(args.algorithm);
   if (!algorithm) {
-    throw InputError("--algorithm", 0, "", "expected saf or dfs, got '" + args.algorithm + "'");
+    throw InputError("--algorithm", 0, "",
+                     "expected dfs, saf-paper or saf, got '" + args.algorithm + "'");
   }
   args.search.algorithm = *algorithm;
   args.search.smooth = !args.no_smooth;
@@ -135,7 +136,9 @@ void AddSolveCommand(CLI::App& app) {
   sub->add_option("--scene", args->scene, "scene YAML, or a shipped scene name")->required();
   sub->add_option("--sequence", args->sequence, "sequence file, or a shipped sequence name")
       ->required();
-  sub->add_option("--algorithm", args->algorithm, "saf (SearchAndFilter) or dfs")
+  sub->add_option(
+         "--algorithm", args->algorithm,
+         "saf (SearchAndFilter with our improvements), saf-paper (Algorithm 2 exactly) or dfs")
       ->capture_default_str();
   sub->add_option("--planner", args->planner, "rrtconnect (OMPL RRTConnect) or rrt (OMPL RRT)")
       ->capture_default_str();
@@ -162,12 +165,18 @@ void AddSolveCommand(CLI::App& app) {
                   "experiment's run uses its seed)")
       ->capture_default_str();
   sub->add_option("--ik-alternatives", args->search.ik_alternatives,
-                  "further IK solutions (other arm angles) tried when the closest collides "
-                  "(0: the paper's greedy choice)")
+                  "collision-aware IK choice: further IK solutions (other arm angles) tried when "
+                  "the closest collides (0: the paper's greedy choice)")
       ->capture_default_str();
   sub->add_flag("--no-lookahead{false}", args->search.lookahead,
-                "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next "
-                "action has no instance inside the domains");
+                "saf: no look-ahead (prune an instance whose next action has no instance inside "
+                "the domains)");
+  sub->add_flag("--no-filter-after-checks{false}", args->search.filter_after_checks,
+                "saf: filter before the IK and collision tests, as Algorithm 2");
+  sub->add_flag("--no-adaptive-filter{false}", args->search.adaptive_filter,
+                "saf: filter every assignment, also where the search has not backtracked");
+  sub->add_flag("--no-backjump{false}", args->search.backjump,
+                "saf: chronological backtracking instead of culprit-directed backjumping");
   sub->add_option("--object", args->objects,
                   "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
   sub->add_option("--maps", args->maps,

@@ -3,11 +3,25 @@
 // The collision backend interface (STYLE.md): one method to implement, so that search tests can
 // use a scripted fake. The FCL implementation is FclCollisionWorld in fcl_world.h.
 
+#include <array>
 #include <string>
+#include <vector>
 
 #include "ctamp/collision/world_state.h"
 
 namespace ctamp {
+
+/// What moves the bodies of the colliding pairs of a state: the search's conflict analysis
+/// (backjumping, docs/search.md) asks which earlier choices put them where they are.
+struct CollisionMovers {
+  /// False when the implementation cannot tell: the caller must then assume every body.
+  bool known = false;
+  /// By Index(arm): a link or the hand of this arm is in a colliding pair.
+  std::array<bool, 2> arms{false, false};
+  /// The movable objects in colliding pairs (scene indices, sorted, each once), held or not.
+  /// Fixed bodies and the torso are in none of these: nothing moves them.
+  std::vector<int> objects;
+};
 
 /// Decides whether a world state is in collision.
 class CollisionChecker {
@@ -30,6 +44,13 @@ class CollisionChecker {
   /// For reports (search traces): the colliding bodies in words, e.g. "bottle / glass"; empty
   /// when the implementation cannot tell. Slower than InCollision.
   virtual std::string DescribeCollisions(const WorldState& state) const {
+    (void)state;
+    return {};
+  }
+
+  /// For the search's conflict analysis: what moves the bodies that collide in `state`.
+  /// Slower than InCollision. The default cannot tell (`known` false).
+  virtual CollisionMovers CollidingMovers(const WorldState& state) const {
     (void)state;
     return {};
   }

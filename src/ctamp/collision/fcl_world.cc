@@ -374,6 +374,8 @@ namespace {
 struct Query {
   std::vector<NamePair>* report = nullptr;  ///< null: stop at the first collision
   bool collided = false;
+  /// With `report`: the moving element of each pair with a fixed body (CollidingMovers).
+  std::vector<int>* moving = nullptr;
 };
 
 struct TreeQuery {
@@ -392,6 +394,7 @@ bool TreeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* da
   const auto* moving = static_cast<const PlacedObject*>(o2);
   d->query->report->push_back(
       Ordered((*d->elements)[moving->tag()].name, d->scene->bodies[fixed->tag()].name));
+  if (d->query->moving != nullptr) d->query->moving->push_back(moving->tag());
   return false;
 }
 
@@ -537,11 +540,16 @@ std::string FclCollisionWorld::DescribeCollisions(const WorldState& state) const
 
 std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingPairs(
     const WorldState& state) const {
+  return CollidingElements(state, nullptr);
+}
+
+std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingElements(
+    const WorldState& state, std::vector<int>* elements) const {
   Lease s(*this);
   PlaceAll(robot_, scene_, *model_, state, {true, true}, &*s);
   const Model& m = *model_;
   std::vector<NamePair> out = m.torso_fixed_collisions;
-  Query query{.report = &out};
+  Query query{.report = &out, .collided = false, .moving = elements};
   TreeQuery tq{&query, &m.elements, &scene_};
   for (std::size_t i = 0; i < m.elements.size(); ++i) {
     const Element& e = m.elements[i];
@@ -554,11 +562,33 @@ std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingPai
     if (AllowedByState(m.elements, m.gripper_group, state, i, j)) continue;
     if (Collide(*s->placed[i], *s->placed[j])) {
       out.push_back(Ordered(m.elements[i].name, m.elements[j].name));
+      if (elements != nullptr) {
+        elements->push_back(static_cast<int>(i));
+        elements->push_back(static_cast<int>(j));
+      }
     }
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
+}
+
+CollisionMovers FclCollisionWorld::CollidingMovers(const WorldState& state) const {
+  std::vector<int> elements;
+  (void)CollidingElements(state, &elements);
+  CollisionMovers movers{.known = true, .arms = {false, false}, .objects = {}};
+  for (const int i : elements) {
+    const Element& e = model_->elements[static_cast<std::size_t>(i)];
+    if (e.kind == Kind::kObject) {
+      movers.objects.push_back(e.object);
+    } else if (e.arm >= 0) {
+      movers.arms[static_cast<std::size_t>(e.arm)] = true;
+    }
+  }
+  std::sort(movers.objects.begin(), movers.objects.end());
+  movers.objects.erase(std::unique(movers.objects.begin(), movers.objects.end()),
+                       movers.objects.end());
+  return movers;
 }
 
 std::vector<ShapePose> FclCollisionWorld::ShapePoses(const WorldState& state) const {

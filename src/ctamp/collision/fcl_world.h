@@ -96,6 +96,8 @@ class FclCollisionWorld : public CollisionChecker {
   std::vector<std::pair<std::string, std::string>> CollidingPairs(const WorldState& state) const;
   /// The colliding pairs as "a / b, c / d".
   std::string DescribeCollisions(const WorldState& state) const override;
+  /// The arms and movable objects in the pairs CollidingPairs lists (always `known`).
+  CollisionMovers CollidingMovers(const WorldState& state) const override;
 
   /// The world pose of every shape (robot links, hands, fixed bodies, objects) in `state`.
   std::vector<ShapePose> ShapePoses(const WorldState& state) const;
@@ -111,6 +113,11 @@ class FclCollisionWorld : public CollisionChecker {
   struct Scratch;  // per-query buffers (fcl_world.cc)
 
  private:
+  /// CollidingPairs, and (when `elements` is given) the model's element index of every moving
+  /// body in those pairs.
+  std::vector<std::pair<std::string, std::string>> CollidingElements(
+      const WorldState& state, std::vector<int>* elements) const;
+
   /// Borrows a scratch buffer from the pool; returns it on destruction.
   class Lease;
   std::unique_ptr<Scratch> Acquire() const;

@@ -246,6 +246,9 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["path_time_limit_s"] = o.search.path_time_limit_s;
   j["ik_alternatives"] = o.search.ik_alternatives;
   j["lookahead"] = o.search.lookahead;
+  j["filter_after_checks"] = o.search.filter_after_checks;
+  j["adaptive_filter"] = o.search.adaptive_filter;
+  j["backjump"] = o.search.backjump;
   j["shuffle_instances"] = o.shuffle_instances;
   j["wall_time_s"] = result.wall_time_s;
   j["samples_per_action"] = {{"pick", o.search.pick_samples},
@@ -291,9 +294,12 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   }
   j["algorithms"] = algos;
 
-  if (by.count(Algorithm::kDfs) && by.count(Algorithm::kSaf)) {
+  // DFS against each filtering algorithm: "comparison" for saf, "comparison_saf_paper" for
+  // saf-paper.
+  for (const Algorithm other : {Algorithm::kSaf, Algorithm::kSafPaper}) {
+    if (!by.count(Algorithm::kDfs) || !by.count(other)) continue;
     const auto& dfs = by[Algorithm::kDfs];
-    const auto& saf = by[Algorithm::kSaf];
+    const auto& saf = by[other];
     int false_rejections = 0, saf_limit = 0, both_solved = 0, same = 0, saf_more = 0;
     int saf_fewer = 0, comparable = 0;
     std::vector<int> saf_more_runs, false_rejection_runs;
@@ -323,10 +329,11 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
       }
     }
     const double dfs_configs = algos["dfs"]["configs"]["mean"].get<double>();
-    const double saf_configs = algos["saf"]["configs"]["mean"].get<double>();
+    const std::string name(ToString(other));
+    const double saf_configs = algos[name]["configs"]["mean"].get<double>();
     const double dfs_time = algos["dfs"]["time_s"]["mean"].get<double>();
-    const double saf_time = algos["saf"]["time_s"]["mean"].get<double>();
-    j["comparison"] = {
+    const double saf_time = algos[name]["time_s"]["mean"].get<double>();
+    j[other == Algorithm::kSaf ? "comparison" : "comparison_saf_paper"] = {
         {"false_rejections", false_rejections},
         {"false_rejection_runs", false_rejection_runs},
         {"saf_limit_where_dfs_solved", saf_limit},
@@ -339,7 +346,11 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
         {"saf_more_configs_runs", saf_more_runs},
         {"saf_fewer_configs", saf_fewer},
         {"configs_ratio_dfs_over_saf", saf_configs > 0 ? dfs_configs / saf_configs : 0.0},
-        {"time_ratio_dfs_over_saf", saf_time > 0 ? dfs_time / saf_time : 0.0}};
+        {"time_ratio_dfs_over_saf", saf_time > 0 ? dfs_time / saf_time : 0.0},
+        {"median_time_ratio_dfs_over_saf", algos[name]["time_s"]["median"].get<double>() > 0
+                                               ? algos["dfs"]["time_s"]["median"].get<double>() /
+                                                     algos[name]["time_s"]["median"].get<double>()
+                                               : 0.0}};
   }
   return j;
 }

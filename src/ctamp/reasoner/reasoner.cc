@@ -47,7 +47,7 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
 
   SolveReport report;
   ConstraintNetwork network;
-  const bool saf = options.search.algorithm == Algorithm::kSaf;
+  const bool saf = UsesNetwork(options.search.algorithm);
   if (saf) {
     const Clock::time_point start = Clock::now();
     network = BuildNetwork(scene, sequence, options.network);

@@ -39,11 +39,47 @@ class ScopedTimer {
   Clock::time_point start_;
 };
 
+// A set of actions (by index in the sequence): a conflict set of backjumping, or the actions
+// whose choices determine one part of the world (docs/search.md).
+class DepthSet {
+ public:
+  void Insert(int d) {
+    if (d >= static_cast<int>(bits_.size())) bits_.resize(static_cast<std::size_t>(d) + 1);
+    bits_[static_cast<std::size_t>(d)] = true;
+  }
+  void Merge(const DepthSet& other) {
+    if (other.bits_.size() > bits_.size()) bits_.resize(other.bits_.size());
+    for (std::size_t i = 0; i < other.bits_.size(); ++i) bits_[i] = bits_[i] || other.bits_[i];
+  }
+  void Erase(int d) {
+    if (d < static_cast<int>(bits_.size())) bits_[static_cast<std::size_t>(d)] = false;
+  }
+  bool Contains(int d) const {
+    return d >= 0 && d < static_cast<int>(bits_.size()) && bits_[static_cast<std::size_t>(d)];
+  }
+  // Every action before `d`.
+  static DepthSet Below(int d) {
+    DepthSet s;
+    s.bits_.assign(static_cast<std::size_t>(std::max(d, 0)), true);
+    return s;
+  }
+
+ private:
+  std::vector<bool> bits_;
+};
+
 // The search state after some prefix of the actions.
 struct Node {
   SymbolicGeometricState state;
   // SAF: the domains narrowed by every assignment so far (empty for DFS).
   DomainList domains;
+  // SAF: whether `domains` were filtered after the last assignment (adaptive_filter).
+  bool filtered = true;
+  // Backjumping: the actions whose choices determine each arm's configuration, each arm's
+  // grasp, and each object's pose while it stands (docs/search.md). Empty: the initial state.
+  std::array<DepthSet, 2> arm_deps;
+  std::array<DepthSet, 2> grasp_deps;
+  std::vector<DepthSet> object_deps;
 };
 
 class SearchRun {
@@ -52,8 +88,15 @@ class SearchRun {
       : problem_(problem),
         options_(options),
         trace_(trace),
-        saf_(options.algorithm == Algorithm::kSaf),
+        saf_(UsesNetwork(options.algorithm)),
+        improved_(options.algorithm == Algorithm::kSaf),
+        lookahead_(improved_ && options.lookahead),
+        filter_late_(improved_ && options.filter_after_checks),
+        adaptive_(improved_ && options.adaptive_filter),
+        backjump_(improved_ && options.backjump),
         finals_(ResolveFinalAngles(*problem.scene, *problem.sequence)),
+        last_assigning_(LastAssigningAction()),
+        filter_below_(-1),
         start_(Clock::now()) {
     if (options_.time_limit_s > 0) {
       deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
@@ -63,7 +106,9 @@ class SearchRun {
 
   SearchResult Run() {
     SearchResult result;
-    Node root{.state = InitialState(*problem_.scene, problem_.q_start), .domains = {}};
+    Node root;
+    root.state = InitialState(*problem_.scene, problem_.q_start);
+    root.object_deps.resize(problem_.scene->objects.size());
     // A final goal of an object that never moves is decided by the initial state alone, for
     // both algorithms: no filtering, no search.
     const bool finals_unmet = !finals_.unmet.empty();
@@ -86,7 +131,8 @@ class SearchRun {
       summary_.outcome = SearchOutcome::kRejected;
       summary_.message = "the initial filtering is inconsistent: rejected without search";
     } else {
-      solved = Expand(0, root);
+      DepthSet conflict;
+      solved = Expand(0, root, &conflict);
       if (solved) {
         summary_.outcome = SearchOutcome::kSolved;
         summary_.message = fmt::format("{} actions instantiated", steps_.size());
@@ -186,9 +232,10 @@ class SearchRun {
     return any;
   }
 
-  // Lines 6-9 of Algorithm 2: the domain check of the instance's values and FilterDomainList
-  // after assigning them. Returns false when the instance is pruned.
-  bool CheckAndFilter(int depth, const Node& node, const Instance& instance, DomainList* next) {
+  // Line 6 of Algorithm 2: the domain check of the instance's values; `next` receives the
+  // domains that hold them, with the values assigned. Returns false when the instance is
+  // pruned.
+  bool DomainCheck(int depth, const Node& node, const Instance& instance, DomainList* next) {
     const ActionVariables& vars = problem_.network->actions[depth];
     if (!HasAssignedVariables(vars)) {  // move_away: nothing to check or propagate
       *next = node.domains;
@@ -201,20 +248,43 @@ class SearchRun {
       Trace(depth, instance, "domain", "a sampled value lies outside every domain");
       return false;
     }
+    return true;
+  }
+
+  // Line 9 of Algorithm 2: FilterDomainList after the assignment, unless adaptive filtering
+  // skips it (SearchOptions::adaptive_filter). Returns false when the instance is pruned.
+  bool Filter(int depth, const Instance& instance, Node* child) {
+    if (!HasAssignedVariables(problem_.network->actions[depth])) return true;
+    if (adaptive_ && (depth >= last_assigning_ || depth > filter_below_)) {
+      ++summary_.filters_skipped;
+      child->filtered = false;
+      return true;
+    }
     ++summary_.filter_calls;
     FilterSummary filtered;
     {
       ScopedTimer timer(&summary_.filter_time_s);
-      filtered =
-          FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, next, Cache());
+      filtered = FilterDomainList(*problem_.network, *problem_.bounds, options_.filter,
+                                  &child->domains, Cache());
     }
     summary_.lp_solves += filtered.lp_solves;
-    if (next->empty()) {
+    if (child->domains.empty()) {
       ++summary_.rejected_filter;
       Trace(depth, instance, "filter", "filtering after the assignment left every domain empty");
       return false;
     }
+    child->filtered = true;
     return true;
+  }
+
+  // The last action that assigns network variables (adaptive filtering filters none after it).
+  int LastAssigningAction() const {
+    if (!UsesNetwork(options_.algorithm) || problem_.network == nullptr) return -1;
+    int last = -1;
+    for (std::size_t d = 0; d < problem_.network->actions.size(); ++d) {
+      if (HasAssignedVariables(problem_.network->actions[d])) last = static_cast<int>(d);
+    }
+    return last;
   }
 
   // The instances of action `depth` drawn from `state` (Table I's counts, the run's order;
@@ -248,53 +318,198 @@ class SearchRun {
     return false;
   }
 
-  bool Expand(int depth, const Node& node) {
+  // --- Backjumping (docs/search.md): which earlier choices a part of the world depends on.
+
+  // Where object `o` is in `node`: a held object moves with its arm and grasp.
+  DepthSet ObjectDeps(const Node& node, int o) const {
+    for (Arm arm : kBothArms) {
+      if (node.state.world.held[Index(arm)] == o) {
+        DepthSet d = node.arm_deps[Index(arm)];
+        d.Merge(node.grasp_deps[Index(arm)]);
+        return d;
+      }
+    }
+    return node.object_deps[static_cast<std::size_t>(o)];
+  }
+
+  // G_k: the choices that determine action `depth`'s instances in `node` (their number and
+  // values: MakeInstance reads the manipulated object's pose, the grasp, the object below or
+  // the target, and for a pour the TCP pose).
+  DepthSet InstanceDeps(int depth, const Node& node) const {
+    const Action& action = problem_.sequence->actions[depth];
+    const int a = Index(action.arm);
+    const Scene& scene = *problem_.scene;
+    DepthSet d;
+    switch (action.kind) {
+      case ActionKind::kPick:
+      case ActionKind::kPickRegrasp:
+        d = ObjectDeps(node, scene.FindObjectIndex(action.object));
+        break;
+      case ActionKind::kPlace:
+      case ActionKind::kPlaceRegrasp:
+        d = node.grasp_deps[a];
+        break;
+      case ActionKind::kStack:
+        d = node.grasp_deps[a];
+        d.Merge(ObjectDeps(node, scene.FindObjectIndex(action.below)));
+        break;
+      case ActionKind::kPourPrepare:
+        d = node.grasp_deps[a];
+        d.Merge(ObjectDeps(node, scene.FindObjectIndex(action.target)));
+        break;
+      case ActionKind::kPour:
+        d = node.grasp_deps[a];
+        d.Merge(node.arm_deps[a]);
+        d.Merge(ObjectDeps(node, scene.FindObjectIndex(action.object)));
+        break;
+      case ActionKind::kMoveAway:
+        break;
+    }
+    return d;
+  }
+
+  // Every choice the world of `node` depends on: both arms, both grasps, every object.
+  DepthSet WorldDeps(const Node& node) const {
+    DepthSet d;
+    for (int a = 0; a < 2; ++a) {
+      d.Merge(node.arm_deps[a]);
+      d.Merge(node.grasp_deps[a]);
+    }
+    for (const DepthSet& o : node.object_deps) d.Merge(o);
+    return d;
+  }
+
+  // The choices a collision of the arm's candidate configuration for `instance` depends on:
+  // the candidate itself (the instance and the arm's previous configuration, `own`) and what
+  // moved the other bodies in the colliding pairs. nullopt when the checker cannot tell.
+  std::optional<DepthSet> CollisionDeps(const Node& node, const Action& action,
+                                        const Instance& instance, const WorldState& at_goal,
+                                        const DepthSet& own) const {
+    const CollisionMovers movers = problem_.collision->CollidingMovers(at_goal);
+    if (!movers.known) return std::nullopt;
+    const int a = Index(action.arm);
+    DepthSet d = own;
+    if (movers.arms[1 - a]) d.Merge(node.arm_deps[1 - a]);
+    for (const int o : movers.objects) {
+      if (o == instance.object || at_goal.held[a] == o) {
+        d.Merge(node.grasp_deps[a]);  // the manipulated object is where the instance puts it
+      } else {
+        d.Merge(ObjectDeps(node, o));
+      }
+    }
+    return d;
+  }
+
+  // Named collisions per action visit before the conflict analysis falls back to every body
+  // of the world (a superset, so still sound): naming costs about one more collision check.
+  static constexpr int kMaxNamedCollisions = 32;
+
+  // Expands action `depth` from `node`. On failure, `conflict` (backjumping only) receives
+  // the earlier actions whose choices the failure depends on; the caller jumps over those
+  // actions after its own that are not in it.
+  bool Expand(int depth, const Node& node, DepthSet* conflict) {
     const Sequence& sequence = *problem_.sequence;
     if (depth == static_cast<int>(sequence.actions.size())) return true;
     const Action& action = sequence.actions[depth];
     const Arm arm = action.arm;
+    const int a = Index(arm);
+    // Backjumping: the conflict set of this action, `blame_all` once it holds every earlier
+    // action (no jump possible: the rest of the bookkeeping is skipped).
+    DepthSet local;
+    bool blame_all = !backjump_;
+    DepthSet gen;  // InstanceDeps
+    DepthSet own;  // gen and the arm's configuration: a candidate configuration's choices
+    if (backjump_) {
+      gen = InstanceDeps(depth, node);
+      own = gen;
+      own.Merge(node.arm_deps[a]);
+    }
+    int named = 0;
+    const auto blame = [&](const DepthSet& d) {
+      if (!blame_all) local.Merge(d);
+    };
+    const auto blame_everything = [&] {
+      if (blame_all) return;
+      blame_all = true;
+      local = DepthSet::Below(depth);
+    };
+
     const int count = CountInstances(depth, node.state);
     for (int k = 0; k < count; ++k) {
       if (OutOfTime()) return false;
       const std::optional<Instance> instance = DrawInstance(depth, node.state, k);
-      if (!instance) continue;
+      if (!instance) {
+        blame(gen);
+        continue;
+      }
       ++summary_.samples;
 
       Node child;
-      if (saf_ && !CheckAndFilter(depth, node, *instance, &child.domains)) continue;
+      child.filtered = node.filtered;  // move_away keeps its parent's domains
+      if (saf_) {
+        if (!DomainCheck(depth, node, *instance, &child.domains) ||
+            (!filter_late_ && !Filter(depth, *instance, &child))) {
+          blame_everything();
+          continue;
+        }
+      }
 
-      JointVector q_goal = problem_.q_home[Index(arm)];
+      JointVector q_goal = problem_.q_home[a];
       if (!instance->to_home) {
         std::optional<JointVector> q;
         {
           ScopedTimer timer(&summary_.ik_time_s);
           ++summary_.ik_calls;
-          q = problem_.ik[Index(arm)]->SolveClosest(instance->X_WT, node.state.world.q[Index(arm)]);
+          q = problem_.ik[a]->SolveClosest(instance->X_WT, node.state.world.q[a]);
         }
         if (!q) {
           ++summary_.rejected_ik;
           Trace(depth, *instance, "ik", "no IK solution within the joint limits");
+          // Whether a solution exists depends on the TCP pose alone for an exact solver.
+          blame(problem_.ik[a]->IsAnalytic() ? gen : own);
           continue;
         }
         q_goal = *q;
       }
 
+      // The collision test of each candidate configuration (the closest, then the
+      // alternatives); `blame_collision` records a colliding one for backjumping.
+      const auto blame_collision = [&](const WorldState& at_goal) {
+        if (blame_all) return;
+        std::optional<DepthSet> d;
+        if (named < kMaxNamedCollisions) {
+          ++named;
+          ScopedTimer timer(&summary_.collision_time_s);
+          d = CollisionDeps(node, action, *instance, at_goal, own);
+        }
+        if (!d) {
+          d = WorldDeps(node);
+          d.value().Merge(own);
+        }
+        blame(*d);
+      };
       Transition transition = Apply(*problem_.scene, node.state, action, *instance, q_goal);
       bool collides = InCollision(transition);
+      if (collides) blame_collision(transition.at_goal);
+      bool alternative = false;
       if (collides && !instance->to_home && options_.ik_alternatives > 0) {
         // Other arm angles for the same TCP pose, nearest first, before giving the sample up.
         std::vector<JointVector> others;
         {
           ScopedTimer timer(&summary_.ik_time_s);
-          others = problem_.ik[Index(arm)]->AlternativeSolutions(
-              instance->X_WT, node.state.world.q[Index(arm)], q_goal, options_.ik_alternatives);
+          others = problem_.ik[a]->AlternativeSolutions(instance->X_WT, node.state.world.q[a],
+                                                        q_goal, options_.ik_alternatives);
         }
         for (const JointVector& q : others) {
           Transition other = Apply(*problem_.scene, node.state, action, *instance, q);
-          if (InCollision(other)) continue;
+          if (InCollision(other)) {
+            blame_collision(other.at_goal);
+            continue;
+          }
           q_goal = q;
           transition = std::move(other);
           collides = false;
+          alternative = true;
           break;
         }
       }
@@ -308,12 +523,18 @@ class SearchRun {
         continue;
       }
 
+      if (saf_ && filter_late_ && !Filter(depth, *instance, &child)) {
+        blame_everything();
+        continue;
+      }
+
       child.state = std::move(transition.after);
       if (saf_) child.state.RecordAssignment(problem_.network->actions[depth], action);
-      if (saf_ && options_.lookahead && !HasInstanceInside(depth + 1, child)) {
+      if (lookahead_ && child.filtered && !HasInstanceInside(depth + 1, child)) {
         ++summary_.rejected_filter;
         Trace(depth, *instance, "filter",
               "look-ahead: no instance of the next action lies inside the domains");
+        blame_everything();
         continue;
       }
 
@@ -323,11 +544,11 @@ class SearchRun {
       }
       ++summary_.configs;
       PathRequest request{.arm = arm,
-                          .q_start = node.state.world.q[Index(arm)],
+                          .q_start = node.state.world.q[a],
                           .q_goal = q_goal,
                           .world = transition.during,
-                          .lower = problem_.lower[Index(arm)],
-                          .upper = problem_.upper[Index(arm)],
+                          .lower = problem_.lower[a],
+                          .upper = problem_.upper[a],
                           .time_limit_s = options_.path_time_limit_s,
                           .deadline = deadline_,
                           .interrupt = options_.interrupt,
@@ -341,10 +562,14 @@ class SearchRun {
         ++summary_.rejected_path;
         Trace(depth, *instance, "path", path.message, path.planning_time_s);
         OutOfTime();
+        blame_everything();
         continue;
       }
       Trace(depth, *instance, "accepted", "", path.planning_time_s);
 
+      if (backjump_)
+        RecordDeps(depth, node, *instance, alternative || options_.ik_alternatives > 0, own,
+                   &child);
       steps_.push_back(PlanStep{.action = depth,
                                 .arm = arm,
                                 .instance = instance->index,
@@ -354,20 +579,74 @@ class SearchRun {
                                 .path = std::move(path.waypoints),
                                 .after = child.state.world});
       during_.push_back(transition.during);
-      if (Expand(depth + 1, child)) return true;
+      DepthSet below;
+      if (Expand(depth + 1, child, &below)) return true;
       steps_.pop_back();
       during_.pop_back();
       if (stop_ != Stop::kNone) return false;
       ++summary_.backtracks;
+      filter_below_ = std::max(filter_below_, depth);
+      if (backjump_) {
+        if (!below.Contains(depth)) {
+          // The failure below does not depend on this action's choice: no other instance of
+          // it can help, and the search goes back to the latest action in the conflict set.
+          ++summary_.backjumped_actions;
+          *conflict = std::move(below);
+          return false;
+        }
+        below.Erase(depth);
+        blame(below);
+      }
     }
+    if (backjump_) *conflict = std::move(local);
     return false;
+  }
+
+  // Backjumping: the choices that determine the world after the accepted instance of action
+  // `depth` (docs/search.md). `world_choice`: the configuration was chosen among several by
+  // their collisions, so it depends on every body of the world.
+  void RecordDeps(int depth, const Node& node, const Instance& instance, bool world_choice,
+                  const DepthSet& own, Node* child) const {
+    const Action& action = problem_.sequence->actions[depth];
+    const int a = Index(action.arm);
+    child->arm_deps = node.arm_deps;
+    child->grasp_deps = node.grasp_deps;
+    child->object_deps = node.object_deps;
+    if (instance.to_home) {
+      child->arm_deps[a] = DepthSet();  // the home configuration: no choice
+      return;
+    }
+    DepthSet q = own;  // the closest solution to the previous configuration
+    q.Insert(depth);
+    if (world_choice) q.Merge(WorldDeps(node));
+    child->arm_deps[a] = q;
+    if (action.kind == ActionKind::kPick || action.kind == ActionKind::kPickRegrasp) {
+      DepthSet grasp = ObjectDeps(node, instance.object);
+      grasp.Insert(depth);
+      child->grasp_deps[a] = std::move(grasp);
+    }
+    if (instance.moves_object) {
+      // The pose comes from the instance alone (X_WT = X_WO * X_OT, not from q).
+      DepthSet pose = InstanceDeps(depth, node);
+      pose.Insert(depth);
+      child->object_deps[static_cast<std::size_t>(instance.object)] = std::move(pose);
+    }
   }
 
   const SearchProblem& problem_;
   const SearchOptions& options_;
   const TraceSink& trace_;
-  const bool saf_;
+  const bool saf_;       // filters: saf-paper or saf
+  const bool improved_;  // saf: our improvements, each by its switch
+  const bool lookahead_;
+  const bool filter_late_;
+  const bool adaptive_;
+  const bool backjump_;
   const FinalAngles finals_;
+  const int last_assigning_;
+  // Adaptive filtering: the deepest action the search has backtracked out of; assignments of
+  // actions up to it are filtered.
+  int filter_below_;
   const Clock::time_point start_;
   Clock::time_point deadline_ = Clock::time_point::max();
   Stop stop_ = Stop::kNone;
@@ -379,13 +658,26 @@ class SearchRun {
 
 }  // namespace
 
-std::string_view ToString(Algorithm a) { return a == Algorithm::kDfs ? "dfs" : "saf"; }
+std::string_view ToString(Algorithm a) {
+  switch (a) {
+    case Algorithm::kDfs:
+      return "dfs";
+    case Algorithm::kSafPaper:
+      return "saf-paper";
+    case Algorithm::kSaf:
+      return "saf";
+  }
+  CTAMP_DEMAND(false);
+}
 
 std::optional<Algorithm> ParseAlgorithm(std::string_view text) {
-  if (text == "dfs") return Algorithm::kDfs;
-  if (text == "saf") return Algorithm::kSaf;
+  for (const Algorithm a : {Algorithm::kDfs, Algorithm::kSafPaper, Algorithm::kSaf}) {
+    if (text == ToString(a)) return a;
+  }
   return std::nullopt;
 }
+
+bool UsesNetwork(Algorithm a) { return a != Algorithm::kDfs; }
 
 std::string_view ToString(SearchOutcome o) {
   switch (o) {
@@ -458,9 +750,10 @@ SearchResult Search(const SearchProblem& problem, const SearchOptions& options,
   CTAMP_DEMAND(problem.scene != nullptr && problem.sequence != nullptr);
   CTAMP_DEMAND(problem.collision != nullptr && problem.planner != nullptr);
   for (Arm arm : kBothArms) CTAMP_DEMAND(problem.ik[Index(arm)] != nullptr);
-  if (options.algorithm == Algorithm::kSaf &&
-      (problem.network == nullptr || problem.bounds == nullptr)) {
-    throw InputError("--algorithm", 0, "", "saf needs the constraint network and kinematic maps");
+  if (UsesNetwork(options.algorithm) && (problem.network == nullptr || problem.bounds == nullptr)) {
+    throw InputError("--algorithm", 0, "",
+                     fmt::format("{} needs the constraint network and kinematic maps",
+                                 ToString(options.algorithm)));
   }
   SearchRun run(problem, options, trace);
   return run.Run();

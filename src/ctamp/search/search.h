@@ -1,10 +1,12 @@
 #pragma once
 
-// Geometric backtrack search (§VI-B): plain depth-first search (DFS, the paper's baseline)
-// and SearchAndFilter (SAF, Algorithm 2), which adds the domain check of each sampled
-// instance and FilterDomainList after assigning it, and (ours, SearchOptions::lookahead) the
-// test that the next action still has an instance inside the filtered domains. Both share one
-// implementation, so that the differences measured come from filtering alone (§VIII-B).
+// Geometric backtrack search (§VI-B): plain depth-first search (DFS, the paper's baseline),
+// SearchAndFilter exactly as the paper's Algorithm 2 (saf-paper: the domain check of each
+// sampled instance and FilterDomainList after assigning it), and our SAF, Algorithm 2 with
+// four improvements that each have a switch (docs/search.md): the look-ahead, filtering after
+// the geometric tests, adaptive filtering and culprit-directed backjumping. All share one
+// implementation and the same IK choice, so that the differences measured come from the
+// search alone (§VIII-B).
 
 #include <Eigen/Geometry>
 #include <array>
@@ -29,11 +31,16 @@
 
 namespace ctamp {
 
-/// Which search.
-enum class Algorithm { kDfs, kSaf };
+/// Which search: DFS; the paper's Algorithm 2 exactly; Algorithm 2 with our improvements
+/// (SearchOptions::lookahead, filter_after_checks, adaptive_filter, backjump).
+enum class Algorithm { kDfs, kSafPaper, kSaf };
+/// "dfs", "saf-paper" or "saf".
 std::string_view ToString(Algorithm a);
-/// "dfs" or "saf"; nullopt otherwise.
+/// "dfs", "saf-paper" or "saf"; nullopt otherwise.
 std::optional<Algorithm> ParseAlgorithm(std::string_view text);
+/// True for the algorithms that filter (saf-paper and saf): they need the constraint network
+/// and the kinematic maps.
+bool UsesNetwork(Algorithm a);
 
 /// How a search ended. Hitting a limit is an outcome, not an error.
 enum class SearchOutcome {
@@ -48,7 +55,7 @@ std::string_view ToString(SearchOutcome o);
 
 /// Options of one search. Defaults are the paper's (Table I).
 struct SearchOptions {
-  /// DFS or SAF.
+  /// DFS, SAF-paper or SAF.
   Algorithm algorithm = Algorithm::kSaf;
   /// Instances of pick and pick_regrasp: grasp angles θ. Table I gives 10 as an order of
   /// magnitude; 36 (about 10° apart, near the maps' 0.1 rad) because 10 loses solutions on
@@ -63,11 +70,12 @@ struct SearchOptions {
   int regrasp_samples = 2000;
   /// Instances of pour_prepare: TCP positions (x, y, z) in the bottle's pouring box.
   int pour_samples = 500;
-  /// Further IK solutions (other arm angles and branches, IkSolver::AlternativeSolutions)
+  /// The collision-aware IK choice (ours, the default): further IK solutions (other arm angles
+  /// of the redundant arm and other branches, IkSolver::AlternativeSolutions, nearest first)
   /// tried when the one closest to the current configuration is in collision, before the
   /// sample is rejected. 0 is the paper's greedy choice (§VI-B: "we do not backtrack on this
-  /// choice"); DFS and SAF treat it alike, so comparisons stay about filtering alone.
-  int ik_alternatives = 0;
+  /// choice"). Every algorithm treats it alike, so comparisons stay about the search alone.
+  int ik_alternatives = 8;
   /// The paper's cutoff: stop after this many configurations explored; 0 for none.
   int max_configs = 0;
   /// Wall-clock limit of the whole search, seconds; 0 for none.
@@ -89,12 +97,30 @@ struct SearchOptions {
   Box3 regrasp_region{Eigen::Vector3d(0.35, -0.25, 0.95), Eigen::Vector3d(0.7, 0.25, 1.3)};
   /// Slack of the domain check of a sampled value (line 6 of Alg. 2).
   double domain_tolerance = 1e-6;
-  /// SAF only, ours (not in Algorithm 2): after an instance passes IK and collision, prune it
-  /// when no instance of the next action lies inside the filtered domains, instead of
+  /// SAF only (saf-paper ignores it), ours: after an instance passes IK and collision, prune
+  /// it when no instance of the next action lies inside the filtered domains, instead of
   /// exploring it (a configuration and a path) and then rejecting all of those instances at
-  /// line 6. Never changes the solution found, only the configurations spent; false gives
-  /// the paper's algorithm exactly.
+  /// line 6. Never changes the solution found, only the configurations spent. With
+  /// adaptive_filter it runs only after a filtering (it reads the filtered domains).
   bool lookahead = true;
+  /// SAF only, ours: FilterDomainList (Alg. 2, line 9) after the IK and collision tests of the
+  /// instance instead of before them. The domain check (line 6, cheap) stays first. An
+  /// instance passes all tests or not whatever their order, so the configurations and the
+  /// solution are the same; only instances that the cheap tests keep are filtered.
+  bool filter_after_checks = true;
+  /// SAF only, ours: filter an assignment only where filtering can pay: not after the last
+  /// action that assigns variables (nothing is left to prune), and at action d only once the
+  /// search has backtracked out of an action at d or deeper (before that, the search has met
+  /// no dead end that filtering could have avoided). A skipped filtering keeps the domains
+  /// with the instance's values assigned; skipping never rejects a solution (sound) and never
+  /// changes the solution found.
+  bool adaptive_filter = true;
+  /// SAF only, ours: culprit-directed backjumping (docs/search.md). When every instance of an
+  /// action fails, the search returns to the latest earlier action whose choice the failures
+  /// depend on (the conflict set: the actions that placed the colliding bodies, gave the
+  /// object or the grasp its pose, set the arm's configuration), not to the previous one.
+  /// Complete: it skips only choices that cannot lead to a solution.
+  bool backjump = true;
   /// Options of FilterDomainList at every step (SAF only).
   FilterOptions filter;
   /// Let each filtering skip the LP components an earlier one of this search left at their
@@ -126,6 +152,11 @@ struct SearchSummary {
   int rejected_path = 0;
   /// Times a subtree failed and the search went on with the next instance of its parent.
   int backtracks = 0;
+  /// Backjumping: actions the search left without trying their remaining instances, because
+  /// the failure below did not depend on their choice.
+  int backjumped_actions = 0;
+  /// Adaptive filtering: assignments not filtered.
+  int filters_skipped = 0;
   int ik_calls = 0;
   int collision_checks = 0;
   int filter_calls = 0;
@@ -185,7 +216,7 @@ struct SearchProblem {
   std::array<JointVector, 2> q_home{JointVector::Zero(), JointVector::Zero()};
   std::array<JointVector, 2> lower{JointVector::Zero(), JointVector::Zero()};
   std::array<JointVector, 2> upper{JointVector::Zero(), JointVector::Zero()};
-  /// SAF only: the network of the sequence and the maps' linear bounds.
+  /// SAF and SAF-paper only: the network of the sequence and the maps' linear bounds.
   const ConstraintNetwork* network = nullptr;
   const KinematicBounds* bounds = nullptr;
 };
@@ -202,9 +233,10 @@ struct TraceEvent {
 };
 using TraceSink = std::function<void(const TraceEvent&)>;
 
-/// Runs DFS or SAF on one problem. Deterministic: the same problem, options and seed give the
-/// same search tree and the same solution.
-/// @throws InputError when the options are invalid or SAF is asked for without a network.
+/// Runs DFS, SAF-paper or SAF on one problem. Deterministic: the same problem, options and seed
+/// give the same search tree and the same solution.
+/// @throws InputError when the options are invalid or SAF(-paper) is asked for without a
+/// network.
 SearchResult Search(const SearchProblem& problem, const SearchOptions& options,
                     const TraceSink& trace = {});
 

@@ -56,12 +56,18 @@ class FakeIk final : public IkSolver {
 class FakeCollision final : public CollisionChecker {
  public:
   using Rule = std::function<bool(const WorldState&)>;
-  explicit FakeCollision(Rule rule = [](const WorldState&) { return false; })
-      : rule_(std::move(rule)) {}
+  using MoversRule = std::function<CollisionMovers(const WorldState&)>;
+  explicit FakeCollision(
+      Rule rule = [](const WorldState&) { return false; }, MoversRule movers = {})
+      : rule_(std::move(rule)), movers_(std::move(movers)) {}
   bool InCollision(const WorldState& state) const override { return rule_(state); }
+  CollisionMovers CollidingMovers(const WorldState& state) const override {
+    return movers_ ? movers_(state) : CollisionMovers{};
+  }
 
  private:
   Rule rule_;
+  MoversRule movers_;
 };
 
 // Accepts every TCP box with constant bounds, or rejects boxes by a rule.
@@ -109,24 +115,28 @@ struct Fixture {
   }
 };
 
+// The paper's greedy IK choice, as the tests below the collision-aware ones assume.
 SearchOptions DfsOptions(int picks, int places) {
-  return SearchOptions{
-      .algorithm = Algorithm::kDfs, .pick_samples = picks, .place_samples = places};
+  return SearchOptions{.algorithm = Algorithm::kDfs,
+                       .pick_samples = picks,
+                       .place_samples = places,
+                       .ik_alternatives = 0};
 }
 
-// DFS and SAF on the fixture's problem with the same options; SAF with the sequence's network
-// and `bounds`.
+// DFS and a filtering search (`saf`, default the paper's Algorithm 2) on the fixture's problem
+// with the same options; the latter with the sequence's network and `bounds`.
 struct BothResults {
   SearchResult dfs;
   SearchResult saf;
 };
-BothResults SearchBoth(Fixture* f, const KinematicBounds& bounds, SearchOptions options) {
+BothResults SearchBoth(Fixture* f, const KinematicBounds& bounds, SearchOptions options,
+                       Algorithm saf = Algorithm::kSafPaper) {
   const ConstraintNetwork network = BuildNetwork(f->scene, f->sequence);
   f->problem.network = &network;
   f->problem.bounds = &bounds;
   BothResults both;
   both.dfs = Search(f->problem, options);
-  options.algorithm = Algorithm::kSaf;
+  options.algorithm = saf;
   both.saf = Search(f->problem, options);
   f->problem.network = nullptr;
   f->problem.bounds = nullptr;
@@ -199,6 +209,29 @@ TEST(SearchTest, TriesOtherIkSolutionsBeforeRejectingACollidingSample) {
   EXPECT_EQ(two.steps[1].q[6], 2.0);
   // Each sample: the closest, then its alternatives in order.
   EXPECT_EQ(two.summary.collision_checks, 2 + 3);
+}
+
+TEST(SearchTest, TheCollisionAwareIkChoiceIsTheDefault) {
+  // As above: only the second alternative is free on the place.
+  Fixture f(kPickPlace, {}, [](const WorldState& w) {
+    const double q7 = w.q[Index(Arm::kLeft)][6];
+    return q7 == 0.0 || (q7 == 1.0 && w.X_WO[0].translation().x() != 0.6);
+  });
+  const SearchResult result =
+      Search(f.problem,
+             SearchOptions{.algorithm = Algorithm::kDfs, .pick_samples = 3, .place_samples = 4});
+  ASSERT_EQ(result.summary.outcome, SearchOutcome::kSolved);
+  EXPECT_EQ(result.steps[1].q[6], 2.0);
+}
+
+TEST(SearchTest, ParsesTheThreeAlgorithms) {
+  for (const Algorithm a : {Algorithm::kDfs, Algorithm::kSafPaper, Algorithm::kSaf}) {
+    EXPECT_EQ(ParseAlgorithm(ToString(a)), a);
+  }
+  EXPECT_EQ(ToString(Algorithm::kSafPaper), "saf-paper");
+  EXPECT_FALSE(ParseAlgorithm("SAF").has_value());
+  EXPECT_FALSE(UsesNetwork(Algorithm::kDfs));
+  EXPECT_TRUE(UsesNetwork(Algorithm::kSafPaper));
 }
 
 TEST(SearchTest, TheInstanceSeedReordersTheInstancesOfEveryAction) {
@@ -398,6 +431,8 @@ TEST(SearchTest, SafLookAheadPrunesWhenTheNextActionHasNoInstanceInsideTheDomain
   f.problem.bounds = &bounds;
   SearchOptions options = DfsOptions(3, 40);
   options.algorithm = Algorithm::kSaf;
+  options.adaptive_filter = false;  // the look-ahead reads filtered domains
+  options.backjump = false;
   options.lookahead = false;
   const SearchResult plain = Search(f.problem, options);
   options.lookahead = true;
@@ -414,28 +449,119 @@ TEST(SearchTest, SafLookAheadPrunesWhenTheNextActionHasNoInstanceInsideTheDomain
   EXPECT_LT(ahead.summary.configs, plain.summary.configs);
 }
 
+// Adaptive filtering: a search that never backtracks filters nothing after the initial
+// filtering, and returns the same solution as Algorithm 2, which filters every assignment.
+TEST(SearchTest, AdaptiveFilteringSkipsFilteringUntilTheSearchBacktracks) {
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "stack left_hand top cup1 Oz1 cup2\n"
+      "move_away left_hand\n");
+  const auto [paper, saf] = [&] {
+    const auto a = SearchBoth(&f, FakeBounds(), DfsOptions(3, 4), Algorithm::kSafPaper);
+    const auto b = SearchBoth(&f, FakeBounds(), DfsOptions(3, 4), Algorithm::kSaf);
+    return std::pair{a.saf, b.saf};
+  }();
+  ASSERT_EQ(paper.summary.outcome, SearchOutcome::kSolved);
+  ASSERT_EQ(saf.summary.outcome, SearchOutcome::kSolved);
+  EXPECT_GT(paper.summary.filter_calls, 0);
+  EXPECT_EQ(paper.summary.filters_skipped, 0);
+  EXPECT_EQ(saf.summary.filter_calls, 0);
+  EXPECT_EQ(saf.summary.filters_skipped, 2);  // the pick and the stack
+  ASSERT_EQ(paper.steps.size(), saf.steps.size());
+  for (std::size_t i = 0; i < saf.steps.size(); ++i) EXPECT_EQ(paper.steps[i].q, saf.steps[i].q);
+}
+
+// Filtering after the geometric tests: the same search, but only instances that pass IK and
+// collision are filtered.
+TEST(SearchTest, FilteringAfterTheChecksFiltersOnlyWhatPassesThem) {
+  // Only one place in four is reachable.
+  Fixture f(kPickPlace, [](const Eigen::Isometry3d& X) {
+    return X.translation().x() == 0.6 || X.translation().y() > 0.25;
+  });
+  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+  const FakeBounds bounds;
+  f.problem.network = &network;
+  f.problem.bounds = &bounds;
+  SearchOptions options = DfsOptions(3, 40);
+  options.algorithm = Algorithm::kSaf;
+  options.adaptive_filter = false;
+  options.filter_after_checks = false;
+  const SearchResult before = Search(f.problem, options);
+  options.filter_after_checks = true;
+  const SearchResult after = Search(f.problem, options);
+  ASSERT_EQ(before.summary.outcome, SearchOutcome::kSolved);
+  ASSERT_EQ(after.summary.outcome, SearchOutcome::kSolved);
+  EXPECT_EQ(before.summary.configs, after.summary.configs);
+  EXPECT_EQ(before.steps[1].instance, after.steps[1].instance);
+  EXPECT_GT(after.summary.rejected_ik, 0);
+  EXPECT_EQ(after.summary.filter_calls, 2);  // the accepted pick and place
+  EXPECT_EQ(before.summary.filter_calls, after.summary.filter_calls + after.summary.rejected_ik);
+}
+
+// Backjumping: the right arm can never pick cup1, which nothing moves, so the failure depends
+// on no choice: the search rejects at the first failure instead of trying every grasp and
+// placement of cup2 as DFS and Algorithm 2 do.
+TEST(SearchTest, BackjumpsOverChoicesTheFailureDoesNotDependOn) {
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "place left_hand top table Oz1 cup2\n"
+      "move_away left_hand\n"
+      "pick right_hand top Oz1 cup1\n");
+  const FakeIk right_ik([](const Eigen::Isometry3d&) { return false; });
+  f.problem.ik[Index(Arm::kRight)] = &right_ik;
+  const auto paper = SearchBoth(&f, FakeBounds(), DfsOptions(3, 4), Algorithm::kSafPaper);
+  SearchOptions options = DfsOptions(3, 4);
+  options.backjump = false;
+  const auto chronological = SearchBoth(&f, FakeBounds(), options, Algorithm::kSaf);
+  const auto jumping = SearchBoth(&f, FakeBounds(), DfsOptions(3, 4), Algorithm::kSaf);
+  for (const SearchResult* r : {&paper.dfs, &paper.saf, &chronological.saf, &jumping.saf}) {
+    EXPECT_EQ(r->summary.outcome, SearchOutcome::kRejected);
+  }
+  EXPECT_EQ(paper.dfs.summary.configs, 3 + 3 * 4 + 3 * 4);
+  EXPECT_EQ(paper.saf.summary.configs, paper.dfs.summary.configs);
+  EXPECT_EQ(chronological.saf.summary.configs, paper.dfs.summary.configs);
+  EXPECT_EQ(chronological.saf.summary.backjumped_actions, 0);
+  EXPECT_EQ(jumping.saf.summary.configs, 3);  // one pick, one place, one move_away
+  EXPECT_EQ(jumping.saf.summary.backjumped_actions, 3);
+}
+
 // SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more
 // configurations, and returns DFS's solution (DESIGN.md, history-independent randomness): on
 // random reachability regions and random path failures that depend only on the two
 // configurations a path connects.
 TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
-  int solved = 0;
+  int solved = 0, backjumped = 0, named = 0;
   for (int seed = 0; seed < 40; ++seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> threshold(-0.45, 0.45);
     const double right_min_y = threshold(rng);
     const double left_max_x = 0.55 + 0.2 * std::uniform_real_distribution<double>(0, 1)(rng);
     const std::uint64_t salt = rng();
+    // The right arm (its configuration encodes the TCP position) collides with cup2 within
+    // this distance, and says so through CollidingMovers.
+    const double clearance = 0.25 * std::uniform_real_distribution<double>(0, 1)(rng);
+    const auto right_hits_cup2 = [clearance](const WorldState& w) {
+      const Eigen::Vector3d p = w.q[Index(Arm::kRight)].head<3>();
+      return !p.isZero() && (p - w.X_WO[1].translation()).head<2>().norm() < clearance &&
+             w.held[Index(Arm::kRight)] != 1;
+    };
     Fixture f(
         "pick left_hand top Oz1 cup2\n"
         "place left_hand top table Oz1 cup2\n"
         "move_away left_hand\n"
-        "pick right_hand top Oz1 cup2\n",
-        [left_max_x](const Eigen::Isometry3d& X) { return X.translation().x() <= left_max_x; }, {},
+        "pick right_hand top Oz1 cup1\n"
+        "place right_hand top table Oz1 cup1\n",
+        [left_max_x](const Eigen::Isometry3d& X) { return X.translation().x() <= left_max_x; },
+        right_hits_cup2,
         [salt](const PathRequest& r) {
           const std::uint64_t h = PathSeed(salt, r.arm, r.q_start, r.q_goal);
           return h % 4 == 0 ? PathStatus::kTimeout : PathStatus::kSolved;
         });
+    const FakeCollision naming(right_hits_cup2, [&](const WorldState& w) {
+      ++named;
+      return CollisionMovers{.known = true, .arms = {false, true}, .objects = {1}};
+    });
+    f.problem.collision = &naming;
     const FakeIk right_ik(
         [right_min_y](const Eigen::Isometry3d& X) { return X.translation().y() >= right_min_y; });
     f.problem.ik[Index(Arm::kRight)] = &right_ik;
@@ -443,21 +569,28 @@ TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
     const FakeBounds bounds([right_min_y, left_max_x](Arm arm, const Box3& box) {
       return arm == Arm::kLeft ? box.lo.x() <= left_max_x : box.hi.y() >= right_min_y;
     });
-    const auto [dfs, saf] = SearchBoth(&f, bounds, DfsOptions(4, 30));
-    SCOPED_TRACE(seed);
-    EXPECT_EQ(dfs.summary.outcome, saf.summary.outcome);
-    EXPECT_LE(saf.summary.configs, dfs.summary.configs);
-    if (dfs.summary.outcome == SearchOutcome::kSolved &&
-        saf.summary.outcome == SearchOutcome::kSolved) {
-      ++solved;
-      ASSERT_EQ(dfs.steps.size(), saf.steps.size());
-      for (std::size_t i = 0; i < dfs.steps.size(); ++i) {
-        EXPECT_EQ(dfs.steps[i].instance, saf.steps[i].instance);
+    for (const Algorithm algorithm : {Algorithm::kSafPaper, Algorithm::kSaf}) {
+      const auto [dfs, saf] = SearchBoth(&f, bounds, DfsOptions(4, 12), algorithm);
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << ToString(algorithm));
+      EXPECT_EQ(dfs.summary.outcome, saf.summary.outcome);
+      EXPECT_LE(saf.summary.configs, dfs.summary.configs);
+      if (algorithm == Algorithm::kSaf) backjumped += saf.summary.backjumped_actions;
+      if (dfs.summary.outcome == SearchOutcome::kSolved &&
+          saf.summary.outcome == SearchOutcome::kSolved) {
+        if (algorithm == Algorithm::kSaf) ++solved;
+        ASSERT_EQ(dfs.steps.size(), saf.steps.size());
+        for (std::size_t i = 0; i < dfs.steps.size(); ++i) {
+          EXPECT_EQ(dfs.steps[i].instance, saf.steps[i].instance);
+        }
       }
     }
   }
-  EXPECT_GT(solved, 10);  // the property is exercised on solvable and unsolvable instances
+  // The property is exercised on solvable and unsolvable instances, with jumps and named
+  // collisions.
+  EXPECT_GT(solved, 10);
   EXPECT_LT(solved, 40);
+  EXPECT_GT(backjumped, 0);
+  EXPECT_GT(named, 0);
 }
 
 }  // namespace
