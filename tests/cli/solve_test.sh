@@ -11,8 +11,8 @@ maps="$tmp/coarse.ctkm"
 "$ctamp" kinmap build --resolution 0.1 --angle-step 0.2 --out "$maps" --quiet >/dev/null 2>&1 ||
   fail "could not build coarse maps"
 
-# Solved, with both algorithms; the JSON summary has the documented keys.
-for algorithm in saf dfs; do
+# Solved, with the three algorithms; the JSON summary has the documented keys.
+for algorithm in saf saf-paper dfs; do
   expect_exit 0 solve --scene stacking --sequence stacking --algorithm $algorithm --maps "$maps" \
     --json --out "$tmp/$algorithm.json" --trace "$tmp/$algorithm.trace"
   cp "$tmp/out" "$tmp/$algorithm.summary"
@@ -68,8 +68,9 @@ expect_exit 0 solve --scene stacking --sequence stacking --planner rrt --maps "$
 json_check "$tmp/out" "j['outcome'] == 'solved'"
 
 # Bad input: exit 2 with the option or file named.
-# Seeded instance orders: the same seed, the same search; seed 0 is the default order. IK
-# alternatives on collision: never more configurations explored here than without.
+# Seeded instance orders: the same seed, the same search; seed 0 is the default order. The
+# paper's greedy IK choice (no alternatives on collision) rejects at least as many samples by
+# collision as the default collision-aware choice.
 for run in a b; do
   expect_exit 0 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" \
     --instance-seed 7 --no-smooth --json
@@ -78,8 +79,8 @@ done
 json_check "$tmp/seed7.b" "all(j[k] == json.load(open('$tmp/seed7.a'))[k] for k in ('configs', 'samples', 'rejected_ik', 'rejected_collision'))"
 expect_exit 0 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --instance-seed 0 --no-smooth --json
 json_check "$tmp/out" "j['configs'] == json.load(open('$tmp/dfs.summary'))['configs']"
-expect_exit 0 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --ik-alternatives 8 --no-smooth --json
-json_check "$tmp/out" "j['outcome'] == 'solved' and j['rejected_collision'] <= json.load(open('$tmp/dfs.summary'))['rejected_collision']"
+expect_exit 0 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --ik-alternatives 0 --no-smooth --json
+json_check "$tmp/out" "j['outcome'] == 'solved' and j['rejected_collision'] >= json.load(open('$tmp/dfs.summary'))['rejected_collision']"
 expect_exit 2 solve --scene stacking --sequence stacking --maps "$maps" --ik-alternatives -1
 
 expect_exit 2 solve --scene stacking --sequence stacking --planner prm --maps "$maps"
