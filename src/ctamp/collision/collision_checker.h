@@ -18,6 +18,10 @@ struct CollisionMovers {
   bool known = false;
   /// By Index(arm): a link or the hand of this arm is in a colliding pair.
   std::array<bool, 2> arms{false, false};
+  /// By Index(arm): a link of this arm other than its hand is in a colliding pair. Only those
+  /// move when the arm reaches the same TCP pose with another arm angle or branch: the hand
+  /// and what it holds stay where the TCP puts them.
+  std::array<bool, 2> arm_links{false, false};
   /// The movable objects in colliding pairs (scene indices, sorted, each once), held or not.
   /// Fixed bodies and the torso are in none of these: nothing moves them.
   std::vector<int> objects;

@@ -576,13 +576,15 @@ std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingEle
 CollisionMovers FclCollisionWorld::CollidingMovers(const WorldState& state) const {
   std::vector<int> elements;
   (void)CollidingElements(state, &elements);
-  CollisionMovers movers{.known = true, .arms = {false, false}, .objects = {}};
+  CollisionMovers movers{
+      .known = true, .arms = {false, false}, .arm_links = {false, false}, .objects = {}};
   for (const int i : elements) {
     const Element& e = model_->elements[static_cast<std::size_t>(i)];
     if (e.kind == Kind::kObject) {
       movers.objects.push_back(e.object);
     } else if (e.arm >= 0) {
       movers.arms[static_cast<std::size_t>(e.arm)] = true;
+      if (e.kind == Kind::kLink) movers.arm_links[static_cast<std::size_t>(e.arm)] = true;
     }
   }
   std::sort(movers.objects.begin(), movers.objects.end());

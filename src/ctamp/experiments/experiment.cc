@@ -248,6 +248,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["lookahead"] = o.search.lookahead;
   j["filter_after_checks"] = o.search.filter_after_checks;
   j["adaptive_filter"] = o.search.adaptive_filter;
+  j["lazy_domain_list"] = o.search.lazy_domain_list;
   j["backjump"] = o.search.backjump;
   j["shuffle_instances"] = o.shuffle_instances;
   j["wall_time_s"] = result.wall_time_s;
@@ -263,6 +264,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   nlohmann::json algos = nlohmann::json::object();
   for (const Algorithm a : o.algorithms) {
     std::vector<double> configs, times, overheads, solved_times, rejected_times;
+    std::vector<double> filter_calls, filters_skipped, backjumped, collision_checks;
     nlohmann::json outcomes = {
         {"solved", 0}, {"rejected", 0}, {"cutoff", 0}, {"timeout", 0}, {"interrupted", 0}};
     int rejected_without_search = 0;
@@ -271,6 +273,10 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
       configs.push_back(s.configs);
       times.push_back(s.time_s);
       overheads.push_back(s.overhead_s);
+      filter_calls.push_back(s.filter_calls);
+      filters_skipped.push_back(s.filters_skipped);
+      backjumped.push_back(s.backjumped_actions);
+      collision_checks.push_back(s.collision_checks);
       outcomes[std::string(ToString(s.outcome))] =
           outcomes[std::string(ToString(s.outcome))].get<int>() + 1;
       if (s.outcome == SearchOutcome::kSolved) solved_times.push_back(s.time_s);
@@ -283,6 +289,10 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
         {"configs", Stats(configs)},
         {"time_s", Stats(times)},
         {"overhead_s_mean", Mean(overheads)},
+        {"filter_calls_mean", Mean(filter_calls)},
+        {"filters_skipped_mean", Mean(filters_skipped)},
+        {"backjumped_actions_mean", Mean(backjumped)},
+        {"collision_checks_mean", Mean(collision_checks)},
         {"outcomes", outcomes},
         {"solved_time_s_mean", Mean(solved_times)},
         {"rejected_time_s_mean", Mean(rejected_times)},

@@ -94,6 +94,7 @@ class SearchRun {
         filter_late_(improved_ && options.filter_after_checks),
         adaptive_(improved_ && options.adaptive_filter),
         backjump_(improved_ && options.backjump),
+        lazy_(improved_ && options.lazy_domain_list),
         finals_(ResolveFinalAngles(*problem.scene, *problem.sequence)),
         last_assigning_(LastAssigningAction()),
         filter_below_(-1),
@@ -117,8 +118,7 @@ class SearchRun {
       root.state.AttachVariables(*problem_.network);
       root.domains = InitialDomains(*problem_.network);
       summary_.domains_created = static_cast<int>(root.domains.size());
-      const FilterSummary filtered = FilterDomainList(*problem_.network, *problem_.bounds,
-                                                      options_.filter, &root.domains, Cache());
+      const FilterSummary filtered = FilterList(&root.domains);
       summary_.lp_solves += filtered.lp_solves;
       summary_.domains_kept = static_cast<int>(root.domains.size());
     }
@@ -199,6 +199,12 @@ class SearchRun {
                       .path_time_s = path_time_s});
   }
 
+  // What moves the colliding bodies of a state (timed as collision checking).
+  CollisionMovers NameCollision(const WorldState& state) {
+    ScopedTimer timer(&summary_.collision_time_s);
+    return problem_.collision->CollidingMovers(state);
+  }
+
   // The collision test of a step's goal configuration.
   bool InCollision(const Transition& transition) {
     ScopedTimer timer(&summary_.collision_time_s);
@@ -264,8 +270,7 @@ class SearchRun {
     FilterSummary filtered;
     {
       ScopedTimer timer(&summary_.filter_time_s);
-      filtered = FilterDomainList(*problem_.network, *problem_.bounds, options_.filter,
-                                  &child->domains, Cache());
+      filtered = FilterList(&child->domains);
     }
     summary_.lp_solves += filtered.lp_solves;
     if (child->domains.empty()) {
@@ -275,6 +280,34 @@ class SearchRun {
     }
     child->filtered = true;
     return true;
+  }
+
+  // FilterDomainList (Alg. 3), or with lazy_domain_list only until a domain stays consistent.
+  FilterSummary FilterList(DomainList* domains) {
+    if (!lazy_) {
+      return FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, domains,
+                              Cache());
+    }
+    FilterSummary total;
+    total.status = FilterSummary::Status::kInconsistent;
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < domains->size(); ++i) {
+      Domain& d = (*domains)[i];
+      const FilterSummary one =
+          FilterDomain(*problem_.network, *problem_.bounds, options_.filter, &d, Cache());
+      total.lp_solves += one.lp_solves;
+      if (!one.consistent()) continue;
+      // Keep this one filtered and every later one as it was.
+      if (kept != i) (*domains)[kept] = std::move(d);
+      ++kept;
+      for (std::size_t j = i + 1; j < domains->size(); ++j, ++kept) {
+        if (kept != j) (*domains)[kept] = std::move((*domains)[j]);
+      }
+      total.status = FilterSummary::Status::kConsistent;
+      break;
+    }
+    domains->resize(kept);
+    return total;
   }
 
   // The last action that assigns network variables (adaptive filtering filters none after it).
@@ -381,12 +414,10 @@ class SearchRun {
 
   // The choices a collision of the arm's candidate configuration for `instance` depends on:
   // the candidate itself (the instance and the arm's previous configuration, `own`) and what
-  // moved the other bodies in the colliding pairs. nullopt when the checker cannot tell.
-  std::optional<DepthSet> CollisionDeps(const Node& node, const Action& action,
-                                        const Instance& instance, const WorldState& at_goal,
-                                        const DepthSet& own) const {
-    const CollisionMovers movers = problem_.collision->CollidingMovers(at_goal);
-    if (!movers.known) return std::nullopt;
+  // moved the other bodies in the colliding pairs, `movers` (known).
+  DepthSet CollisionDeps(const Node& node, const Action& action, const Instance& instance,
+                         const WorldState& at_goal, const CollisionMovers& movers,
+                         const DepthSet& own) const {
     const int a = Index(action.arm);
     DepthSet d = own;
     if (movers.arms[1 - a]) d.Merge(node.arm_deps[1 - a]);
@@ -473,45 +504,55 @@ class SearchRun {
       }
 
       // The collision test of each candidate configuration (the closest, then the
-      // alternatives); `blame_collision` records a colliding one for backjumping.
-      const auto blame_collision = [&](const WorldState& at_goal) {
+      // alternatives); `blame_collision` records a colliding one for backjumping, with the
+      // bodies the checker names when it has them (`movers`).
+      const auto blame_collision = [&](const WorldState& at_goal,
+                                       std::optional<CollisionMovers> movers) {
         if (blame_all) return;
-        std::optional<DepthSet> d;
-        if (named < kMaxNamedCollisions) {
+        if (!movers && named < kMaxNamedCollisions) {
           ++named;
-          ScopedTimer timer(&summary_.collision_time_s);
-          d = CollisionDeps(node, action, *instance, at_goal, own);
+          movers = NameCollision(at_goal);
         }
-        if (!d) {
-          d = WorldDeps(node);
-          d.value().Merge(own);
+        if (movers && movers->known) {
+          blame(CollisionDeps(node, action, *instance, at_goal, *movers, own));
+        } else {
+          DepthSet d = WorldDeps(node);
+          d.Merge(own);
+          blame(d);
         }
-        blame(*d);
       };
       Transition transition = Apply(*problem_.scene, node.state, action, *instance, q_goal);
       bool collides = InCollision(transition);
-      if (collides) blame_collision(transition.at_goal);
       bool alternative = false;
       if (collides && !instance->to_home && options_.ik_alternatives > 0) {
-        // Other arm angles for the same TCP pose, nearest first, before giving the sample up.
-        std::vector<JointVector> others;
-        {
-          ScopedTimer timer(&summary_.ik_time_s);
-          others = problem_.ik[a]->AlternativeSolutions(instance->X_WT, node.state.world.q[a],
-                                                        q_goal, options_.ik_alternatives);
-        }
-        for (const JointVector& q : others) {
-          Transition other = Apply(*problem_.scene, node.state, action, *instance, q);
-          if (InCollision(other)) {
-            blame_collision(other.at_goal);
-            continue;
+        // Another arm angle or branch moves only the arm's links: when none of them collides,
+        // every alternative meets the same collision (the hand and what it holds stay where
+        // the TCP puts them), so none is tried.
+        const CollisionMovers movers = NameCollision(transition.at_goal);
+        blame_collision(transition.at_goal, movers);
+        if (!movers.known || movers.arm_links[a]) {
+          // Other arm angles for the same TCP pose, nearest first, before giving the sample up.
+          std::vector<JointVector> others;
+          {
+            ScopedTimer timer(&summary_.ik_time_s);
+            others = problem_.ik[a]->AlternativeSolutions(instance->X_WT, node.state.world.q[a],
+                                                          q_goal, options_.ik_alternatives);
           }
-          q_goal = q;
-          transition = std::move(other);
-          collides = false;
-          alternative = true;
-          break;
+          for (const JointVector& q : others) {
+            Transition other = Apply(*problem_.scene, node.state, action, *instance, q);
+            if (InCollision(other)) {
+              blame_collision(other.at_goal, std::nullopt);
+              continue;
+            }
+            q_goal = q;
+            transition = std::move(other);
+            collides = false;
+            alternative = true;
+            break;
+          }
         }
+      } else if (collides) {
+        blame_collision(transition.at_goal, std::nullopt);
       }
       if (collides) {
         ++summary_.rejected_collision;
@@ -642,6 +683,7 @@ class SearchRun {
   const bool filter_late_;
   const bool adaptive_;
   const bool backjump_;
+  const bool lazy_;
   const FinalAngles finals_;
   const int last_assigning_;
   // Adaptive filtering: the deepest action the search has backtracked out of; assignments of

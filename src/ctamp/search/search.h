@@ -3,8 +3,9 @@
 // Geometric backtrack search (§VI-B): plain depth-first search (DFS, the paper's baseline),
 // SearchAndFilter exactly as the paper's Algorithm 2 (saf-paper: the domain check of each
 // sampled instance and FilterDomainList after assigning it), and our SAF, Algorithm 2 with
-// four improvements that each have a switch (docs/search.md): the look-ahead, filtering after
-// the geometric tests, adaptive filtering and culprit-directed backjumping. All share one
+// five improvements that each have a switch (docs/search.md): the look-ahead, filtering after
+// the geometric tests, adaptive filtering, the lazy domain list and culprit-directed
+// backjumping. All share one
 // implementation and the same IK choice, so that the differences measured come from the
 // search alone (§VIII-B).
 
@@ -32,7 +33,8 @@
 namespace ctamp {
 
 /// Which search: DFS; the paper's Algorithm 2 exactly; Algorithm 2 with our improvements
-/// (SearchOptions::lookahead, filter_after_checks, adaptive_filter, backjump).
+/// (SearchOptions::lookahead, filter_after_checks, adaptive_filter, lazy_domain_list,
+/// backjump).
 enum class Algorithm { kDfs, kSafPaper, kSaf };
 /// "dfs", "saf-paper" or "saf".
 std::string_view ToString(Algorithm a);
@@ -115,6 +117,12 @@ struct SearchOptions {
   /// with the instance's values assigned; skipping never rejects a solution (sound) and never
   /// changes the solution found.
   bool adaptive_filter = true;
+  /// SAF only, ours: a filtering of a domain list (the initial one and each during the search)
+  /// stops at the first domain that stays consistent and keeps the rest as they were
+  /// (supersets of their filtered selves, so sound): a list is rejected, as in Alg. 3, only
+  /// when every domain filters to empty. Same rejections; the domain check is looser on the
+  /// unfiltered domains, so configurations may grow, never the solution change.
+  bool lazy_domain_list = true;
   /// SAF only, ours: culprit-directed backjumping (docs/search.md). When every instance of an
   /// action fails, the search returns to the latest earlier action whose choice the failures
   /// depend on (the conflict set: the actions that placed the colliding bodies, gave the

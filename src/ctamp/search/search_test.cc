@@ -224,6 +224,29 @@ TEST(SearchTest, TheCollisionAwareIkChoiceIsTheDefault) {
   EXPECT_EQ(result.steps[1].q[6], 2.0);
 }
 
+// When the checker says no link of the arm collides (only the hand, what it holds or other
+// objects), no other arm angle can help: the alternatives are not tried.
+TEST(SearchTest, SkipsTheIkAlternativesWhenNoLinkOfTheArmCollides) {
+  // Every place collides (the cup put down meets something).
+  const auto places_collide = [](const WorldState& w) { return w.released[0] == 0; };
+  Fixture f(kPickPlace, {}, places_collide);
+  SearchOptions options = DfsOptions(3, 4);
+  options.ik_alternatives = 2;
+  const SearchResult unnamed = Search(f.problem, options);
+  const FakeCollision naming(places_collide, [](const WorldState&) {
+    return CollisionMovers{
+        .known = true, .arms = {true, false}, .arm_links = {false, false}, .objects = {0}};
+  });
+  f.problem.collision = &naming;
+  const SearchResult named = Search(f.problem, options);
+  for (const SearchResult* r : {&unnamed, &named}) {
+    EXPECT_EQ(r->summary.outcome, SearchOutcome::kRejected);
+    EXPECT_EQ(r->summary.rejected_collision, 3 * 4);
+  }
+  EXPECT_EQ(unnamed.summary.collision_checks, 3 + 3 * 4 * 3);  // each place: 1 + 2 alternatives
+  EXPECT_EQ(named.summary.collision_checks, 3 + 3 * 4);
+}
+
 TEST(SearchTest, ParsesTheThreeAlgorithms) {
   for (const Algorithm a : {Algorithm::kDfs, Algorithm::kSafPaper, Algorithm::kSaf}) {
     EXPECT_EQ(ParseAlgorithm(ToString(a)), a);
@@ -496,6 +519,45 @@ TEST(SearchTest, FilteringAfterTheChecksFiltersOnlyWhatPassesThem) {
   EXPECT_GT(after.summary.rejected_ik, 0);
   EXPECT_EQ(after.summary.filter_calls, 2);  // the accepted pick and place
   EXPECT_EQ(before.summary.filter_calls, after.summary.filter_calls + after.summary.rejected_ik);
+}
+
+// The lazy domain list: each filtering stops at the first domain that stays consistent; the
+// same solution with fewer LPs, and an unreachable sequence is still rejected without search.
+TEST(SearchTest, TheLazyDomainListFiltersUntilADomainStaysConsistent) {
+  // The stack's periodic variable gives three domains.
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "stack left_hand top cup1 Oz1 cup2\n"
+      "move_away left_hand\n");
+  // Counts the linearisations: the work of filtering a domain.
+  class CountingBounds final : public KinematicBounds {
+   public:
+    LinearBounds Linearize(Arm arm, std::string_view pair, const Box3& box) const override {
+      ++calls;
+      return inner.Linearize(arm, pair, box);
+    }
+    FakeBounds inner;
+    mutable int calls = 0;
+  };
+  SearchOptions options = DfsOptions(3, 4);
+  options.adaptive_filter = false;
+  options.lazy_domain_list = false;
+  CountingBounds eager_bounds, lazy_bounds;
+  const auto eager = SearchBoth(&f, eager_bounds, options, Algorithm::kSaf);
+  options.lazy_domain_list = true;
+  const auto lazy = SearchBoth(&f, lazy_bounds, options, Algorithm::kSaf);
+  ASSERT_EQ(eager.saf.summary.outcome, SearchOutcome::kSolved);
+  ASSERT_EQ(lazy.saf.summary.outcome, SearchOutcome::kSolved);
+  ASSERT_EQ(eager.saf.summary.domains_created, 3);
+  EXPECT_LT(lazy_bounds.calls, eager_bounds.calls);
+  ASSERT_EQ(lazy.saf.steps.size(), eager.saf.steps.size());
+  for (std::size_t i = 0; i < lazy.saf.steps.size(); ++i) {
+    EXPECT_EQ(lazy.saf.steps[i].q, eager.saf.steps[i].q);
+  }
+  const FakeBounds unreachable([](Arm, const Box3& box) { return box.hi.y() < -0.5; });
+  const auto rejected = SearchBoth(&f, unreachable, options, Algorithm::kSaf);
+  EXPECT_EQ(rejected.saf.summary.outcome, SearchOutcome::kRejected);
+  EXPECT_EQ(rejected.saf.summary.samples, 0);
 }
 
 // Backjumping: the right arm can never pick cup1, which nothing moves, so the failure depends
