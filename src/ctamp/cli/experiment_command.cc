@@ -243,8 +243,9 @@ void AddExperimentCommand(CLI::App& app) {
                 "saf: filter before the IK and collision tests, as Algorithm 2");
   sub->add_flag("--no-adaptive-filter{false}", args->options.search.adaptive_filter,
                 "saf: filter every assignment, also where the search has not backtracked");
-  sub->add_flag("--no-lazy-domain-list{false}", args->options.search.lazy_domain_list,
-                "saf: filter every domain of a list, also after one stayed consistent");
+  sub->add_flag("--lazy-domain-list", args->options.search.lazy_domain_list,
+                "saf: a filtering of a domain list stops at the first domain that stays "
+                "consistent (off by default: slower as it stands)");
   sub->add_flag("--no-backjump{false}", args->options.search.backjump,
                 "saf: chronological backtracking instead of culprit-directed backjumping");
   sub->add_flag("--seeded-order", args->options.shuffle_instances,

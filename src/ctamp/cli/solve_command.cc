@@ -175,8 +175,9 @@ void AddSolveCommand(CLI::App& app) {
                 "saf: filter before the IK and collision tests, as Algorithm 2");
   sub->add_flag("--no-adaptive-filter{false}", args->search.adaptive_filter,
                 "saf: filter every assignment, also where the search has not backtracked");
-  sub->add_flag("--no-lazy-domain-list{false}", args->search.lazy_domain_list,
-                "saf: filter every domain of a list, also after one stayed consistent");
+  sub->add_flag("--lazy-domain-list", args->search.lazy_domain_list,
+                "saf: a filtering of a domain list stops at the first domain that stays "
+                "consistent (off by default: slower as it stands)");
   sub->add_flag("--no-backjump{false}", args->search.backjump,
                 "saf: chronological backtracking instead of culprit-directed backjumping");
   sub->add_option("--object", args->objects,

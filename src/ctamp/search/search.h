@@ -117,12 +117,14 @@ struct SearchOptions {
   /// with the instance's values assigned; skipping never rejects a solution (sound) and never
   /// changes the solution found.
   bool adaptive_filter = true;
-  /// SAF only, ours: a filtering of a domain list (the initial one and each during the search)
-  /// stops at the first domain that stays consistent and keeps the rest as they were
-  /// (supersets of their filtered selves, so sound): a list is rejected, as in Alg. 3, only
-  /// when every domain filters to empty. Same rejections; the domain check is looser on the
-  /// unfiltered domains, so configurations may grow, never the solution change.
-  bool lazy_domain_list = true;
+  /// SAF only, ours, off by default: a filtering of a domain list (the initial one and each
+  /// during the search) stops at the first domain that stays consistent and keeps the rest as
+  /// they were (supersets of their filtered selves, so sound): a list is rejected, as in
+  /// Alg. 3, only when every domain filters to empty. Same rejections and solutions. Off
+  /// because it is slower as it stands: the unfiltered domains are never pruned, so the lists
+  /// grow with every assignment and the domain checks and look-aheads on them cost more than
+  /// the filterings saved (docs/RESULTS.md, "Beyond the paper").
+  bool lazy_domain_list = false;
   /// SAF only, ours: culprit-directed backjumping (docs/search.md). When every instance of an
   /// action fails, the search returns to the latest earlier action whose choice the failures
   /// depend on (the conflict set: the actions that placed the colliding bodies, gave the
