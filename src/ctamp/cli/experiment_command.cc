@@ -50,7 +50,9 @@ std::vector<Algorithm> ParseAlgorithms(const std::string& text) {
   std::string item;
   while (std::getline(in, item, ',')) {
     const std::optional<Algorithm> a = ParseAlgorithm(item);
-    if (!a) throw InputError("--algorithms", 0, "", "expected dfs and/or saf, got '" + item + "'");
+    if (!a)
+      throw InputError("--algorithms", 0, "",
+                       "expected dfs, saf-paper and/or saf, got '" + item + "'");
     out.push_back(*a);
   }
   return out;
@@ -320,7 +322,7 @@ void AddExperimentCommand(CLI::App& app) {
   sub->add_option("--max-configs", args->options.max_configs,
                   "cutoff on configurations (-1: none for 1-3, 500 for the rejections)")
       ->capture_default_str();
-  sub->add_option("--algorithms", args->algorithms, "comma-separated: dfs,saf")
+  sub->add_option("--algorithms", args->algorithms, "comma-separated: dfs,saf-paper,saf")
       ->capture_default_str();
   sub->add_option("--jobs", args->options.jobs, "instances solved in parallel")
       ->capture_default_str();

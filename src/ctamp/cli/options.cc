@@ -53,17 +53,29 @@ void AddSearchOptions(CLI::App* sub, SearchOptions* options) {
                   "θ per stack when orientations need not match")
       ->capture_default_str();
   sub->add_option("--ik-alternatives", options->ik_alternatives,
-                  "further IK solutions (other arm angles) tried when the closest collides "
-                  "(0: the paper's greedy choice)")
+                  "collision-aware IK choice: further IK solutions (other arm angles) tried when "
+                  "the closest collides (0: the paper's greedy choice)")
       ->capture_default_str();
   sub->add_option("--path-time-limit", options->path_time_limit_s,
                   "seconds for one path-planning call")
       ->capture_default_str();
-  // A callback, not a "--no-lookahead{false}" flag: `--help` would show the "{false}".
+  // Callbacks, not "--no-lookahead{false}" flags: `--help` would show the "{false}".
   sub->add_flag_callback(
       "--no-lookahead", [options] { options->lookahead = false; },
-      "saf: the paper's Algorithm 2 exactly, without pruning an instance whose next action has "
-      "no instance inside the domains");
+      "saf: no look-ahead (prune an instance whose next action has no instance inside the "
+      "domains)");
+  sub->add_flag_callback(
+      "--no-filter-after-checks", [options] { options->filter_after_checks = false; },
+      "saf: filter before the IK and collision tests, as Algorithm 2");
+  sub->add_flag_callback(
+      "--no-adaptive-filter", [options] { options->adaptive_filter = false; },
+      "saf: filter every assignment, also where the search has not backtracked");
+  sub->add_flag("--lazy-domain-list", options->lazy_domain_list,
+                "saf: a filtering of a domain list stops at the first domain that stays "
+                "consistent (off by default: slower as it stands)");
+  sub->add_flag_callback(
+      "--no-backjump", [options] { options->backjump = false; },
+      "saf: chronological backtracking instead of culprit-directed backjumping");
 }
 
 Arm ParseArmOption(const std::string& text) {

@@ -41,7 +41,8 @@ struct SolveArgs {
 int RunSolve(SolveArgs& args) {
   const std::optional<Algorithm> algorithm = ParseAlgorithm(args.algorithm);
   if (!algorithm) {
-    throw InputError("--algorithm", 0, "", "expected saf or dfs, got '" + args.algorithm + "'");
+    throw InputError("--algorithm", 0, "",
+                     "expected dfs, saf-paper or saf, got '" + args.algorithm + "'");
   }
   args.search.algorithm = *algorithm;
   args.search.smooth = !args.no_smooth;
@@ -135,7 +136,9 @@ void AddSolveCommand(CLI::App& app) {
   sub->add_option("--plan", args->plan,
                   "instead of --sequence: a plan file in planner output form, "
                   "`(pick left_hand top oz1 cup1)` per line (docs/planning.md)");
-  sub->add_option("--algorithm", args->algorithm, "saf (SearchAndFilter) or dfs")
+  sub->add_option(
+         "--algorithm", args->algorithm,
+         "saf (SearchAndFilter with our improvements), saf-paper (Algorithm 2 exactly) or dfs")
       ->capture_default_str();
   sub->add_option("--planner", args->planner, "rrtconnect (OMPL RRTConnect) or rrt (OMPL RRT)")
       ->capture_default_str();

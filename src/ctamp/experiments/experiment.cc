@@ -260,6 +260,10 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["path_time_limit_s"] = o.search.path_time_limit_s;
   j["ik_alternatives"] = o.search.ik_alternatives;
   j["lookahead"] = o.search.lookahead;
+  j["filter_after_checks"] = o.search.filter_after_checks;
+  j["adaptive_filter"] = o.search.adaptive_filter;
+  j["lazy_domain_list"] = o.search.lazy_domain_list;
+  j["backjump"] = o.search.backjump;
   j["shuffle_instances"] = o.shuffle_instances;
   j["wall_time_s"] = result.wall_time_s;
   j["samples_per_action"] = {{"pick", o.search.pick_samples},
@@ -274,6 +278,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   nlohmann::json algos = nlohmann::json::object();
   for (const Algorithm a : o.algorithms) {
     std::vector<double> configs, times, overheads, solved_times, rejected_times;
+    std::vector<double> filter_calls, filters_skipped, backjumped, collision_checks;
     nlohmann::json outcomes = {
         {"solved", 0}, {"rejected", 0}, {"cutoff", 0}, {"timeout", 0}, {"interrupted", 0}};
     int rejected_without_search = 0;
@@ -282,6 +287,10 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
       configs.push_back(s.configs);
       times.push_back(s.time_s);
       overheads.push_back(s.overhead_s);
+      filter_calls.push_back(s.filter_calls);
+      filters_skipped.push_back(s.filters_skipped);
+      backjumped.push_back(s.backjumped_actions);
+      collision_checks.push_back(s.collision_checks);
       outcomes[std::string(ToString(s.outcome))] =
           outcomes[std::string(ToString(s.outcome))].get<int>() + 1;
       if (s.outcome == SearchOutcome::kSolved) solved_times.push_back(s.time_s);
@@ -294,6 +303,10 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
         {"configs", Stats(configs)},
         {"time_s", Stats(times)},
         {"overhead_s_mean", Mean(overheads)},
+        {"filter_calls_mean", Mean(filter_calls)},
+        {"filters_skipped_mean", Mean(filters_skipped)},
+        {"backjumped_actions_mean", Mean(backjumped)},
+        {"collision_checks_mean", Mean(collision_checks)},
         {"outcomes", outcomes},
         {"solved_time_s_mean", Mean(solved_times)},
         {"rejected_time_s_mean", Mean(rejected_times)},
@@ -305,9 +318,12 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   }
   j["algorithms"] = algos;
 
-  if (by.count(Algorithm::kDfs) && by.count(Algorithm::kSaf)) {
+  // DFS against each filtering algorithm: "comparison" for saf, "comparison_saf_paper" for
+  // saf-paper.
+  for (const Algorithm other : {Algorithm::kSaf, Algorithm::kSafPaper}) {
+    if (!by.count(Algorithm::kDfs) || !by.count(other)) continue;
     const auto& dfs = by[Algorithm::kDfs];
-    const auto& saf = by[Algorithm::kSaf];
+    const auto& saf = by[other];
     int false_rejections = 0, saf_limit = 0, both_solved = 0, same = 0, saf_more = 0;
     int saf_fewer = 0, comparable = 0;
     std::vector<int> saf_more_runs, false_rejection_runs;
@@ -337,10 +353,11 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
       }
     }
     const double dfs_configs = algos["dfs"]["configs"]["mean"].get<double>();
-    const double saf_configs = algos["saf"]["configs"]["mean"].get<double>();
+    const std::string name(ToString(other));
+    const double saf_configs = algos[name]["configs"]["mean"].get<double>();
     const double dfs_time = algos["dfs"]["time_s"]["mean"].get<double>();
-    const double saf_time = algos["saf"]["time_s"]["mean"].get<double>();
-    j["comparison"] = {
+    const double saf_time = algos[name]["time_s"]["mean"].get<double>();
+    j[other == Algorithm::kSaf ? "comparison" : "comparison_saf_paper"] = {
         {"false_rejections", false_rejections},
         {"false_rejection_runs", false_rejection_runs},
         {"saf_limit_where_dfs_solved", saf_limit},
@@ -353,7 +370,11 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
         {"saf_more_configs_runs", saf_more_runs},
         {"saf_fewer_configs", saf_fewer},
         {"configs_ratio_dfs_over_saf", saf_configs > 0 ? dfs_configs / saf_configs : 0.0},
-        {"time_ratio_dfs_over_saf", saf_time > 0 ? dfs_time / saf_time : 0.0}};
+        {"time_ratio_dfs_over_saf", saf_time > 0 ? dfs_time / saf_time : 0.0},
+        {"median_time_ratio_dfs_over_saf", algos[name]["time_s"]["median"].get<double>() > 0
+                                               ? algos["dfs"]["time_s"]["median"].get<double>() /
+                                                     algos[name]["time_s"]["median"].get<double>()
+                                               : 0.0}};
   }
   return j;
 }
