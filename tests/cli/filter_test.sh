@@ -31,15 +31,35 @@ grep -q "k@stack4" "$tmp/out" || fail "text output lacks the stack variable"
 expect_exit 0 filter --scene stacking --sequence stacking "${maps[@]}" --json
 json_check "j['domains_created'] == 9 and 1 <= j['domains_kept'] <= 9"
 
-# Out of reach: cup2 moved far from the robot. Inconsistent, culprit = action 3 (line 5).
+# Out of reach: cup2 at the far right end of the table. Inconsistent, culprit = action 3 (line 5).
 expect_exit 1 filter --scene pick_place --sequence pick_place "${maps[@]}" \
-  --object cup2=3.0,0.0,0.80,0 --json
+  --object cup2=1.10,-0.7,0.80,0 --json
 json_check "j['consistent'] is False and j['culprit_action'] == 3"
 json_check "j['culprit_line'] == 5 and j['culprit_text'].startswith('pick')"
 json_check "j['intervals'] == {} and j['domains_kept'] == 0"
 expect_exit 1 filter --scene pick_place --sequence pick_place "${maps[@]}" \
-  --object cup2=3.0,0.0,0.80,0
+  --object cup2=1.10,-0.7,0.80,0
 grep -q "culprit   action 3 (line 5)" "$tmp/out" || fail "text output lacks the culprit"
+
+# A yaw of 45 rad is wrapped (the fixed angle domains used to make this inconsistent).
+expect_exit 0 filter --scene pick_place --sequence pick_place "${maps[@]}" \
+  --object cup2=0.66,0.02,0.8,45 --json
+json_check "j['consistent'] is True and abs(j['intervals']['cup2.gamma@0'][0] - (45 - 14 * __import__('math').pi)) < 1e-9"
+
+# The initial state is checked: overlapping cups, a cup inside the tray, a cup off its location.
+expect_exit 2 filter --scene pick_place --sequence pick_place "${maps[@]}" --object cup2=0.60,0.12,0.80,0
+expect_err "cup1/cup2"
+expect_exit 2 filter --scene pick_place --sequence pick_place "${maps[@]}" --object cup3=0.70,-0.45,0.80,0
+expect_err "cup3/tray"
+expect_exit 2 filter --scene pick_place --sequence pick_place "${maps[@]}" --object cup2=1.3,0.02,0.80,0
+expect_err "location 'table'"
+
+# Two final goals, of which only one (on cup3, which never moves) cannot be met: it is named.
+{ grep -v cup3 "$src/data/sequences/stacking.txt"; printf "final cup3 2.0\nfinal cup1 0.5\n"; } >"$tmp/one_bad.txt"
+expect_exit 1 filter --scene stacking --sequence "$tmp/one_bad.txt" "${maps[@]}" --json
+json_check "j['culprit_action'] is None and j['culprit_final_lines'] == [10]"
+expect_exit 1 filter --scene stacking --sequence "$tmp/one_bad.txt" "${maps[@]}"
+grep -q "culprit   the final orientation on line 10" "$tmp/out" || fail "text culprit: $(grep culprit "$tmp/out")"
 
 # --graph and --export-lp.
 expect_exit 0 filter --scene fill_glass --sequence fill_glass "${maps[@]}" \

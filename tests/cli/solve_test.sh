@@ -45,7 +45,11 @@ done
 expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps" --json
 json_check "$tmp/out" "j['outcome'] == 'rejected' and j['configs'] == 0 and j['culprit_action'] == 0 and j['culprit_finals']"
 expect_exit 1 solve --scene stacking --sequence "$tmp/finals.txt" --maps "$maps"
-grep -q "culprit: the final goals (lines 12, 13)" "$tmp/out" || fail "text output lacks the final-goal culprit"
+grep -q "culprit: the final goal on line 13" "$tmp/out" || fail "text output lacks the final-goal culprit"
+# Of two goals only one (on an object the sequence never moves) cannot be met: it alone is named.
+{ grep -v cup3 "$src/data/sequences/stacking.txt"; printf "final cup3 2.0\nfinal cup1 0.5\n"; } >"$tmp/one_bad.txt"
+expect_exit 1 solve --scene stacking --sequence "$tmp/one_bad.txt" --maps "$maps"
+grep -q "culprit: the final goal on line 10;" "$tmp/out" || fail "the culprit is not the one unmet goal: $(cat "$tmp/out")"
 { grep -v cup3 "$src/data/sequences/stacking.txt"; echo "final cup3 2.0"; } >"$tmp/unmoved.txt"
 for algorithm in saf dfs; do
   expect_exit 1 solve --scene stacking --sequence "$tmp/unmoved.txt" --algorithm $algorithm --maps "$maps" --json
@@ -58,6 +62,42 @@ expect_exit 1 solve --scene pick_place --sequence pick_place --maps "$maps" \
 json_check "$tmp/out" "j['outcome'] == 'rejected' and j['configs'] == 0 and j['culprit_action'] == 3"
 expect_exit 1 solve --scene pick_place --sequence pick_place --maps "$maps" --object cup2=1.10,-0.7,0.80,0
 grep -q "culprit: action 3" "$tmp/out" || fail "text output lacks the culprit"
+
+# Angles are wrapped where they enter: yaw 45 rad through --object, 90 rad in a scene file and
+# a goal of 7 rad solve like their wraps (they were rejected by SAF's initial filtering).
+for algorithm in saf dfs; do
+  expect_exit 0 solve --scene pick_place --sequence pick_place --maps "$maps" --algorithm $algorithm \
+    --object cup2=0.66,0.02,0.8,45 --json
+  json_check "j['outcome'] == 'solved'"
+done
+sed 's/pose: {x: 0.66, y: 0.02, yaw_deg: 30}/pose: {x: 0.66, y: 0.02, yaw: 90}/' \
+  "$src/data/scenes/pick_place.yaml" >"$tmp/yaw90.yaml"
+grep -q "yaw: 90" "$tmp/yaw90.yaml" || fail "sed did not set yaw 90"
+expect_exit 0 solve --scene "$tmp/yaw90.yaml" --sequence pick_place --maps "$maps" --json
+json_check "j['outcome'] == 'solved'"
+{ cat "$src/data/sequences/stacking.txt"; echo "final cup1 7"; } >"$tmp/final7.txt"
+expect_exit 0 solve --scene stacking --sequence "$tmp/final7.txt" --maps "$maps" --out "$tmp/final7.json"
+json_check "$tmp/final7.json" "abs(j['steps'][1]['sampled'][2] - (7 - 2 * __import__('math').pi)) < 1e-12"
+
+# move_away writes the TCP pose its configuration reaches, not the origin.
+expect_exit 0 solve --scene fill_glass --sequence fill_glass --maps "$maps" --out "$tmp/fill.json"
+json_check "$tmp/fill.json" "j['steps'][2]['action'] == 3 and j['steps'][2]['tcp']['position'] != [0, 0, 0] and j['steps'][2]['tcp']['quaternion'] != [1, 0, 0, 0] and j['steps'][2]['tcp']['position'][2] > 0.5"
+
+# The initial state must be collision free and every object on its location: exit 2, the pair
+# or the object and location named.
+expect_exit 2 solve --scene pick_place --sequence pick_place --maps "$maps" --object cup2=0.60,0.12,0.80,0
+expect_err "cup1/cup2"
+expect_exit 2 solve --scene pick_place --sequence pick_place --maps "$maps" --object cup3=0.70,-0.45,0.80,0
+expect_err "cup3/tray"
+expect_exit 2 solve --scene pick_place --sequence pick_place --maps "$maps" --object cup2=1.3,0.02,0.80,0
+expect_err "cup2: (1.3, 0.02) does not lie inside the rectangle of location 'table'"
+expect_exit 2 solve --scene pick_place --sequence pick_place --maps "$maps" --object cup2=0.66,0.02,0.95,0
+expect_err "is not on location 'table'"
+
+# A location too small for the object a sequence places there: exit 2, both sizes named.
+sed 's/size: \[0.20, 0.40\]/size: [0.04, 0.40]/' "$src/data/scenes/stacking.yaml" >"$tmp/narrow.yaml"
+expect_exit 2 solve --scene "$tmp/narrow.yaml" --sequence stacking --maps "$maps"
+expect_err "location 'stack_area' (0.04 x 0.4 m) is too small for cup1 in Oz1, whose footprint is 0.08 x 0.08 m"
 
 # A cutoff is an outcome, not an error.
 expect_exit 1 solve --scene stacking --sequence stacking --algorithm dfs --maps "$maps" --max-configs 2 --json

@@ -106,15 +106,16 @@ fi
 grep -q 't=0.000' <(status_of t0.png.log) && check "t=0 sets the time" true ||
   check "t=0 sets the time" false
 
-# A rejected sequence: pick_place with cup2 moved out of the left arm's reach.
+# A rejected sequence: pick_place with cup2 at the far right end of the table, out of the left
+# arm's reach.
 set +e
 "$ctamp" solve --scene pick_place --sequence pick_place --algorithm saf --maps maps.ctkm \
-  --object cup2=1.45,0.0,0.8,0 --out rejected.json >rejected.log 2>&1
+  --object cup2=1.10,-0.7,0.8,0 --out rejected.json >rejected.log 2>&1
 rc=$?
 set -e
 check "the moved cup makes solve reject (exit 1)" test $rc -eq 1
 if [[ -s rejected.json ]]; then
-  "$ctamp" view rejected.json --object cup2=1.45,0.0,0.8,0 --out rejected.html
+  "$ctamp" view rejected.json --object cup2=1.10,-0.7,0.8,0 --out rejected.html
   shoot rejected.html "t=0" rejected.png
   status=$(status_of rejected.png.log)
   echo "rejected: status '$status'"

@@ -111,6 +111,7 @@ int RunFilter(const FilterArgs& args) {
   const Sequence sequence = LoadSequence(sequence_file, scene);
   const RobotFiles robot_files = ResolveRobotFiles(args.robot);
   const RobotModel robot = RobotModel::Load(robot_files.urdf, robot_files.profile);
+  RequireCollisionFreeInitialState(robot, scene);
 
   auto t0 = Clock::now();
   const KinematicMaps maps = LoadOrBuildMaps(robot, KinmapOptions{}, args.maps);
@@ -133,10 +134,12 @@ int RunFilter(const FilterArgs& args) {
   const int n = static_cast<int>(sequence.actions.size());
   int culprit = 0;
   bool culprit_finals = false;
+  int culprit_final_line = 0;
   if (!summary.consistent()) {
     const Culprit c = FindCulprit(scene, sequence, maps, network_options, filter_options);
     culprit = c.action;
     culprit_finals = c.finals;
+    culprit_final_line = c.final_line;
   }
   const double culprit_ms = MsSince(t0);
   const double time_ms = MsSince(start);
@@ -182,7 +185,7 @@ int RunFilter(const FilterArgs& args) {
       j["culprit_line"] = sequence.actions[culprit - 1].line;
       j["culprit_text"] = sequence.actions[culprit - 1].text;
     }
-    if (culprit_finals) j["culprit_final_lines"] = FinalLines(sequence);
+    if (culprit_finals) j["culprit_final_lines"] = {culprit_final_line};
     j["message"] = summary.message;
     j["time_ms"] = time_ms;
     j["build_ms"] = build_ms;
@@ -217,8 +220,7 @@ int RunFilter(const FilterArgs& args) {
       const Action& a = sequence.actions[culprit - 1];
       fmt::print("culprit   action {} (line {}): {}\n", culprit, a.line, a.text);
     } else if (culprit_finals) {
-      fmt::print("culprit   the final orientations (line {})\n",
-                 fmt::join(FinalLines(sequence), ", "));
+      fmt::print("culprit   the final orientation on line {}\n", culprit_final_line);
     }
     fmt::print(
         "time      {:.2f} ms (build {:.2f}, filter {:.2f}, culprit {:.2f}; maps {:.0f} ms)\n",

@@ -16,6 +16,7 @@
 #include "ctamp/cli/inputs.h"
 #include "ctamp/collision/fcl_world.h"
 #include "ctamp/common/error.h"
+#include "ctamp/reasoner/reasoner.h"
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/scene/grasp.h"
@@ -57,7 +58,7 @@ int RunSceneCheck(const SceneCheckArgs& args) {
 
   const FclCollisionWorld world(robot, scene);
   const WorldState initial = InitialWorldState(scene);
-  const auto pairs = world.CollidingPairs(initial);
+  const auto pairs = InitialStateCollisions(world, scene);
   const bool free = pairs.empty();
 
   const std::unique_ptr<IkSolver> ik[2] = {MakeIkSolver(robot, Arm::kLeft),

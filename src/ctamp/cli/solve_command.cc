@@ -116,8 +116,8 @@ int RunSolve(SolveArgs& args) {
     }
     if (summary.culprit_finals) {
       std::cout << fmt::format(
-          "  culprit: the final goals (line{} {}); every prefix of the actions is consistent\n",
-          sequence.finals.size() > 1 ? "s" : "", fmt::join(FinalLines(sequence), ", "));
+          "  culprit: the final goal on line {}; every prefix of the actions is consistent\n",
+          summary.culprit_final_line);
     }
     if (!args.out.empty()) std::cout << "  solution written to " << args.out << '\n';
     if (!args.trace.empty()) std::cout << "  trace written to " << args.trace << '\n';

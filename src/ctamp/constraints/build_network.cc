@@ -56,7 +56,9 @@ class Builder {
     AddInitialState();
     for (int i = 0; i < num_actions; ++i) AddAction(sequence_.actions[i], i + 1);
     if (options_.include_finals && num_actions == n) {
-      for (const FinalOrientation& f : sequence_.finals) AddFinal(f);
+      const int m = static_cast<int>(sequence_.finals.size());
+      const int count = options_.num_finals < 0 ? m : std::min(options_.num_finals, m);
+      for (int f = 0; f < count; ++f) AddFinal(sequence_.finals[f]);
     }
     if (static_cast<int>(net_.periodic.size()) > options_.max_periodic) {
       throw InputError(
@@ -89,13 +91,27 @@ class Builder {
     return static_cast<int>(net_.variables.size()) - 1;
   }
 
-  Vars4 AddPose(const std::string& who, int state, int action) {
+  /// The variables of a pose: positions in ±position_bound, the angle in
+  /// angle_centre ± angle_bound.
+  Vars4 AddPose(const std::string& who, int state, int action, double angle_centre) {
     Vars4 v;
     for (int c = 0; c < 4; ++c) {
+      const double centre = c < 3 ? 0.0 : angle_centre;
       const double b = c < 3 ? options_.position_bound : options_.angle_bound;
-      v[c] = AddVariable(who + "." + kCoord[c] + "@" + std::to_string(state), -b, b, action);
+      v[c] = AddVariable(who + "." + kCoord[c] + "@" + std::to_string(state), centre - b,
+                         centre + b, action);
     }
     return v;
+  }
+
+  /// A TCP's pose variables: its angle is what the kinematic maps hold (unwrapped about 0).
+  Vars4 AddTcpPose(Arm arm, int action) { return AddPose(ArmPrefix(arm), action, action, 0.0); }
+
+  /// An object's pose variables after `action`: its angle within angle_bound of its initial
+  /// angle (in (-π, π]), which is how far a solution may turn it (§VI-D's extra turn).
+  Vars4 AddObjectPose(int object, int action) {
+    const MovableObject& o = scene_.objects[object];
+    return AddPose(o.name, action, action, o.initial_angle);
   }
 
   void AddRow(std::vector<LinearRow::Term> terms, double lo, double hi, ConstraintKind kind,
@@ -230,12 +246,11 @@ class Builder {
     ActionVariables av;
     av.arm = a.arm;
     Hold& hold = holds_[Index(a.arm)];
-    const std::string who = ArmPrefix(a.arm);
     switch (a.kind) {
       case ActionKind::kPick:
       case ActionKind::kPickRegrasp: {
         const int o = ObjectIndex(a.object, &a);
-        const Vars4 tcp = AddPose(who, action, action);
+        const Vars4 tcp = AddTcpPose(a.arm, action);
         AddGraspRegion(a, action, scene_.objects[o], a.orientation, tcp, pose_[o],
                        ConstraintKind::kGrasp);
         AddKinematic(a.arm, MapPairName(a.grasp, a.orientation), tcp, action);
@@ -254,8 +269,8 @@ class Builder {
         CTAMP_DEMAND_MSG(hold.object == o, "sequence not symbolically checked: " + a.text);
         // The stack point refers to the pose of the object below before this action.
         const int below = a.kind == ActionKind::kStack ? ObjectIndex(a.below, &a) : -1;
-        const Vars4 tcp = AddPose(who, action, action);
-        const Vars4 obj = AddPose(a.object, action, action);
+        const Vars4 tcp = AddTcpPose(a.arm, action);
+        const Vars4 obj = AddObjectPose(o, action);
         // C_T (§V-B): a new grasp constraint at the release state plus equation (2).
         AddGraspRegion(a, action, scene_.objects[o], a.orientation, tcp, obj,
                        ConstraintKind::kTransfer);
@@ -285,7 +300,7 @@ class Builder {
         if (!bottle.pour) {
           FailAction(a, "object", bottle.name + " has no pour parameters in scene " + scene_.name);
         }
-        const Vars4 tcp = AddPose(who, action, action);
+        const Vars4 tcp = AddTcpPose(a.arm, action);
         const Box3& box = bottle.pour->tcp_offset;
         const std::string name = "C_Pour1(" + std::to_string(action) + ")";
         for (int c = 0; c < 3; ++c) {
@@ -308,7 +323,7 @@ class Builder {
       case ActionKind::kPour: {
         const Vars4 prepared = pour_prepare_tcp_[Index(a.arm)];
         CTAMP_DEMAND_MSG(prepared[0] >= 0, "sequence not symbolically checked: " + a.text);
-        const Vars4 tcp = AddPose(who, action, action);
+        const Vars4 tcp = AddTcpPose(a.arm, action);
         const std::string pos = "C_Pour2(" + std::to_string(action) + ")";
         for (int c = 0; c < 3; ++c) {
           AddRow({{tcp[c], 1.0}, {prepared[c], -1.0}}, 0.0, 0.0, ConstraintKind::kPour, action,
@@ -361,6 +376,10 @@ void NetworkOptions::Validate() const {
     throw InputError("--angle-bound", 0, "angle_bound",
                      "must be a positive finite number, got " + std::to_string(angle_bound));
   }
+  if (num_finals < -1) {
+    throw InputError("NetworkOptions", 0, "num_finals",
+                     "must be -1 (all) or at least 0, got " + std::to_string(num_finals));
+  }
   if (max_periodic < 0) {
     throw InputError("--max-periodic", 0, "max_periodic",
                      "must not be negative, got " + std::to_string(max_periodic));
@@ -383,41 +402,6 @@ double PourEndAngle(const PourParams& pour) {
   // gamma is that of the TCP's y offset from the target.
   const double y = 0.5 * (pour.tcp_offset.lo.y() + pour.tcp_offset.hi.y());
   return y < 0 ? -kPi / 2 : kPi / 2;
-}
-
-PlacementRegion PlacementRegionFor(const Location& location, const MovableObject& object,
-                                   Orientation orientation) {
-  PlacementRegion region;
-  region.X_WL = location.X_WL;
-  region.z_L = RestingHeight(object, orientation);
-  // The footprint of the object about its origin, in the location frame's x and y. The
-  // cylinder's shape does not depend on its angle about its own axis, so neither does this.
-  const Eigen::Vector3d u_L = location.X_WL.linear().transpose() * ReferenceAxis(orientation);
-  double fx_lo, fx_hi, fy_lo, fy_hi;
-  if (std::abs(u_L.z()) > 0.5) {
-    fx_lo = fy_lo = -object.radius;  // standing: a disc
-    fx_hi = fy_hi = object.radius;
-  } else {
-    // Lying: the rectangle [0, h] along the axis by [-r, r] across, then its bounding box in L.
-    const Eigen::Vector2d axis = u_L.head<2>().normalized();
-    const Eigen::Vector2d across(-axis.y(), axis.x());
-    fx_lo = fy_lo = kInf;
-    fx_hi = fy_hi = -kInf;
-    for (double s : {0.0, object.height}) {
-      for (double w : {-object.radius, object.radius}) {
-        const Eigen::Vector2d corner = s * axis + w * across;
-        fx_lo = std::min(fx_lo, corner.x());
-        fx_hi = std::max(fx_hi, corner.x());
-        fy_lo = std::min(fy_lo, corner.y());
-        fy_hi = std::max(fy_hi, corner.y());
-      }
-    }
-  }
-  region.x_lo = -location.half_size.x() - fx_lo;
-  region.x_hi = location.half_size.x() - fx_hi;
-  region.y_lo = -location.half_size.y() - fy_lo;
-  region.y_hi = location.half_size.y() - fy_hi;
-  return region;
 }
 
 std::string_view ConstraintInstanceName(const LinearRow& row) {

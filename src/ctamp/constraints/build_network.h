@@ -10,30 +10,34 @@
 
 #include "ctamp/constraints/network.h"
 #include "ctamp/geometry/orientation.h"
+#include "ctamp/scene/scene.h"
 
 namespace ctamp {
 
-struct Scene;
 struct Sequence;
-struct Location;
-struct MovableObject;
-struct PourParams;
 
 /// Options of BuildNetwork.
 struct NetworkOptions {
   /// Initial bounds [-position_bound, position_bound] of every free position variable, metres
   /// (§VI-A uses ±10: "arbitrarily large intervals").
   double position_bound = 10.0;
-  /// Initial bounds [-angle_bound, angle_bound] of every free angle variable, radians. The
-  /// default covers the one extra turn of §VI-D ([-3π, 3π]).
+  /// Half-width of the initial domain of every free angle variable, radians. A TCP's angle
+  /// starts in [-angle_bound, angle_bound] (the kinematic maps hold it unwrapped about 0); an
+  /// object's angle in [gamma_0 - angle_bound, gamma_0 + angle_bound] about its initial angle
+  /// gamma_0, which the scene holds in (-π, π]: how far a solution may turn the object. The
+  /// default covers the one extra turn of §VI-D (3π) and the maps' unwrapping.
   double angle_bound = 10.0;
   /// Add the final-orientation constraints of `final` lines (§VI-D).
   bool include_finals = true;
+  /// With include_finals, add only the first num_finals `final` goals (in file order; -1:
+  /// all), for the culprit search among the goals.
+  int num_finals = -1;
   /// Refuse sequences with more periodic variables than this (stacks with equal orientation
   /// plus finals): the domain list has 3^n members (§VII-B).
   int max_periodic = 8;
 
-  /// @throws InputError for a non-positive or non-finite bound or a negative max_periodic.
+  /// @throws InputError for a non-positive or non-finite bound, a negative max_periodic or a
+  ///         num_finals below -1.
   void Validate() const;
 };
 
@@ -54,22 +58,6 @@ ConstraintNetwork BuildNetwork(const Scene& scene, const Sequence& sequence,
 /// @throws InputError as BuildNetwork, or when num_actions is outside [0, actions].
 ConstraintNetwork BuildNetworkPrefix(const Scene& scene, const Sequence& sequence, int num_actions,
                                      const NetworkOptions& options = {});
-
-/// Where an object may stand on a location in a coarse orientation (§V-C): its origin in the
-/// location frame L lies in [x_lo, x_hi] x [y_lo, y_hi] at height z_L. This is the location's
-/// rectangle shrunk by the object's footprint (a circle of its radius when upright or upside
-/// down, the rectangle around the lying cylinder otherwise), so the whole footprint lies on the
-/// rectangle. When the object does not fit, lo > hi on that axis (no placement exists). The
-/// search samples placements in this same region.
-struct PlacementRegion {
-  Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
-  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
-  double z_L = 0;  ///< RestingHeight(object, orientation)
-
-  bool Fits() const { return x_lo <= x_hi && y_lo <= y_hi; }
-};
-PlacementRegion PlacementRegionFor(const Location& location, const MovableObject& object,
-                                   Orientation orientation);
 
 /// The TCP angle about the pour axis (+x) at the end of a pour (C_Pour3, Fig. 13): a quarter
 /// turn that tips the bottle's mouth towards the target, +π/2 when the TCP stands on the +y

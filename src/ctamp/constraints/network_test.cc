@@ -281,9 +281,13 @@ TEST(NetworkTest, PlacementRegionOfLyingAndUpsideDownObjects) {
 
 TEST(NetworkTest, ObjectLargerThanTheLocationGivesContradictoryRows) {
   Scene scene = OneCupScene();
-  scene.locations.push_back(Rectangle("coaster", 0.5, 0.0, 0.1, 0.0, 0.03, 0.2));
-  const ConstraintNetwork net = BuildNetwork(
-      scene, Parse("pick left_hand top Oz1 cup1\nplace left_hand top coaster Oz1 cup1\n", scene));
+  scene.locations.push_back(Rectangle("coaster", 0.5, 0.0, 0.1, 0.0, 0.05, 0.2));
+  const Sequence sequence =
+      Parse("pick left_hand top Oz1 cup1\nplace left_hand top coaster Oz1 cup1\n", scene);
+  // ParseSequence refuses a location too small for the object; a scene changed after parsing
+  // still gets a network, whose rows then say no placement exists.
+  scene.locations.back().half_size.x() = 0.03;
+  const ConstraintNetwork net = BuildNetwork(scene, sequence);
   const LinearRow* lower = FindRow(net, "C_P(2) x lower");
   const LinearRow* upper = FindRow(net, "C_P(2) x upper");
   ASSERT_TRUE(lower && upper);
@@ -391,6 +395,46 @@ TEST(NetworkTest, FinalOrientationAddsAPeriodicVariableOnTheLastState) {
   no_finals.include_finals = false;
   EXPECT_TRUE(BuildNetwork(scene, seq, no_finals).periodic.empty());
   EXPECT_TRUE(BuildNetworkPrefix(scene, seq, 1).periodic.empty());
+}
+
+TEST(NetworkTest, NumFinalsKeepsTheFirstGoalsOnly) {
+  const Scene scene = SevenCupScene();
+  const Sequence seq = Parse(
+      "pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\n"
+      "pick left_hand top Oz1 cup2\nplace left_hand top table Oz1 cup2\n"
+      "final cup2 1\nfinal cup1 2\n",
+      scene);
+  NetworkOptions first;
+  first.num_finals = 1;
+  const ConstraintNetwork net = BuildNetwork(scene, seq, first);
+  EXPECT_NE(FindRow(net, "C_F(cup2) gamma"), nullptr);
+  EXPECT_EQ(FindRow(net, "C_F(cup1) gamma"), nullptr);
+  EXPECT_EQ(net.periodic.size(), 1u);
+  first.num_finals = 0;
+  EXPECT_TRUE(BuildNetwork(scene, seq, first).periodic.empty());
+  first.num_finals = 5;  // more than there are: all of them
+  EXPECT_EQ(BuildNetwork(scene, seq, first).periodic.size(), 2u);
+  first.num_finals = -2;
+  EXPECT_THROW(BuildNetwork(scene, seq, first), InputError);
+}
+
+// An object's angle may turn by angle_bound from where it starts, wherever in (-π, π] that is;
+// a TCP's angle lies about 0, where the maps hold it.
+TEST(NetworkTest, AngleDomainsFollowTheInitialAngles) {
+  Scene scene = OneCupScene();
+  scene.objects[0] = Cup("cup1", 0.6, 0.25, 3.0);
+  const ConstraintNetwork net = BuildNetwork(
+      scene, Parse("pick left_hand top Oz1 cup1\nplace left_hand top table Oz1 cup1\n", scene));
+  const NetworkOptions defaults;
+  const Variable& object = net.variables[net.FindVariable("cup1.gamma@2")];
+  EXPECT_DOUBLE_EQ(object.lo, 3.0 - defaults.angle_bound);
+  EXPECT_DOUBLE_EQ(object.hi, 3.0 + defaults.angle_bound);
+  const Variable& tcp = net.variables[net.FindVariable("left.gamma@2")];
+  EXPECT_DOUBLE_EQ(tcp.lo, -defaults.angle_bound);
+  EXPECT_DOUBLE_EQ(tcp.hi, defaults.angle_bound);
+  const Variable& initial = net.variables[net.FindVariable("cup1.gamma@0")];
+  EXPECT_EQ(initial.lo, 3.0);
+  EXPECT_EQ(initial.hi, 3.0);
 }
 
 TEST(NetworkTest, PrefixRowsAreASubsetOfLongerPrefixes) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "ctamp/reasoner/reasoner.h"
 #include "ctamp/symbolic/sequence.h"
 
 namespace ctamp {
@@ -16,6 +17,20 @@ Scene Base(ExperimentKind kind) {
 
 double ShoulderDistance(const MovableObject& o, const std::array<double, 2>& shoulder) {
   return std::hypot(o.X_WO.translation().x() - shoulder[0], o.X_WO.translation().y() - shoulder[1]);
+}
+
+// The solve of every run refuses an initial state in collision (RequireCollisionFreeInitialState):
+// the generated scenes of the seeds the experiments use (docs/RESULTS.md: 1000 + run) must pass.
+TEST(GeneratorsTest, EveryGeneratedInitialStateIsCollisionFree) {
+  const RobotModel robot = RobotModel::LoadDefault();
+  for (ExperimentKind k : kAllExperiments) {
+    const Scene base = Base(k);
+    for (std::uint64_t seed = 1000; seed < 1100; ++seed) {
+      const ExperimentInstance inst = GenerateInstance(k, base, seed);
+      EXPECT_NO_THROW(RequireCollisionFreeInitialState(robot, inst.scene))
+          << ToString(k) << " seed " << seed;
+    }
+  }
 }
 
 TEST(GeneratorsTest, NamesRoundTrip) {

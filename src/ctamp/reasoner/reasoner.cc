@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "ctamp/common/error.h"
 #include "ctamp/filter/filter.h"
 
 namespace ctamp {
@@ -35,6 +36,7 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
   using Clock = std::chrono::steady_clock;
   options.search.Validate();
   const FclCollisionWorld world(setup.robot, scene, options.collision);
+  RequireCollisionFreeInitialState(world, scene);
   const OmplPathPlanner planner(world, options.planner);
 
   SearchProblem problem;
@@ -58,6 +60,13 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
     problem.bounds = &setup.maps;
   }
   report.result = Search(problem, options.search, trace);
+  // The search has no robot model: a move_away step's pose is where its configuration puts
+  // the TCP.
+  for (PlanStep& step : report.result.steps) {
+    if (sequence.actions[step.action].kind == ActionKind::kMoveAway) {
+      step.X_WT = setup.robot.TcpPose(step.arm, step.q);
+    }
+  }
   SearchSummary& summary = report.result.summary;
   summary.overhead_s += report.network_time_s;
   summary.time_s += report.network_time_s;
@@ -67,6 +76,7 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
         FindCulprit(scene, sequence, setup.maps, options.network, options.search.filter);
     summary.culprit_action = culprit.action;
     summary.culprit_finals = culprit.finals;
+    summary.culprit_final_line = culprit.final_line;
   }
   return report;
 }
@@ -84,10 +94,42 @@ Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const Kinemati
     const ConstraintNetwork without = BuildNetwork(scene, sequence, no_finals);
     DomainList domains = InitialDomains(without);
     if (FilterDomainList(without, bounds, filter_options, &domains).consistent()) {
-      culprit = Culprit{.action = 0, .finals = true};
+      // The first goal that, with those before it, leaves no consistent domain.
+      const int m = static_cast<int>(sequence.finals.size());
+      const int goal = FirstInconsistentPrefix(
+          m,
+          [&](int k) {
+            NetworkOptions first_k = network_options;
+            first_k.num_finals = k;
+            return BuildNetwork(scene, sequence, first_k);
+          },
+          bounds, filter_options);
+      CTAMP_DEMAND_MSG(goal > 0, "the network with every final goal is inconsistent");
+      culprit = Culprit{.action = 0, .finals = true, .final_line = sequence.finals[goal - 1].line};
     }
   }
   return culprit;
+}
+
+std::vector<std::pair<std::string, std::string>> InitialStateCollisions(
+    const FclCollisionWorld& world, const Scene& scene) {
+  return world.CollidingPairs(InitialWorldState(scene));
+}
+
+void RequireCollisionFreeInitialState(const FclCollisionWorld& world, const Scene& scene) {
+  const auto pairs = InitialStateCollisions(world, scene);
+  if (pairs.empty()) return;
+  std::string list;
+  for (const auto& [a, b] : pairs) list += (list.empty() ? "" : ", ") + a + "/" + b;
+  throw InputError(scene.file.string(), 0, "initial state",
+                   "the initial state is in collision: " + list +
+                       " (objects in their initial poses, the arms at initial_q; `ctamp scene "
+                       "check` lists the scene)");
+}
+
+void RequireCollisionFreeInitialState(const RobotModel& robot, const Scene& scene) {
+  const FclCollisionWorld world(robot, scene);
+  RequireCollisionFreeInitialState(world, scene);
 }
 
 }  // namespace ctamp

@@ -8,6 +8,9 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "ctamp/collision/fcl_world.h"
 #include "ctamp/constraints/build_network.h"
@@ -56,8 +59,12 @@ struct SolveReport {
 };
 
 /// Solves one sequence in one scene with DFS or SAF. The summary's overhead_s covers building
-/// the network and the initial filtering (§VIII-B's "overhead"), and time_s includes it.
-/// @throws InputError when the scene and sequence disagree or the options are invalid.
+/// the network and the initial filtering (§VIII-B's "overhead"), and time_s includes it. Each
+/// step's X_WT is the TCP pose reached, move_away's too (the forward kinematics of its goal
+/// configuration).
+/// @throws InputError when the scene's initial state is in collision
+///         (RequireCollisionFreeInitialState), the scene and sequence disagree or the options
+///         are invalid.
 SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Sequence& sequence,
                           const SolveOptions& options, const TraceSink& trace = {});
 
@@ -65,13 +72,30 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
 struct Culprit {
   int action = 0;       ///< the first action (1-based) whose prefix is inconsistent; 0: none
   bool finals = false;  ///< every prefix of actions is consistent: the `final` goals are to blame
+  /// With `finals`: the file line of the first `final` goal that, with the actions and the
+  /// goals before it, makes the network inconsistent (the one to blame).
+  int final_line = 0;
 };
 
 /// The culprit of an inconsistent network: FirstInconsistentPrefix over the actions (about
 /// log2(n) + 1 filterings) and, when only the whole sequence is inconsistent and it has
-/// `final` lines, one filtering without them.
+/// `final` lines, one filtering without them and FirstInconsistentPrefix over the goals.
 Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const KinematicBounds& bounds,
                     const NetworkOptions& network_options, const FilterOptions& filter_options);
+
+/// The pairs of bodies that collide in the scene's initial state (InitialWorldState: the
+/// objects in their initial poses, the arms at the scene's initial configuration), named and
+/// sorted as FclCollisionWorld::CollidingPairs; empty when it is collision free.
+std::vector<std::pair<std::string, std::string>> InitialStateCollisions(
+    const FclCollisionWorld& world, const Scene& scene);
+
+/// Refuses a scene whose initial state is in collision (objects with each other or with fixed
+/// bodies, the robot at its initial configuration with itself or the scene): no instantiation
+/// can start there. SolveSequence calls it; so must every command that reasons on a scene.
+/// @throws InputError naming the scene file and the colliding pairs.
+void RequireCollisionFreeInitialState(const FclCollisionWorld& world, const Scene& scene);
+/// The same with a collision world built for the check (default FclWorldOptions).
+void RequireCollisionFreeInitialState(const RobotModel& robot, const Scene& scene);
 
 /// The search problem's arm data from a robot and a scene: start = home = the scene's initial
 /// configuration, joint limits from the robot.

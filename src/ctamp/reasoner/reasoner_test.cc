@@ -10,6 +10,7 @@
 #include <iterator>
 #include <string>
 
+#include "ctamp/common/error.h"
 #include "ctamp/motion/smoothing.h"
 #include "ctamp/reasoner/test_tasks.h"
 
@@ -43,11 +44,10 @@ void ExpectValidPlan(const Task& task, const SearchResult& result) {
     for (const JointVector& q : InterpolatePath(step.path, 0.02)) {
       EXPECT_TRUE(chain.WithinLimits(q, 1e-9)) << "action " << step.action + 1;
     }
-    // The goal configuration reaches the instance's TCP pose (move_away goes home instead).
-    if (task.sequence.actions[step.action].kind != ActionKind::kMoveAway) {
-      EXPECT_TRUE(robot.TcpPose(step.arm, step.q).isApprox(step.X_WT, 1e-6))
-          << "action " << step.action + 1;
-    }
+    // The goal configuration reaches the step's TCP pose (move_away's too: where home puts
+    // the TCP, not the identity).
+    EXPECT_TRUE(robot.TcpPose(step.arm, step.q).isApprox(step.X_WT, 1e-6))
+        << "action " << step.action + 1;
     // The configuration reached is collision free once the action is done.
     EXPECT_FALSE(world.InCollision(step.after)) << "action " << step.action + 1;
     before = step.after;
@@ -117,6 +117,67 @@ TEST(ReasonerTest, SafBlamesTheFinalGoalsWhenEveryPrefixOfActionsIsConsistent) {
   EXPECT_EQ(saf.result.summary.configs, 0);
   EXPECT_EQ(saf.result.summary.culprit_action, 0);
   EXPECT_TRUE(saf.result.summary.culprit_finals);
+  // cup1's goal alone is met; cup3's, after it, contradicts it.
+  EXPECT_EQ(saf.result.summary.culprit_final_line, task.sequence.finals[1].line);
+}
+
+// Of two `final` goals only one can be met: the culprit names that one, whichever line it is on.
+TEST(ReasonerTest, TheCulpritIsTheOneFinalGoalThatCannotBeMet) {
+  Task task = LoadTask("stacking");
+  std::ifstream in(task.sequence.file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // cup3 is stacked on cup2, which is stacked on cup1: all three end at one angle. A goal on
+  // a cup the sequence never moves that its initial angle misses cannot be met.
+  for (const char* order :
+       {"final cup1 0.5\nfinal extra 2.0\n", "final extra 2.0\nfinal cup1 0.5\n"}) {
+    SCOPED_TRACE(order);
+    Scene scene = task.scene;
+    MovableObject extra = scene.objects[2];
+    extra.name = "extra";
+    scene.objects.push_back(extra);
+    OverrideObjectPose(&scene, "extra", Eigen::Vector4d(0.9, -0.5, 0.8, 0.0));
+    const Sequence sequence = ParseSequence(text + order, task.sequence.file, scene);
+    const Culprit culprit =
+        FindCulprit(scene, sequence, SharedSetup().maps, NetworkOptions{}, FilterOptions{});
+    EXPECT_EQ(culprit.action, 0);
+    EXPECT_TRUE(culprit.finals);
+    const FinalOrientation& bad =
+        sequence.finals[0].object == "extra" ? sequence.finals[0] : sequence.finals[1];
+    EXPECT_EQ(culprit.final_line, bad.line);
+  }
+}
+
+// The initial state must be collision free: objects with each other and with the fixed bodies,
+// the robot at its initial configuration with itself and the scene.
+TEST(ReasonerTest, RefusesAnInitialStateInCollisionNamingThePair) {
+  const RobotModel& robot = SharedSetup().robot;
+  const Task task = LoadTask("pick_place");
+  EXPECT_NO_THROW(RequireCollisionFreeInitialState(robot, task.scene));
+  const auto message = [&](const Scene& scene) -> std::string {
+    try {
+      RequireCollisionFreeInitialState(robot, scene);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), scene.file.string());
+      return e.what();
+    }
+    ADD_FAILURE() << "no InputError";
+    return "";
+  };
+  Scene overlap = task.scene;  // cup2 2 cm from cup1, both of radius 4 cm
+  OverrideObjectPose(&overlap, "cup2", Eigen::Vector4d(0.60, 0.12, 0.80, 0.0));
+  EXPECT_NE(message(overlap).find("cup1/cup2"), std::string::npos) << message(overlap);
+  Scene in_tray = task.scene;  // cup3 on the table, inside the tray's box
+  OverrideObjectPose(&in_tray, "cup3", Eigen::Vector4d(0.70, -0.45, 0.80, 0.0));
+  EXPECT_NE(message(in_tray).find("cup3/tray"), std::string::npos) << message(in_tray);
+  Scene folded = task.scene;  // the left elbow bent down through the table
+  folded.initial_q[Index(Arm::kLeft)] << 0.0, 1.5, 0.0, 1.5, 0.0, 0.0, 0.0;
+  const std::string arm = message(folded);
+  EXPECT_NE(arm.find("left"), std::string::npos) << arm;
+  // SolveSequence checks before searching, with both algorithms.
+  for (Algorithm algorithm : {Algorithm::kDfs, Algorithm::kSaf}) {
+    EXPECT_THROW(SolveSequence(SharedSetup(), overlap, task.sequence, Options(algorithm)),
+                 InputError);
+  }
 }
 
 TEST(ReasonerTest, SameInputsAndSeedGiveTheSameSolution) {

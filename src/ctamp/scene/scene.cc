@@ -2,8 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -119,13 +121,14 @@ class Reader {
     return v;
   }
 
-  /// `yaw` (radians) or `yaw_deg` (degrees), at most one of them; 0 when both are absent.
+  /// `yaw` (radians) or `yaw_deg` (degrees), at most one of them, wrapped into (-π, π]; 0 when
+  /// both are absent.
   double Yaw(const YAML::Node& map, const std::string& path) const {
     const YAML::Node rad = map["yaw"];
     const YAML::Node deg = map["yaw_deg"];
     if (rad && deg) Fail(deg, Join(path, "yaw_deg"), "give either yaw or yaw_deg, not both");
-    if (rad) return Number(rad, Join(path, "yaw"));
-    if (deg) return Number(deg, Join(path, "yaw_deg")) * kDegToRad;
+    if (rad) return WrapAngle(Number(rad, Join(path, "yaw")));
+    if (deg) return WrapAngle(Number(deg, Join(path, "yaw_deg")) * kDegToRad);
     return 0.0;
   }
 
@@ -144,6 +147,22 @@ std::string Num(double v) {
   std::ostringstream out;
   out << v;
   return out.str();
+}
+
+/// Why (x, y) in the world is not on the rectangle of `loc`, or nullopt when it is. The
+/// rectangle bounds the origin of an object standing there initially (its footprint may reach
+/// past the rectangle, not past the body: the initial state's collision check sees to that).
+std::optional<std::string> OffRectangle(const Location& loc, double x, double y) {
+  const Eigen::Vector3d p_LO =
+      loc.X_WL.inverse() * Eigen::Vector3d(x, y, loc.X_WL.translation().z());
+  if (std::abs(p_LO.x()) <= loc.half_size.x() + 1e-9 &&
+      std::abs(p_LO.y()) <= loc.half_size.y() + 1e-9) {
+    return std::nullopt;
+  }
+  return "(" + Num(x) + ", " + Num(y) + ") does not lie inside the rectangle of location '" +
+         loc.name + "' (" + Num(2 * loc.half_size.x()) + " x " + Num(2 * loc.half_size.y()) +
+         " m centred at (" + Num(loc.X_WL.translation().x()) + ", " +
+         Num(loc.X_WL.translation().y()) + "))";
 }
 
 Eigen::Isometry3d YawPose(const Eigen::Vector3d& p, double yaw) {
@@ -306,16 +325,7 @@ MovableObject ParseObject(const Reader& r, const YAML::Node& key, const YAML::No
   const double x = r.Number(r.Child(pose, pose, ppath, "x", true), ppath + ".x");
   const double y = r.Number(r.Child(pose, pose, ppath, "y", true), ppath + ".y");
   obj.initial_angle = r.Yaw(pose, ppath);
-  // The rectangle bounds the object's position (its origin), as the placement constraint
-  // C_P of §V-C does.
-  const Eigen::Vector3d p_LO =
-      loc->X_WL.inverse() * Eigen::Vector3d(x, y, loc->X_WL.translation().z());
-  if (std::abs(p_LO.x()) > loc->half_size.x() + 1e-9 ||
-      std::abs(p_LO.y()) > loc->half_size.y() + 1e-9) {
-    r.Fail(pose, ppath,
-           "(" + Num(x) + ", " + Num(y) + ") does not lie inside the rectangle of location '" +
-               loc->name + "'");
-  }
+  if (const auto off = OffRectangle(*loc, x, y)) r.Fail(pose, ppath, *off);
   const double z = loc->X_WL.translation().z() + RestingHeight(obj, obj.initial_orientation);
   obj.X_WO = ObjectPose(Eigen::Vector3d(x, y, z), obj.initial_orientation, obj.initial_angle);
 
@@ -449,16 +459,62 @@ Scene LoadScene(const std::filesystem::path& file) {
 
 void OverrideObjectPose(Scene* scene, std::string_view object, const Eigen::Vector4d& xyz_yaw) {
   const int i = scene->FindObjectIndex(object);
-  if (i < 0) {
-    throw InputError("--object", 0, std::string(object),
-                     "unknown object in scene '" + scene->name + "'");
-  }
+  const std::string name(object);
+  if (i < 0) throw InputError("--object", 0, name, "unknown object in scene '" + scene->name + "'");
   if (!xyz_yaw.allFinite()) {
-    throw InputError("--object", 0, std::string(object), "x, y, z and yaw must be finite");
+    throw InputError("--object", 0, name, "x, y, z and yaw must be finite");
   }
   MovableObject& o = scene->objects[i];
-  o.initial_angle = xyz_yaw[3];
+  const Location* loc = scene->FindLocation(o.initial_location);
+  CTAMP_DEMAND_MSG(loc != nullptr, "a loaded scene's object stands on a known location");
+  if (const auto off = OffRectangle(*loc, xyz_yaw.x(), xyz_yaw.y())) {
+    throw InputError("--object", 0, name, *off + ", where " + name + " stands");
+  }
+  const double z = loc->X_WL.translation().z() + RestingHeight(o, o.initial_orientation);
+  if (std::abs(xyz_yaw.z() - z) > kSurfaceTolerance) {
+    throw InputError("--object", 0, name,
+                     "z = " + Num(xyz_yaw.z()) + " is not on location '" + loc->name + "', where " +
+                         name + " stands " + std::string(ToString(o.initial_orientation)) +
+                         " (z = " + Num(z) + ")");
+  }
+  o.initial_angle = WrapAngle(xyz_yaw[3]);
   o.X_WO = ObjectPose(xyz_yaw.head<3>(), o.initial_orientation, o.initial_angle);
+}
+
+PlacementRegion PlacementRegionFor(const Location& location, const MovableObject& object,
+                                   Orientation orientation) {
+  PlacementRegion region;
+  region.X_WL = location.X_WL;
+  region.z_L = RestingHeight(object, orientation);
+  // The footprint of the object about its origin, in the location frame's x and y. The
+  // cylinder's shape does not depend on its angle about its own axis, so neither does this.
+  const Eigen::Vector3d u_L = location.X_WL.linear().transpose() * ReferenceAxis(orientation);
+  double fx_lo, fx_hi, fy_lo, fy_hi;
+  if (std::abs(u_L.z()) > 0.5) {
+    fx_lo = fy_lo = -object.radius;  // standing: a disc
+    fx_hi = fy_hi = object.radius;
+  } else {
+    // Lying: the rectangle [0, h] along the axis by [-r, r] across, then its bounding box in L.
+    const Eigen::Vector2d axis = u_L.head<2>().normalized();
+    const Eigen::Vector2d across(-axis.y(), axis.x());
+    fx_lo = fy_lo = std::numeric_limits<double>::infinity();
+    fx_hi = fy_hi = -std::numeric_limits<double>::infinity();
+    for (double s : {0.0, object.height}) {
+      for (double w : {-object.radius, object.radius}) {
+        const Eigen::Vector2d corner = s * axis + w * across;
+        fx_lo = std::min(fx_lo, corner.x());
+        fx_hi = std::max(fx_hi, corner.x());
+        fy_lo = std::min(fy_lo, corner.y());
+        fy_hi = std::max(fy_hi, corner.y());
+      }
+    }
+  }
+  region.x_lo = -location.half_size.x() - fx_lo;
+  region.x_hi = location.half_size.x() - fx_hi;
+  region.y_lo = -location.half_size.y() - fy_lo;
+  region.y_hi = location.half_size.y() - fy_hi;
+  region.footprint = Eigen::Vector2d(fx_hi - fx_lo, fy_hi - fy_lo);
+  return region;
 }
 
 }  // namespace ctamp

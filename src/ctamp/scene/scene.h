@@ -97,6 +97,25 @@ struct Scene {
   int FindObjectIndex(std::string_view name) const;
 };
 
+/// Where an object may be put down on a location in a coarse orientation (§V-C): its origin in
+/// the location frame L lies in [x_lo, x_hi] x [y_lo, y_hi] at height z_L. This is the
+/// location's rectangle shrunk by the object's footprint (a disc of its radius when upright or
+/// upside down, the rectangle around the lying cylinder otherwise), so that the whole
+/// footprint lies on the rectangle. When the object does not fit, lo > hi on that axis (no
+/// placement exists). The placement constraint C_P and the search's placement samples use this
+/// same region.
+struct PlacementRegion {
+  Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+  double z_L = 0;  ///< RestingHeight(object, orientation)
+  /// The footprint's extents along L's x and y, metres.
+  Eigen::Vector2d footprint = Eigen::Vector2d::Zero();
+
+  bool Fits() const { return x_lo <= x_hi && y_lo <= y_hi; }
+};
+PlacementRegion PlacementRegionFor(const Location& location, const MovableObject& object,
+                                   Orientation orientation);
+
 /// Height of the origin of `object` above the surface it rests on in coarse orientation `o`:
 /// 0 upright (Oz1), its height upside down (Oz2), its radius lying (Ox*, Oy*).
 double RestingHeight(const MovableObject& object, Orientation o);
@@ -105,7 +124,9 @@ double RestingHeight(const MovableObject& object, Orientation o);
 /// reference axis of `o`, angle `gamma` about that axis.
 Eigen::Isometry3d ObjectPose(const Eigen::Vector3d& p, Orientation o, double gamma);
 
-/// Loads a scene file.
+/// Loads a scene file. Every angle (`yaw`, `yaw_deg`) is wrapped into (-π, π] as it is read,
+/// so that a scene's angles, and the constraint network's domains built from them, do not
+/// depend on which turn the file wrote.
 /// @throws InputError naming the file, the line and the key for a malformed or inconsistent
 ///         scene (unknown key, missing field, NaN, a negative size, an unknown location,
 ///         duplicate names, an object that does not stand on its location).
@@ -115,9 +136,12 @@ Scene LoadScene(const std::filesystem::path& file);
 Scene ParseScene(const std::string& yaml, const std::filesystem::path& file);
 
 /// Replaces an object's initial pose by (x, y, z, yaw) in the world, keeping its coarse
-/// orientation (the CLI's --object NAME=x,y,z,yaw); yaw is the angle about the orientation's
-/// reference axis, as in the scene file. The location is kept and not re-checked.
-/// @throws InputError ("--object") when the object is unknown or a value is not finite.
+/// orientation and its location (the CLI's --object NAME=x,y,z,yaw); yaw is the angle about
+/// the orientation's reference axis, as in the scene file, and is wrapped into (-π, π]. The
+/// object must still stand on its location, as the scene file demands: (x, y) inside the
+/// location's rectangle and z on its surface (plus RestingHeight; 1 mm tolerance).
+/// @throws InputError ("--object", field the object's name) when the object is unknown, a value
+///         is not finite, or the pose is off the object's location (naming the location).
 void OverrideObjectPose(Scene* scene, std::string_view object, const Eigen::Vector4d& xyz_yaw);
 
 }  // namespace ctamp

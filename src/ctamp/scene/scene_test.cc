@@ -3,17 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "ctamp/common/error.h"
+#include "ctamp/geometry/hybrid_pose.h"
 
 namespace ctamp {
 namespace {
 
 const std::filesystem::path kScenes = std::filesystem::path(CTAMP_DATA_DIR) / "scenes";
 const std::filesystem::path kBad = std::filesystem::path(CTAMP_TEST_DATA_DIR) / "bad" / "scene";
+constexpr double kPi = std::numbers::pi;
 
 constexpr char kMinimal[] = R"(
 bodies:
@@ -145,12 +149,89 @@ TEST(SceneTest, RestingHeightDependsOnOrientation) {
 
 TEST(SceneTest, OverrideObjectPoseKeepsTheOrientation) {
   Scene scene = ParseScene(kMinimal, "minimal.yaml");
-  OverrideObjectPose(&scene, "lying", Eigen::Vector4d(0.4, 0.1, 0.9, 0.25));
+  // Lying (Oy1): the origin one radius above the surface.
+  OverrideObjectPose(&scene, "lying", Eigen::Vector4d(0.4, 0.1, 0.83, 0.25));
   const MovableObject& lying = *scene.FindObject("lying");
-  EXPECT_TRUE(lying.X_WO.translation().isApprox(Eigen::Vector3d(0.4, 0.1, 0.9)));
-  EXPECT_TRUE(lying.X_WO.isApprox(ObjectPose({0.4, 0.1, 0.9}, Orientation::kOy1, 0.25)));
+  EXPECT_TRUE(lying.X_WO.translation().isApprox(Eigen::Vector3d(0.4, 0.1, 0.83)));
+  EXPECT_TRUE(lying.X_WO.isApprox(ObjectPose({0.4, 0.1, 0.83}, Orientation::kOy1, 0.25)));
   EXPECT_THROW(OverrideObjectPose(&scene, "nope", Eigen::Vector4d::Zero()), InputError);
   EXPECT_THROW(OverrideObjectPose(&scene, "cup1", Eigen::Vector4d(NAN, 0, 0, 0)), InputError);
+}
+
+// The message of the InputError that `f` throws, with its field; fails when none is thrown.
+template <typename F>
+std::string ErrorOf(F f, const std::string& field) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return "";
+}
+
+TEST(SceneTest, OverrideObjectPoseKeepsTheObjectOnItsLocation) {
+  Scene scene = ParseScene(kMinimal, "minimal.yaml");
+  // The turned table location spans x 0.1..1.1 and y -0.25..0.25 (0.5 x 1.0 m about z).
+  const std::string past_edge = ErrorOf(
+      [&] { OverrideObjectPose(&scene, "cup1", Eigen::Vector4d(1.3, 0.0, 0.8, 0)); }, "cup1");
+  EXPECT_NE(past_edge.find("location 'table'"), std::string::npos) << past_edge;
+  EXPECT_NE(past_edge.find("(1.3, 0)"), std::string::npos) << past_edge;
+  const std::string floating = ErrorOf(
+      [&] { OverrideObjectPose(&scene, "cup1", Eigen::Vector4d(0.6, 0.0, 0.9, 0)); }, "cup1");
+  EXPECT_NE(floating.find("z = 0.9 is not on location 'table'"), std::string::npos) << floating;
+  // Within 1 mm of the surface, inside the rectangle: accepted.
+  OverrideObjectPose(&scene, "cup1", Eigen::Vector4d(1.09, 0.24, 0.8005, 0));
+  EXPECT_NEAR(scene.FindObject("cup1")->X_WO.translation().x(), 1.09, 1e-12);
+}
+
+// An angle as a scene file writes it, with every digit.
+std::string Yaml(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+TEST(SceneTest, WrapsEveryInputAngleIntoTheHalfOpenInterval) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> yaw(-1000, 1000);
+  for (int i = 0; i < 50; ++i) {
+    const double y = i == 0 ? 90.0 : yaw(rng);
+    SCOPED_TRACE(y);
+    const double wrapped = WrapAngle(y);
+    std::string text = kMinimal;
+    text.replace(text.find("yaw: 0.5"), 8, "yaw: " + Yaml(y));
+    const Scene scene = ParseScene(text, "yaw.yaml");
+    const MovableObject& cup = *scene.FindObject("cup1");
+    EXPECT_GT(cup.initial_angle, -kPi);
+    EXPECT_LE(cup.initial_angle, kPi);
+    EXPECT_EQ(cup.initial_angle, wrapped);
+    EXPECT_TRUE(cup.X_WO.isApprox(ObjectPose({0.9, 0.2, 0.8}, Orientation::kOz1, wrapped), 1e-9));
+    // The same through the --object setter.
+    Scene moved = ParseScene(kMinimal, "minimal.yaml");
+    OverrideObjectPose(&moved, "cup1", Eigen::Vector4d(0.9, 0.2, 0.8, y));
+    EXPECT_EQ(moved.FindObject("cup1")->initial_angle, wrapped);
+  }
+  // Degrees too: 450 degrees is a quarter turn.
+  std::string deg = kMinimal;
+  deg.replace(deg.find("yaw: 0.5"), 8, "yaw_deg: 450");
+  EXPECT_NEAR(ParseScene(deg, "deg.yaml").FindObject("cup1")->initial_angle, kPi / 2, 1e-12);
+}
+
+TEST(SceneTest, PlacementRegionKeepsTheFootprintOnTheRectangle) {
+  const Scene scene = ParseScene(kMinimal, "minimal.yaml");
+  const Location& table = *scene.FindLocation("table");  // half sizes 0.25 x 0.5
+  const PlacementRegion region =
+      PlacementRegionFor(table, *scene.FindObject("cup1"), Orientation::kOz1);
+  EXPECT_NEAR(region.x_lo, -0.21, 1e-12);
+  EXPECT_NEAR(region.x_hi, 0.21, 1e-12);
+  EXPECT_NEAR(region.y_hi, 0.46, 1e-12);
+  EXPECT_TRUE(region.footprint.isApprox(Eigen::Vector2d(0.08, 0.08), 1e-12));
+  EXPECT_TRUE(region.Fits());
+  Location narrow = table;
+  narrow.half_size.x() = 0.02;  // 4 cm wide, the cup 8 cm
+  EXPECT_FALSE(PlacementRegionFor(narrow, *scene.FindObject("cup1"), Orientation::kOz1).Fits());
 }
 
 TEST(SceneTest, ReadsInitialArmConfigurations) {

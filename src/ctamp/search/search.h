@@ -139,6 +139,8 @@ struct SearchSummary {
   /// Rejected by the initial filtering although every prefix of actions is consistent: the
   /// `final` goals are to blame (culprit_action is then 0).
   bool culprit_finals = false;
+  /// With culprit_finals: the file line of the `final` goal to blame (Culprit::final_line).
+  int culprit_final_line = 0;
   /// Seconds: the whole search, set-up (building the network and the initial filtering),
   /// filtering during search, IK, collision checks, path planning.
   double time_s = 0;
@@ -160,10 +162,12 @@ struct PlanStep {
   Arm arm = Arm::kLeft;
   int instance = 0;             ///< k, the index of the geometric instance a_k
   std::vector<double> sampled;  ///< its sampled values (θ | x, y, θ | x, y, z, θ | x, y, z)
-  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();  ///< the TCP pose reached
-  JointVector q = JointVector::Zero();                     ///< the arm's configuration
-  std::vector<JointVector> path;  ///< from the arm's previous configuration to q
-  WorldState after;               ///< the world once the action is done
+  /// The TCP pose reached. Search leaves move_away's identity (it has no robot model);
+  /// SolveSequence sets it to the forward kinematics of q.
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  JointVector q = JointVector::Zero();  ///< the arm's configuration
+  std::vector<JointVector> path;        ///< from the arm's previous configuration to q
+  WorldState after;                     ///< the world once the action is done
 };
 
 /// The result of Search.

@@ -4,12 +4,14 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include "ctamp/constraints/build_network.h"
+#include "ctamp/geometry/hybrid_pose.h"
 #include "ctamp/motion/fake_path_planner.h"
 #include "ctamp/scene/grasp.h"
 #include "ctamp/search/instances.h"
@@ -458,6 +460,57 @@ TEST(SearchTest, SafAgreesWithDfsOnRandomInstances) {
   }
   EXPECT_GT(solved, 10);  // the property is exercised on solvable and unsolvable instances
   EXPECT_LT(solved, 40);
+}
+
+// Input angles are wrapped into (-π, π] where they enter (the scene's yaws, the --object
+// setter, `final` goals), so the turn they are written in changes nothing: for yaws and goals
+// anywhere in [-1000, 1000] rad, DFS and SAF give the verdict and the solution they give for
+// the same angles wrapped, and SAF never rejects what DFS solves.
+TEST(SearchTest, AnInputAngleAndItsWrapGiveTheSameVerdictAndSolution) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> angle(-1000, 1000);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const auto text = [](double v) {
+    char out[32];
+    std::snprintf(out, sizeof out, "%.17g", v);
+    return std::string(out);
+  };
+  int solved = 0;
+  const int runs = 16;
+  for (int run = 0; run < runs; ++run) {
+    const double yaw = run == 0 ? 90.0 : angle(rng);
+    const double goal = angle(rng);
+    // The left arm reaches x <= left_max_x: cup1, at x = 0.6, is out of reach in about a
+    // quarter of the runs.
+    const double left_max_x = 0.55 + 0.2 * unit(rng);
+    SCOPED_TRACE("yaw " + text(yaw) + ", goal " + text(goal));
+    const FakeBounds bounds(
+        [left_max_x](Arm, const Box3& box) { return box.lo.x() <= left_max_x; });
+    const auto search = [&](double y, double g) {
+      Fixture f(
+          std::string(kPickPlace) + "final cup1 " + text(g) + "\n",
+          [left_max_x](const Eigen::Isometry3d& X) { return X.translation().x() <= left_max_x; });
+      OverrideObjectPose(&f.scene, "cup1", Eigen::Vector4d(0.6, 0.2, 0.8, y));
+      return SearchBoth(&f, bounds, DfsOptions(4, 30));
+    };
+    const BothResults as_written = search(yaw, goal);
+    const BothResults wrapped = search(WrapAngle(yaw), WrapAngle(goal));
+    for (const auto& [a, b] :
+         {std::pair{&as_written.dfs, &wrapped.dfs}, std::pair{&as_written.saf, &wrapped.saf},
+          std::pair{&as_written.saf, &as_written.dfs}}) {
+      EXPECT_EQ(a->summary.outcome, b->summary.outcome) << a->summary.BriefReport();
+      ASSERT_EQ(a->steps.size(), b->steps.size());
+      for (std::size_t i = 0; i < a->steps.size(); ++i) {
+        EXPECT_EQ(a->steps[i].instance, b->steps[i].instance);
+        EXPECT_EQ(a->steps[i].sampled, b->steps[i].sampled);
+        EXPECT_TRUE(a->steps[i].X_WT.isApprox(b->steps[i].X_WT, 1e-12));
+        EXPECT_EQ(a->steps[i].q, b->steps[i].q);
+      }
+    }
+    if (wrapped.dfs.summary.outcome == SearchOutcome::kSolved) ++solved;
+  }
+  EXPECT_GT(solved, 0);  // both verdicts are exercised
+  EXPECT_LT(solved, runs);
 }
 
 }  // namespace

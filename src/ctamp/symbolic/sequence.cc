@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "ctamp/common/error.h"
+#include "ctamp/geometry/hybrid_pose.h"
 #include "ctamp/scene/scene.h"
 
 namespace ctamp {
@@ -209,10 +210,9 @@ class Parser {
     if (ec != std::errc() || end != a.data() + a.size() || !std::isfinite(angle)) {
       Fail(line, "angle", "'" + a + "' is not a finite number (radians)");
     }
-    if (std::abs(angle) > std::numbers::pi + 1e-12) {
-      Fail(line, "angle", "'" + a + "' is outside [-pi, pi] (radians)");
-    }
-    f.angle = angle;
+    // Wrapped, as every angle is where it enters (the scene's yaws too): the goal holds
+    // modulo 2π, and the network's domains are built around (-π, π].
+    f.angle = WrapAngle(angle);
     return f;
   }
 
@@ -281,6 +281,24 @@ class Parser {
       Fail(a.line, "grasp",
            o.name + " does not allow a " + std::string(ToString(a.grasp)) + " grasp");
     }
+  }
+
+  /// A place needs the object's footprint to fit on the location's rectangle (§V-C).
+  void CheckFits(const Action& a, const MovableObject& o) const {
+    const Location& loc = *scene_.FindLocation(a.location);
+    const PlacementRegion region = PlacementRegionFor(loc, o, a.orientation);
+    if (region.Fits()) return;
+    const auto m = [](double v) {
+      std::ostringstream out;
+      out << v;
+      return out.str();
+    };
+    Fail(a.line, "location",
+         "location '" + loc.name + "' (" + m(2 * loc.half_size.x()) + " x " +
+             m(2 * loc.half_size.y()) + " m) is too small for " + o.name + " in " +
+             std::string(ToString(a.orientation)) + ", whose footprint is " +
+             m(region.footprint.x()) + " x " + m(region.footprint.y()) +
+             " m along the location's axes: no placement keeps the object on the rectangle");
   }
 
   /// The hand must hold a.object, with the grasp type named in the action.
@@ -383,6 +401,7 @@ class Parser {
           below.carries = a.object;
           s.on_object = a.below;
         } else if (a.kind == ActionKind::kPlace) {
+          CheckFits(a, *s.object);
           s.on_location = a.location;
         }
         s.orientation = a.orientation;

@@ -5,9 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "ctamp/common/error.h"
+#include "ctamp/geometry/hybrid_pose.h"
 #include "ctamp/scene/scene.h"
 
 namespace ctamp {
@@ -175,6 +177,47 @@ TEST(SequenceTest, MessagesSayWhatIsWrong) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(SequenceTest, WrapsFinalAnglesIntoTheHalfOpenInterval) {
+  const Scene& scene = ShippedScene("pick_place");
+  const std::string pick_place = "pick left_hand top Oz1 cup1\nplace left_hand top rack Oz1 cup1\n";
+  for (const double goal : {4.0, -7.5, 1000.25, -3 * std::numbers::pi}) {
+    SCOPED_TRACE(goal);
+    const Sequence seq =
+        ParseSequence(pick_place + "final cup1 " + std::to_string(goal) + "\n", "final.txt", scene);
+    ASSERT_EQ(seq.finals.size(), 1u);
+    const double expected = WrapAngle(std::stod(std::to_string(goal)));
+    EXPECT_EQ(seq.finals[0].angle, expected);
+    EXPECT_GT(seq.finals[0].angle, -std::numbers::pi);
+    EXPECT_LE(seq.finals[0].angle, std::numbers::pi);
+  }
+}
+
+TEST(SequenceTest, RefusesAPlaceOnALocationTooSmallForTheObject) {
+  Scene scene = ShippedScene("stacking");
+  Location* area = nullptr;
+  for (Location& l : scene.locations) area = l.name == "stack_area" ? &l : area;
+  ASSERT_NE(area, nullptr);
+  area->half_size.x() = 0.02;  // 4 cm deep; the cups are 8 cm wide
+  try {
+    ParseSequence("pick left_hand side Oz1 cup1\nplace left_hand side stack_area Oz1 cup1\n",
+                  "small.txt", scene);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "location");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("location 'stack_area' (0.04 x 0.4 m) is too small for cup1 in Oz1"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("footprint is 0.08 x 0.08 m"), std::string::npos) << what;
+  }
+  // Exactly as wide as the cup: it fits (one position along x).
+  area->half_size.x() = scene.FindObject("cup1")->radius;
+  EXPECT_NO_THROW(
+      ParseSequence("pick left_hand side Oz1 cup1\nplace left_hand side stack_area Oz1 cup1\n",
+                    "fits.txt", scene));
 }
 
 // A line of whitespace other than space, tab, CR and LF (the fuzzer found a form feed) is blank;
