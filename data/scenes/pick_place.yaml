@@ -14,10 +14,12 @@ bodies:
     size: [0.30, 0.40, 0.02]
     position: [0.70, -0.45, 0.81]
 locations:
+  # The whole table top: a place keeps the cup's footprint on it, and the experiment
+  # generator draws the cups' initial positions up to 2 cm from its near edge.
   table:
     body: table
     position: [0.80, 0.00]
-    size: [0.62, 1.52]
+    size: [0.70, 1.60]
   rack:
     body: rack
     position: [0.90, 0.48]

@@ -57,9 +57,10 @@ expect_err "location 'table'"
 # Two final goals, of which only one (on cup3, which never moves) cannot be met: it is named.
 { grep -v cup3 "$src/data/sequences/stacking.txt"; printf "final cup3 2.0\nfinal cup1 0.5\n"; } >"$tmp/one_bad.txt"
 expect_exit 1 filter --scene stacking --sequence "$tmp/one_bad.txt" "${maps[@]}" --json
-json_check "j['culprit_action'] is None and j['culprit_final_lines'] == [10]"
+bad_line=$(grep -n "final cup3" "$tmp/one_bad.txt" | cut -d: -f1)
+json_check "j['culprit_action'] is None and j['culprit_final_lines'] == [$bad_line]"
 expect_exit 1 filter --scene stacking --sequence "$tmp/one_bad.txt" "${maps[@]}"
-grep -q "culprit   the final orientation on line 10" "$tmp/out" || fail "text culprit: $(grep culprit "$tmp/out")"
+grep -q "culprit   the final orientation on line $bad_line\$" "$tmp/out" || fail "text culprit: $(grep culprit "$tmp/out")"
 
 # --graph and --export-lp.
 expect_exit 0 filter --scene fill_glass --sequence fill_glass "${maps[@]}" \

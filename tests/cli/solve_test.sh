@@ -49,7 +49,8 @@ grep -q "culprit: the final goal on line 13" "$tmp/out" || fail "text output lac
 # Of two goals only one (on an object the sequence never moves) cannot be met: it alone is named.
 { grep -v cup3 "$src/data/sequences/stacking.txt"; printf "final cup3 2.0\nfinal cup1 0.5\n"; } >"$tmp/one_bad.txt"
 expect_exit 1 solve --scene stacking --sequence "$tmp/one_bad.txt" --maps "$maps"
-grep -q "culprit: the final goal on line 10;" "$tmp/out" || fail "the culprit is not the one unmet goal: $(cat "$tmp/out")"
+bad_line=$(grep -n "final cup3" "$tmp/one_bad.txt" | cut -d: -f1)
+grep -q "culprit: the final goal on line $bad_line;" "$tmp/out" || fail "the culprit is not the one unmet goal: $(cat "$tmp/out")"
 { grep -v cup3 "$src/data/sequences/stacking.txt"; echo "final cup3 2.0"; } >"$tmp/unmoved.txt"
 for algorithm in saf dfs; do
   expect_exit 1 solve --scene stacking --sequence "$tmp/unmoved.txt" --algorithm $algorithm --maps "$maps" --json

@@ -169,10 +169,10 @@ TEST(ReasonerTest, RefusesAnInitialStateInCollisionNamingThePair) {
   Scene in_tray = task.scene;  // cup3 on the table, inside the tray's box
   OverrideObjectPose(&in_tray, "cup3", Eigen::Vector4d(0.70, -0.45, 0.80, 0.0));
   EXPECT_NE(message(in_tray).find("cup3/tray"), std::string::npos) << message(in_tray);
-  Scene folded = task.scene;  // the left elbow bent down through the table
-  folded.initial_q[Index(Arm::kLeft)] << 0.0, 1.5, 0.0, 1.5, 0.0, 0.0, 0.0;
+  Scene folded = task.scene;  // the left arm turned down through the table
+  folded.initial_q[Index(Arm::kLeft)] << 1.5, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0;
   const std::string arm = message(folded);
-  EXPECT_NE(arm.find("left"), std::string::npos) << arm;
+  EXPECT_NE(arm.find("left_arm_link6/table"), std::string::npos) << arm;
   // SolveSequence checks before searching, with both algorithms.
   for (Algorithm algorithm : {Algorithm::kDfs, Algorithm::kSaf}) {
     EXPECT_THROW(SolveSequence(SharedSetup(), overlap, task.sequence, Options(algorithm)),
