@@ -70,7 +70,9 @@ struct MovableObject {
   Orientation initial_orientation = Orientation::kOz1;
   /// X_WO = [Rot(u_k, gamma) * O_p | p] with u_k, O_p of initial_orientation (§IV-A).
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-  /// gamma of the initial pose: the angle about the orientation's reference axis ("yaw").
+  /// gamma of the initial pose: the angle about the orientation's reference axis ("yaw"), in
+  /// (-π, π] (LoadScene and OverrideObjectPose wrap it; the network's angle domains are built
+  /// about it).
   double initial_angle = 0;
   /// Present for objects that can pour into another (a bottle).
   std::optional<PourParams> pour;

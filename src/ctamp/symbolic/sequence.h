@@ -51,7 +51,7 @@ struct Action {
 /// reference axis after its last move, modulo 2π.
 struct FinalOrientation {
   std::string object;
-  double angle = 0;  ///< radians, in [-π, π]
+  double angle = 0;  ///< radians, wrapped into (-π, π] when read
   int line = 0;
 };
 
@@ -67,7 +67,8 @@ std::vector<int> FinalLines(const Sequence& sequence);
 
 /// Parses sequence text against a scene (its objects, locations and initial state).
 /// @throws InputError naming the file, the line and the parameter for a malformed line, an
-///         unknown object or location, or a symbolically invalid step (picking with a full
+///         unknown object or location, a place on a location too small for the object's
+///         footprint (PlacementRegionFor), or a symbolically invalid step (picking with a full
 ///         hand, placing what is not held, stacking on a non-stackable object, ...).
 Sequence ParseSequence(const std::string& text, const std::filesystem::path& file,
                        const Scene& scene);
