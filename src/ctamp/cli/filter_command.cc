@@ -152,6 +152,7 @@ int RunFilter(const FilterArgs& args) {
   const Scene& scene = problem.scene;
   const Sequence& sequence = *problem.sequence;
   const RobotModel robot = LoadRobot(args.robot);
+  RequireCollisionFreeInitialState(robot, problem.scene);
 
   const auto t0 = Clock::now();
   const KinematicMaps maps = LoadOrBuildMaps(robot, KinmapOptions{}, args.maps);
@@ -203,8 +204,7 @@ int RunFilter(const FilterArgs& args) {
     const Action& a = sequence.actions[report.culprit.action - 1];
     fmt::print("culprit   action {} (line {}): {}\n", report.culprit.action, a.line, a.text);
   } else if (report.culprit.finals) {
-    fmt::print("culprit   the final orientations (line {})\n",
-               fmt::join(FinalLines(sequence), ", "));
+    fmt::print("culprit   the final orientation on line {}\n", report.culprit.final_line);
   }
   fmt::print("time      {:.2f} ms (build {:.2f}, filter {:.2f}, culprit {:.2f}; maps {:.0f} ms)\n",
              1e3 * report.time_s, 1e3 * report.network_time_s, 1e3 * report.filter_time_s,

@@ -11,13 +11,14 @@ using ojson = nlohmann::ordered_json;
 ojson Header(const char* format) { return {{"format", format}, {"version", kResultsVersion}}; }
 
 // The culprit keys shared by every result.
-void AddCulprit(int action, bool finals, const Sequence& sequence, ojson* j) {
+void AddCulprit(int action, bool finals, int final_line, const Sequence& sequence, ojson* j) {
   const bool has_action = action > 0 && action <= static_cast<int>(sequence.actions.size());
   (*j)["culprit_action"] = has_action ? ojson(action) : ojson(nullptr);
   (*j)["culprit_line"] = has_action ? ojson(sequence.actions[action - 1].line) : ojson(nullptr);
   (*j)["culprit_text"] = has_action ? ojson(sequence.actions[action - 1].text) : ojson(nullptr);
   (*j)["culprit_finals"] = finals;
-  (*j)["culprit_final_lines"] = finals ? ojson(FinalLines(sequence)) : ojson::array();
+  // The one `final` goal to blame (FindCulprit), as a list so that the key keeps its type.
+  (*j)["culprit_final_lines"] = finals ? ojson::array({final_line}) : ojson::array();
 }
 
 ojson Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -61,7 +62,7 @@ ojson SolveReportToJson(const SolveReport& report, const Scene& scene, const Seq
   j["lp_solves"] = s.lp_solves;
   j["domains_created"] = s.domains_created;
   j["domains_kept"] = s.domains_kept;
-  AddCulprit(s.culprit_action, s.culprit_finals, sequence, &j);
+  AddCulprit(s.culprit_action, s.culprit_finals, s.culprit_final_line, sequence, &j);
   j["time_s"] = s.time_s;
   j["overhead_s"] = s.overhead_s;
   j["network_time_s"] = report.network_time_s;
@@ -92,7 +93,8 @@ ojson FilterReportToJson(const FilterReport& report, const Scene& scene, const S
   j["lp_solves"] = s.lp_solves;
   j["domains_created"] = s.domains_created;
   j["domains_kept"] = s.domains_kept;
-  AddCulprit(report.culprit.action, report.culprit.finals, sequence, &j);
+  AddCulprit(report.culprit.action, report.culprit.finals, report.culprit.final_line, sequence,
+             &j);
   j["time_s"] = report.time_s;
   j["network_time_s"] = report.network_time_s;
   j["filter_time_s"] = report.filter_time_s;
