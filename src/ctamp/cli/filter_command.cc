@@ -152,14 +152,13 @@ int RunFilter(const FilterArgs& args) {
   const Scene& scene = problem.scene;
   const Sequence& sequence = *problem.sequence;
   const RobotModel robot = LoadRobot(args.robot);
-  RequireCollisionFreeInitialState(robot, problem.scene);
 
   const auto t0 = Clock::now();
   const KinematicMaps maps = LoadOrBuildMaps(robot, KinmapOptions{}, args.maps);
   const double maps_ms = MsSince(t0);
 
   const FilterSequenceOptions options;
-  const FilterReport report = FilterSequence(scene, sequence, maps, options);
+  const FilterReport report = FilterSequence(robot, scene, sequence, maps, options);
   const ConstraintNetwork& network = report.network;
   const FilterSummary& summary = report.summary;
 

@@ -13,9 +13,10 @@ double SecondsSince(Clock::time_point t0) {
 
 }  // namespace
 
-FilterReport FilterSequence(const Scene& scene, const Sequence& sequence,
+FilterReport FilterSequence(const RobotModel& robot, const Scene& scene, const Sequence& sequence,
                             const KinematicBounds& bounds, const FilterSequenceOptions& options) {
   options.filter.Validate();
+  RequireCollisionFreeInitialState(robot, scene);
   FilterReport report;
   const Clock::time_point start = Clock::now();
   report.network = BuildNetwork(scene, sequence, options.network);

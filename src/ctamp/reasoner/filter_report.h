@@ -37,10 +37,14 @@ struct FilterReport {
   double time_s = 0;
 };
 
-/// Builds the network of `sequence` in `scene`, filters its initial domain list with the
-/// kinematic `bounds`, and names the culprit of an inconsistent sequence.
-/// @throws InputError when the scene and sequence disagree or the options are invalid.
-[[nodiscard]] FilterReport FilterSequence(const Scene& scene, const Sequence& sequence,
+/// Checks that the scene's initial state is collision free for `robot`
+/// (RequireCollisionFreeInitialState), builds the network of `sequence` in `scene`, filters its
+/// initial domain list with the kinematic `bounds`, and names the culprit of an inconsistent
+/// sequence.
+/// @throws InputError when the initial state is in collision, the scene and sequence disagree
+///         or the options are invalid.
+[[nodiscard]] FilterReport FilterSequence(const RobotModel& robot, const Scene& scene,
+                                          const Sequence& sequence,
                                           const KinematicBounds& bounds,
                                           const FilterSequenceOptions& options = {});
 
