@@ -103,7 +103,7 @@ TEST(ExperimentTest, RejectsBadOptions) {
 // The real robot, small runs: every experiment, a few instances, small sample counts.
 class ExperimentRunTest : public ::testing::TestWithParam<ExperimentKind> {
  protected:
-  static void SetUpTestSuite() { setup_ = LoadRobotSetup({}, {}, {}).release(); }
+  static void SetUpTestSuite() { setup_ = LoadRobotSetup(RobotFiles{}, {}).release(); }
   static void TearDownTestSuite() {
     delete setup_;
     setup_ = nullptr;
