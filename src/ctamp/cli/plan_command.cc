@@ -15,7 +15,8 @@
 #include <vector>
 
 #include "ctamp/cli/command.h"
-#include "ctamp/cli/inputs.h"
+#include "ctamp/cli/options.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
@@ -55,14 +56,14 @@ struct PlanArgs {
 // A problem (a scene with a goal) or a scene, as a path or a shipped name: data/problems/
 // first, then data/scenes/.
 fs::path ResolveSceneOrProblem(const std::string& arg) {
-  const fs::path problem = ResolveDataFile(arg, "problems", ".yaml");
+  const fs::path problem = ResolveDataFile(arg, DataKind::kProblem);
   if (fs::exists(problem)) return problem;
-  return ResolveDataFile(arg, "scenes", ".yaml");
+  return ResolveDataFile(arg, DataKind::kScene);
 }
 
 // The goal of --goal, else the scene file's `goal:` section.
 task::Goal LoadGoalArg(const std::string& goal, const fs::path& scene_file, const Scene& scene) {
-  if (!goal.empty()) return task::LoadGoal(ResolveDataFile(goal, "problems", ".yaml"), scene);
+  if (!goal.empty()) return task::LoadGoal(ResolveDataFile(goal, DataKind::kProblem), scene);
   if (!task::HasGoalSection(scene_file)) {
     throw InputError(scene_file.string(), 0, "goal",
                      "the scene has no goal: section; pass --goal FILE (docs/planning.md)");

@@ -26,9 +26,10 @@ fs::path ResolveDataFile(const std::string& name_or_path, DataKind kind) {
   const fs::path path(name_or_path);
   std::error_code ec;
   if (fs::exists(path, ec) || name_or_path.find('/') != std::string::npos) return path;
-  const fs::path shipped = kind == DataKind::kScene
-                               ? DataDir() / "scenes" / (name_or_path + ".yaml")
-                               : DataDir() / "sequences" / (name_or_path + ".txt");
+  const fs::path shipped =
+      kind == DataKind::kScene      ? DataDir() / "scenes" / (name_or_path + ".yaml")
+      : kind == DataKind::kSequence ? DataDir() / "sequences" / (name_or_path + ".txt")
+                                    : DataDir() / "problems" / (name_or_path + ".yaml");
   return fs::exists(shipped, ec) ? shipped : path;
 }
 

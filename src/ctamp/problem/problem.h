@@ -22,6 +22,7 @@ namespace ctamp {
 enum class DataKind {
   kScene,     ///< scenes/<name>.yaml
   kSequence,  ///< sequences/<name>.txt
+  kProblem,   ///< problems/<name>.yaml (a scene with a goal, `ctamp plan`)
 };
 
 /// A file path, or the name of a shipped file: "stacking" means DataDir()/scenes/stacking.yaml
