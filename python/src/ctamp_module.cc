@@ -80,7 +80,8 @@ void RequireSameScene(const PyScene& scene, const PySequence& sequence) {
 std::string Filter(const PyRobot& robot, const PyScene& scene, const PySequence& sequence) {
   RequireSameScene(scene, sequence);
   const py::gil_scoped_release release;
-  const FilterReport report = FilterSequence(robot.setup->robot, scene.scene, sequence.sequence, robot.setup->maps);
+  const FilterReport report =
+      FilterSequence(robot.setup->robot, scene.scene, sequence.sequence, robot.setup->maps);
   return FilterReportToJson(report, scene.scene, sequence.sequence).dump();
 }
 

@@ -18,7 +18,7 @@ def test_a_consistent_sequence_has_the_fields_of_the_json(robot, cli):
 
 
 def test_an_unreachable_object_names_the_culprit_like_the_command(robot, cli):
-    override = "cup2=3.0,0.0,0.80,0"
+    override = "cup2=1.10,-0.7,0.80,0"
     scene = ctamp.Scene.load("pick_place", objects=[override])
     assert scene.objects == [override]
     result = ctamp.filter(robot, scene, ctamp.Sequence.load("pick_place", scene))

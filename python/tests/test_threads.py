@@ -11,7 +11,7 @@ from conftest import strip_times
 
 def test_another_thread_stops_a_running_solve(robot):
     # Cup2 out of reach: DFS searches until its cutoff, far longer than the wait below.
-    scene = ctamp.Scene.load("pick_place", objects=["cup2=3.0,0.0,0.80,0"])
+    scene = ctamp.Scene.load("pick_place", objects=["cup2=1.10,-0.7,0.80,0"])
     sequence = ctamp.Sequence.load("pick_place", scene)
     stop = ctamp.StopFlag()
     results = []

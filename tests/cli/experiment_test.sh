@@ -75,7 +75,7 @@ same_but_times() {  # same_but_times DIR DIR
   python3 - "$1" "$2" <<'PY'
 import json, sys
 times = {"wall_time_s", "time_s", "overhead_s_mean", "solved_time_s_mean", "rejected_time_s_mean",
-         "time_ratio_dfs_over_saf"}
+         "time_ratio_dfs_over_saf", "median_time_ratio_dfs_over_saf"}
 def strip(j):
     if isinstance(j, dict):
         return {k: strip(v) for k, v in j.items() if k not in times}

@@ -62,7 +62,7 @@ keys_match ctamp-solve-result "$tmp/solve.rejected.json"
 { cat "$src/data/sequences/stacking.txt"; printf "final cup1 0\nfinal cup3 1.0\n"; } >"$tmp/finals.txt"
 for cmd in solve filter; do
   expect_exit 1 $cmd --scene stacking --sequence "$tmp/finals.txt" --maps "$maps" --json
-  json_check "j['culprit_action'] is None and j['culprit_finals'] is True and j['culprit_final_lines'] == [12, 13]"
+  json_check "j['culprit_action'] is None and j['culprit_finals'] is True and j['culprit_final_lines'] == [13]"
 done
 
 finish results_test

@@ -127,7 +127,7 @@ import csv, json, sys
 a, b = sys.argv[1:3]
 timing_cols = {"time_s", "overhead_s", "filter_time_s", "path_time_s"}
 timing_keys = {"wall_time_s", "time_s", "overhead_s_mean", "solved_time_s_mean",
-               "rejected_time_s_mean", "time_ratio_dfs_over_saf"}
+               "rejected_time_s_mean", "time_ratio_dfs_over_saf", "median_time_ratio_dfs_over_saf"}
 def rows(d):
     with open(f"{d}/runs.csv") as f:
         r = list(csv.DictReader(f))

@@ -21,9 +21,9 @@ cases = [
     ("filter", {"scene": "stacking", "sequence": "stacking"},
      ["filter", "--scene", "stacking", "--sequence", "stacking"]),
     ("filter", {"scene": "pick_place", "sequence": "pick_place",
-                "object": ["cup2=3.0,0.0,0.80,0"]},
+                "object": ["cup2=1.10,-0.7,0.80,0"]},
      ["filter", "--scene", "pick_place", "--sequence", "pick_place", "--object",
-      "cup2=3.0,0.0,0.80,0"]),
+      "cup2=1.10,-0.7,0.80,0"]),
 ]
 lines = [json.dumps({"jsonrpc": "2.0", "id": i, "method": m, "params": p})
          for i, (m, p, _) in enumerate(cases)]

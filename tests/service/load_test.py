@@ -26,9 +26,9 @@ valid = {
     "filter_stacking": ("filter", {"scene": "stacking", "sequence": "stacking"},
                         ["filter", "--scene", "stacking", "--sequence", "stacking"]),
     "filter_unreachable": ("filter", {"scene": "pick_place", "sequence": "pick_place",
-                                      "object": "cup2=3.0,0.0,0.80,0"},
+                                      "object": "cup2=1.10,-0.7,0.80,0"},
                            ["filter", "--scene", "pick_place", "--sequence", "pick_place",
-                            "--object", "cup2=3.0,0.0,0.80,0"]),
+                            "--object", "cup2=1.10,-0.7,0.80,0"]),
     "filter_fill_glass": ("filter", {"scene": "fill_glass", "sequence": "fill_glass"},
                           ["filter", "--scene", "fill_glass", "--sequence", "fill_glass"]),
     "solve_cutoff": ("solve", {"scene": "stacking", "sequence": "stacking", "algorithm": "dfs",
@@ -36,9 +36,9 @@ valid = {
                      ["solve", "--scene", "stacking", "--sequence", "stacking", "--algorithm",
                       "dfs", "--max-configs", "2", "--no-smooth"]),
     "solve_rejected": ("solve", {"scene": "pick_place", "sequence": "pick_place",
-                                 "object": "cup2=3.0,0.0,0.80,0"},
+                                 "object": "cup2=1.10,-0.7,0.80,0"},
                        ["solve", "--scene", "pick_place", "--sequence", "pick_place",
-                        "--object", "cup2=3.0,0.0,0.80,0"]),
+                        "--object", "cup2=1.10,-0.7,0.80,0"]),
 }
 expected = {}
 for name, (_, _, args) in valid.items():
@@ -66,7 +66,7 @@ invalid = {
 }
 # Cancelled: a search that would run for minutes, cancelled right after it is sent.
 long_solve = {"scene": "pick_place", "sequence": "pick_place", "algorithm": "dfs",
-              "object": "cup2=3.0,0.0,0.80,0"}
+              "object": "cup2=1.10,-0.7,0.80,0"}
 # The mix, per 1000 requests.
 mix = ([("filter_pick_place", 300), ("filter_stacking", 250), ("filter_unreachable", 150),
         ("filter_fill_glass", 120), ("solve_cutoff", 20), ("solve_rejected", 10),

@@ -17,7 +17,7 @@ server = Server(ctamp, maps, "--workers", "1", "--grace", "0.5", listen="unix:" 
 c = server.connect()
 # A search that runs far longer than the grace (cup2 out of reach, DFS, no cutoff).
 long_solve = {"scene": "pick_place", "sequence": "pick_place", "algorithm": "dfs",
-              "object": "cup2=3.0,0.0,0.80,0"}
+              "object": "cup2=1.10,-0.7,0.80,0"}
 for i in range(3):
     c.send_line(json.dumps({"jsonrpc": "2.0", "id": i, "method": "solve", "params": long_solve}))
 time.sleep(1)  # the first request is running (or queued: both end as -32002)

@@ -15,8 +15,8 @@
 #include "ctamp/common/interrupt.h"
 #include "ctamp/io/results.h"
 #include "ctamp/io/solution.h"
-#include "ctamp/problem/problem.h"
 #include "ctamp/pddl/pddl.h"
+#include "ctamp/problem/problem.h"
 #include "ctamp/reasoner/reasoner.h"
 #include "ctamp/task/domain.h"
 

@@ -93,8 +93,7 @@ ojson FilterReportToJson(const FilterReport& report, const Scene& scene, const S
   j["lp_solves"] = s.lp_solves;
   j["domains_created"] = s.domains_created;
   j["domains_kept"] = s.domains_kept;
-  AddCulprit(report.culprit.action, report.culprit.finals, report.culprit.final_line, sequence,
-             &j);
+  AddCulprit(report.culprit.action, report.culprit.finals, report.culprit.final_line, sequence, &j);
   j["time_s"] = report.time_s;
   j["network_time_s"] = report.network_time_s;
   j["filter_time_s"] = report.filter_time_s;

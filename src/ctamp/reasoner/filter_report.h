@@ -44,8 +44,7 @@ struct FilterReport {
 /// @throws InputError when the initial state is in collision, the scene and sequence disagree
 ///         or the options are invalid.
 [[nodiscard]] FilterReport FilterSequence(const RobotModel& robot, const Scene& scene,
-                                          const Sequence& sequence,
-                                          const KinematicBounds& bounds,
+                                          const Sequence& sequence, const KinematicBounds& bounds,
                                           const FilterSequenceOptions& options = {});
 
 }  // namespace ctamp

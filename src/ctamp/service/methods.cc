@@ -55,7 +55,8 @@ Json FilterMethod(const ServiceSetup& s, const Json& params, const RequestContex
   RequireKnown(params, {ProblemNames()});
   const RequestProblem problem = LoadRequestProblem(params, s.roots);
   if (context.stop->load()) return nullptr;  // answered by the server with its reason
-  const FilterReport report = FilterSequence(s.setup->robot, problem.scene, problem.sequence, s.setup->maps);
+  const FilterReport report =
+      FilterSequence(s.setup->robot, problem.scene, problem.sequence, s.setup->maps);
   return FilterReportToJson(report, problem.scene, problem.sequence);
 }
 

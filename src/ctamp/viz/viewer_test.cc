@@ -207,7 +207,7 @@ TEST(ViewerTest, WriteViewerWritesTheFileAndReportsItsSize) {
       WriteViewer(out, {.robot = &t.robot, .scene = &t.scene, .solution = &solution});
   EXPECT_EQ(std::filesystem::file_size(out), s.html_bytes);
   EXPECT_NE(s.BriefReport().find("frames"), std::string::npos);
-  EXPECT_THROW((void)WriteViewer("/nonexistent-dir/plan.html",
+  EXPECT_THROW((void)WriteViewer("/dev/null/plan.html",
                                  {.robot = &t.robot, .scene = &t.scene, .solution = &solution}),
                InputError);
   std::filesystem::remove(out);
