@@ -135,6 +135,9 @@ json RecordJson(const RunRecord& r) {
           {"samples", s.samples},
           {"ik_calls", s.ik_calls},
           {"collision_checks", s.collision_checks},
+          {"filter_calls", s.filter_calls},
+          {"filters_skipped", s.filters_skipped},
+          {"backjumped_actions", s.backjumped_actions},
           {"time_s", s.time_s},
           {"overhead_s", s.overhead_s},
           {"filter_time_s", s.filter_time_s},
@@ -167,6 +170,9 @@ RunRecord RecordFromJson(const json& j) {
   s.samples = j.at("samples").get<int>();
   s.ik_calls = j.at("ik_calls").get<int>();
   s.collision_checks = j.at("collision_checks").get<int>();
+  s.filter_calls = j.at("filter_calls").get<int>();
+  s.filters_skipped = j.at("filters_skipped").get<int>();
+  s.backjumped_actions = j.at("backjumped_actions").get<int>();
   s.time_s = j.at("time_s").get<double>();
   s.overhead_s = j.at("overhead_s").get<double>();
   s.filter_time_s = j.at("filter_time_s").get<double>();
