@@ -265,6 +265,13 @@ Profile ParseProfile(const std::filesystem::path& path, const std::string& text)
   return p;
 }
 
+/// Sorts disabled pairs by their link names, the order RobotModel::disabled_link_pairs keeps.
+void SortByLinks(std::vector<DisabledLinkPair>* pairs) {
+  std::sort(pairs->begin(), pairs->end(), [](const auto& a, const auto& b) {
+    return std::tie(a.link1, a.link2) < std::tie(b.link1, b.link2);
+  });
+}
+
 /// The `<disable_collisions link1=".." link2=".." reason=".."/>` elements of an SRDF (MoveIt's
 /// convention), checked against the robot's links; sorted, each pair once, link1 < link2.
 std::vector<DisabledLinkPair> ParseSrdfDisabledPairs(const std::string& text,
@@ -303,9 +310,7 @@ std::vector<DisabledLinkPair> ParseSrdfDisabledPairs(const std::string& text,
     const char* reason = e->Attribute("reason");
     pairs.push_back({names[0], names[1], "srdf" + (reason ? ": " + std::string(reason) : "")});
   }
-  std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
-    return std::tie(a.link1, a.link2) < std::tie(b.link1, b.link2);
-  });
+  SortByLinks(&pairs);
   pairs.erase(std::unique(pairs.begin(), pairs.end(),
                           [](const auto& a, const auto& b) {
                             return a.link1 == b.link1 && a.link2 == b.link2;
@@ -665,9 +670,7 @@ RobotModel RobotModel::WithDisabledPairs(const std::vector<DisabledLinkPair>& pa
     }
     disabled_pairs_.push_back(p.link1 < p.link2 ? p : DisabledLinkPair{p.link2, p.link1, p.reason});
   }
-  std::sort(disabled_pairs_.begin(), disabled_pairs_.end(), [](const auto& a, const auto& b) {
-    return std::tie(a.link1, a.link2) < std::tie(b.link1, b.link2);
-  });
+  SortByLinks(&disabled_pairs_);
   return std::move(*this);
 }
 
