@@ -167,19 +167,28 @@ same_experiment "$tmp/whole" "$tmp/campaign/merged" ||
 [[ $(wc -l <"$tmp/campaign/merged/runs.csv") -eq 13 ]] || fail "merged runs.csv: not 12 rows"
 echo "test-cluster: sharded experiment (3 shards) == unsharded run"
 
-# 2. Shard 1 killed (SIGKILL, as by the OOM killer) on its first attempt only.
+# 2. Shard 1 killed (SIGKILL, as by the OOM killer) on its first attempt only. The kill must
+# land while the shard runs (its shard.json says running); a shard this small may finish
+# within milliseconds, so the wrapper watches without sleeping and, should the shard still
+# complete first, clears its folder and starts it again (at most 50 times).
 cat >"$tmp/flaky-ctamp" <<EOF
 #!/usr/bin/env bash
 if [[ " \$* " == *" --shard 1/3 "* && ! -e $tmp/killed-once ]]; then
   touch $tmp/killed-once
   args=("\$@")
   for ((i = 0; i < \${#args[@]}; ++i)); do [[ \${args[i]} == --out ]] && out=\${args[i + 1]}; done
-  "$ctamp" "\$@" &
-  # Killed once it is under way (its shard.json says running).
-  for _ in \$(seq 600); do [[ -e \$out/shard.json ]] && break; sleep 0.1; done
-  kill -KILL \$!
-  wait \$!
-  exit \$?
+  for _ in \$(seq 50); do
+    find "\$out" -mindepth 1 -maxdepth 1 ! -name 'slurm.exit*' -exec rm -rf {} +
+    "$ctamp" "\$@" &
+    pid=\$!
+    until [[ -e \$out/shard.json ]] || ! kill -0 \$pid 2>/dev/null; do :; done
+    kill -KILL \$pid 2>/dev/null
+    wait \$pid
+    status=\$?
+    grep -q '"status": "running"' "\$out/shard.json" 2>/dev/null && exit \$status
+  done
+  echo "flaky-ctamp: the shard completed before every kill" >&2
+  exit 1
 fi
 exec "$ctamp" "\$@"
 EOF
