@@ -20,8 +20,10 @@ expect_exit 2 experiment stacking --out "$tmp/x" --jobs 0
 expect_exit 2 experiment stacking --out "$tmp/x" --time-limit -1
 expect_exit 2 experiment stacking
 
-small=(--runs 2 --seed 5 --place-samples 40 --pour-samples 40 --max-configs 40 --time-limit 30
-       --path-time-limit 0.5 --quiet)
+# Small runs whose limits are budgets (configurations, collision checks per path), not seconds
+# (those are generous): rows are the same on a loaded machine and under the sanitizers.
+small=(--runs 2 --seed 5 --place-samples 40 --pour-samples 40 --max-configs 40 --time-limit 120
+       --path-time-limit 30 --path-checks 20000 --quiet)
 
 check_dir() {  # check_dir DIR NAME
   python3 - "$1" "$2" <<'PY' || fail "$2: output check failed (malformed, or false rejections: see the assertion)"

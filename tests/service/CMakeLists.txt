@@ -12,10 +12,20 @@ set_tests_properties(service.maps PROPERTIES FIXTURES_SETUP ctamp_test_maps LABE
 
 math(EXPR timeout "600 * ${CTAMP_TEST_TIMEOUT_SCALE}")
 file(GLOB service_tests ${CMAKE_CURRENT_SOURCE_DIR}/*_test.py)
+# Under the sanitizers (10x slower) the load test sends 1,000 requests and skips its memory
+# check (the allocator's quarantine keeps freed memory); the release build sends 10,000.
+set(load_test_args "")
+if(CTAMP_SANITIZE)
+  set(load_test_args 1000 --sanitizer)
+endif()
 foreach(t IN LISTS service_tests)
   get_filename_component(n ${t} NAME_WE)
+  set(args "")
+  if(n STREQUAL "load_test")
+    set(args ${load_test_args})
+  endif()
   add_test(NAME service.${n}
-    COMMAND ${CTAMP_PYTHON3} ${t} $<TARGET_FILE:ctamp_cli> ${CTAMP_TEST_MAPS}
+    COMMAND ${CTAMP_PYTHON3} ${t} $<TARGET_FILE:ctamp_cli> ${CTAMP_TEST_MAPS} ${args}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(service.${n} PROPERTIES LABELS "e2e;service" TIMEOUT ${timeout}
     FIXTURES_REQUIRED ctamp_test_maps)

@@ -4,7 +4,10 @@ answers equal `ctamp filter --json` / `ctamp solve --json` for the same inputs, 
 invalid request gets its error code, and that the server's resident memory stays flat
 (after a warm-up, it grows by less than 16 MB over the rest of the run). Prints the
 throughput and the p50/p99 latency of the filter requests (docs/PERFORMANCE.md).
-Usage: load_test.py <ctamp binary> <maps> [requests]"""
+Usage: load_test.py <ctamp binary> <maps> [requests [--sanitizer]]
+The sanitizer build (docs/RELIABILITY.md) runs 1,000 requests with --sanitizer: there the
+allocator's quarantine holds freed memory by design, so resident memory is not checked
+(LeakSanitizer checks the server's leaks instead)."""
 
 import json
 import random
@@ -16,6 +19,7 @@ from serve_client import Server, check, cli_json, fail, strip_times
 
 ctamp, maps = sys.argv[1], sys.argv[2]
 total = int(sys.argv[3]) if len(sys.argv) > 3 else 10000
+sanitizer = "--sanitizer" in sys.argv[4:]
 clients = 8
 window = 16  # requests in flight per client: 8 x 16 stays below the queue of 256
 
@@ -187,7 +191,7 @@ c = server.connect()
 c.call("shutdown", id="end")
 check(server.wait() == 0, "the server's exit code")
 growth_mb = (rss["end"] - rss["warm"]) / 1024
-check(growth_mb < 16, f"resident memory grew by {growth_mb:.1f} MB after the warm-up")
+check(sanitizer or growth_mb < 16, f"resident memory grew by {growth_mb:.1f} MB after the warm-up")
 latencies.sort()
 p50 = latencies[len(latencies) // 2] * 1000
 p99 = latencies[int(len(latencies) * 0.99)] * 1000
