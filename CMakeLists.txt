@@ -72,10 +72,11 @@ if(CTAMP_BUILD_TESTS)
   add_subdirectory(tests/service)
 endif()
 
-# The sources follow .clang-format; checked where clang-format is installed (scripts/format.sh).
+# The sources follow .clang-format; checked where clang-format is installed (scripts/format.sh),
+# once: not again in the sanitizer build, where it checks nothing new.
 if(CTAMP_BUILD_TESTS)
   find_program(CTAMP_CLANG_FORMAT NAMES clang-format clang-format-14)
-  if(CTAMP_CLANG_FORMAT)
+  if(CTAMP_CLANG_FORMAT AND NOT CTAMP_SANITIZE)
     add_test(NAME style.clang_format COMMAND ${CMAKE_COMMAND} -E env
       CLANG_FORMAT=${CTAMP_CLANG_FORMAT} bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
   endif()
