@@ -331,6 +331,10 @@ void AddPlanCommand(CLI::App& app) {
   sub->add_option("--plan-time-limit", args->plan.plan_time_limit_s,
                   "seconds for the geometric search of one plan (0: what is left)")
       ->capture_default_str();
+  sub->add_option("--plan-budget", args->plan.plan_budget_s,
+                  "first time budget of one geometric search: a plan it stops is searched "
+                  "again later with twice the budget (0: no budget)")
+      ->capture_default_str();
   sub->add_option("--max-configs", args->search.max_configs,
                   "cutoff on configurations explored per plan (0: none)")
       ->capture_default_str();

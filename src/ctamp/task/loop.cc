@@ -46,8 +46,9 @@ PlanVerdict VerdictOf(SearchOutcome outcome) {
     case SearchOutcome::kRejected:
       return PlanVerdict::kRejected;
     case SearchOutcome::kCutoff:
-    case SearchOutcome::kTimeout:
       return PlanVerdict::kUndecided;
+    case SearchOutcome::kTimeout:
+      return PlanVerdict::kOutOfTime;
     case SearchOutcome::kInterrupted:
       return PlanVerdict::kInterrupted;
   }
@@ -75,7 +76,15 @@ ReasonerChecker::ReasonerChecker(const pddl::GroundTask& task, const Scene& scen
     info_[i].geometric = true;
     info_[i].line = *line;
     info_[i].objects = TouchedObjects(Tokens(*line));
+    info_[i].move_away = Tokens(*line).front() == "move_away";
   }
+}
+
+bool ReasonerChecker::Commute(int a, int b) const {
+  const ActionInfo& x = info_.at(a);
+  const ActionInfo& y = info_.at(b);
+  if (!x.geometric || !y.geometric) return true;
+  return !x.move_away && !y.move_away;
 }
 
 bool ReasonerChecker::IsGeometric(int action) const { return info_.at(action).geometric; }
@@ -247,6 +256,7 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
           no_goods.push_back(lines_of(sequence, n));
           break;
         case PlanVerdict::kUndecided:
+        case PlanVerdict::kOutOfTime:
           report.verdict = "undecided";
           break;
         case PlanVerdict::kInterrupted:

@@ -40,6 +40,9 @@ class ReasonerChecker : public GeometricChecker {
   bool IsGeometric(int action) const override;
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override;
   PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) override;
+  /// False for a move_away and a geometric action of the other arm: a move_away's only purpose
+  /// is to clear the way for what the other arm does next, so its order matters.
+  bool Commute(int a, int b) const override;
 
   /// The sequence line of a geometric action (SequenceLine).
   const std::string& Line(int action) const;
@@ -57,6 +60,7 @@ class ReasonerChecker : public GeometricChecker {
  private:
   struct ActionInfo {
     bool geometric = false;
+    bool move_away = false;
     std::string line;
     std::vector<std::string> objects;  ///< the objects whose rows the action touches
   };

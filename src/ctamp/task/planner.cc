@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <map>
 #include <set>
@@ -119,7 +120,10 @@ class Searcher {
       layer_ = length;
       path_.clear();
       projection_.clear();
-      const Visit v = Dfs(init, 0, length, -1);
+      Visit v = Dfs(init, 0, length, -1);
+      // The plans this layer or earlier ones deferred, once more with twice the budget (and
+      // after the last layer until every one is decided).
+      if (!v.found && !v.stop) v = RetryDeferred(length == options_.max_length);
       layer.nodes_expanded = s.nodes_expanded - expanded_before;
       layer.candidates = s.candidates - candidates_before;
       layer.time_s = Seconds(layer_start);
@@ -127,20 +131,20 @@ class Searcher {
       Report();
       if (v.found) {
         s.status = PlanStatus::kSolved;
-        s.searched_length = length - 1;
-        s.message = fmt::format("a plan of {} actions", length);
+        s.searched_length = SearchedLength(static_cast<int>(result_.plan.size()) - 1);
+        s.message = fmt::format("a plan of {} actions", result_.plan.size());
         return Finish();
       }
       if (v.stop) {
         s.status = stop_status_;
-        s.searched_length = length - 1;
+        s.searched_length = SearchedLength(length - 1);
         s.message = stop_status_ == PlanStatus::kTimeout
                         ? fmt::format("time limit of {} s reached in the layer of {} actions",
                                       options_.time_limit_s, length)
                         : fmt::format("interrupted in the layer of {} actions", length);
         return Finish();
       }
-      s.searched_length = length;
+      s.searched_length = SearchedLength(length);
     }
     s.status = undecided_ ? PlanStatus::kUndecided : PlanStatus::kInfeasible;
     s.message = undecided_
@@ -237,7 +241,8 @@ class Searcher {
       return Intersects(x.pre, y.add) || Intersects(x.pre, y.del) || Intersects(x.pre_neg, y.add) ||
              Intersects(x.pre_neg, y.del) || Intersects(x.add, y.del);
     };
-    const bool result = !touches(ops_[a], ops_[b]) && !touches(ops_[b], ops_[a]);
+    const bool result = !touches(ops_[a], ops_[b]) && !touches(ops_[b], ops_[a]) &&
+                        (checker_ == nullptr || checker_->Commute(a, b));
     independent_[key] = result;
     return result;
   }
@@ -282,6 +287,98 @@ class Searcher {
     }
   }
 
+  /// Every plan up to `length` actions decided, given the deferred plans still undecided.
+  int SearchedLength(int length) const {
+    for (const Deferred& d : deferred_) {
+      length = std::min(length, static_cast<int>(d.plan.size()) - 1);
+    }
+    return length;
+  }
+
+  /// The time limit of one search with the given budget (0: none), and whether the budget
+  /// (rather than plan_time_limit_s or the loop's time left) is what binds it.
+  std::pair<double, bool> SearchLimit(double budget) const {
+    double limit = PlanTimeLimit();
+    if (budget > 0 && (limit == 0 || budget < limit)) return {budget, true};
+    return {limit, false};
+  }
+
+  /// One geometric search of `plan` (geometric actions `projection`) with `budget`, recorded
+  /// in the summary, the trace and the verdicts; a search its budget stopped is deferred.
+  /// Returns the visit's found/stop flags.
+  Visit SearchPlan(const std::vector<int>& plan, const std::vector<int>& projection,
+                   double budget) {
+    PlanSummary& s = result_.summary;
+    Visit v;
+    const auto [limit, budget_binds] = SearchLimit(budget);
+    const Clock::time_point t = Clock::now();
+    const PlanVerdict verdict = checker_->CheckPlan(plan, limit);
+    const double dt = Seconds(t);
+    s.search_time_s += dt;
+    const auto trace = [&](const char* verdict_text) {
+      if (options_.trace) {
+        options_.trace(
+            PlanTraceEvent{.what = "plan", .actions = plan, .verdict = verdict_text, .time_s = dt});
+      }
+    };
+    switch (verdict) {
+      case PlanVerdict::kSolved:
+        trace("solved");
+        v.found = true;
+        result_.plan = plan;
+        break;
+      case PlanVerdict::kRejected:
+        trace("rejected");
+        ++s.plans_rejected;
+        plan_verdicts_[projection] = verdict;
+        break;
+      case PlanVerdict::kOutOfTime:
+        if (budget_binds) {
+          trace("deferred");
+          ++s.plans_deferred;
+          plan_verdicts_[projection] = verdict;
+          deferred_.push_back(Deferred{.plan = plan, .projection = projection, .budget = limit});
+          break;
+        }
+        // Stopped by plan_time_limit_s or the loop's own limit: undecided for good.
+        [[fallthrough]];
+      case PlanVerdict::kUndecided:
+        trace("undecided");
+        ++s.plans_undecided;
+        undecided_ = true;
+        plan_verdicts_[projection] = PlanVerdict::kUndecided;
+        break;
+      case PlanVerdict::kInterrupted:
+        trace("interrupted");
+        stop_status_ = PlanStatus::kInterrupted;
+        v.stop = true;
+        break;
+    }
+    Report();
+    return v;
+  }
+
+  /// Searches every deferred plan again with twice its last budget, in the order they were
+  /// deferred: once, or (`until_decided`) until none is left.
+  Visit RetryDeferred(bool until_decided) {
+    Visit v;
+    do {
+      const std::size_t n = deferred_.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (OutOfTime()) {
+          v.stop = true;
+          return v;
+        }
+        const Deferred d = std::move(deferred_.front());
+        deferred_.pop_front();
+        ++result_.summary.plan_retries;
+        v = SearchPlan(d.plan, d.projection, 2 * d.budget);
+        if (v.found || v.stop) return v;
+      }
+    } while (until_decided && !deferred_.empty());
+    return v;
+  }
+
   /// A complete plan of the layer's length: the geometric search decides, unless a no-good or
   /// an earlier verdict on the same geometric actions already did.
   Visit Candidate() {
@@ -299,37 +396,11 @@ class Searcher {
       v.geo_pruned = true;
       return v;
     }
-    const Clock::time_point t = Clock::now();
     ++s.plans_searched;
-    const PlanVerdict verdict = checker_->CheckPlan(path_, PlanTimeLimit());
-    const double dt = Seconds(t);
-    s.search_time_s += dt;
-    switch (verdict) {
-      case PlanVerdict::kSolved:
-        Trace("plan", "solved", false, dt);
-        v.found = true;
-        result_.plan = path_;
-        break;
-      case PlanVerdict::kRejected:
-        Trace("plan", "rejected", false, dt);
-        ++s.plans_rejected;
-        plan_verdicts_[projection_] = verdict;
-        v.geo_pruned = true;
-        break;
-      case PlanVerdict::kUndecided:
-        Trace("plan", "undecided", false, dt);
-        ++s.plans_undecided;
-        undecided_ = true;
-        plan_verdicts_[projection_] = verdict;
-        v.geo_pruned = true;
-        break;
-      case PlanVerdict::kInterrupted:
-        Trace("plan", "interrupted", false, dt);
-        stop_status_ = PlanStatus::kInterrupted;
-        v.stop = true;
-        break;
-    }
-    Report();
+    const Visit searched = SearchPlan(path_, projection_, options_.plan_budget_s);
+    v.found = searched.found;
+    v.stop = searched.stop;
+    v.geo_pruned = !v.found && !v.stop;
     return v;
   }
 
@@ -443,6 +514,13 @@ class Searcher {
   std::map<std::pair<int, int>, bool> independent_;
   std::unordered_map<std::pair<State, int>, int, StateKeyHash> dead_;
   std::map<std::vector<int>, PlanVerdict> plan_verdicts_;  // by geometric projection
+  /// A plan whose search its time budget stopped, to be searched again.
+  struct Deferred {
+    std::vector<int> plan;
+    std::vector<int> projection;
+    double budget = 0;  ///< the last budget it was given
+  };
+  std::deque<Deferred> deferred_;
   std::vector<int> path_;
   std::vector<int> projection_;  // the geometric actions of path_
   int layer_ = 0;
@@ -476,6 +554,7 @@ void PlanOptions::Validate() const {
   if (!(plan_time_limit_s >= 0)) {
     throw InputError("PlanOptions", 0, "plan_time_limit_s", "must be >= 0");
   }
+  if (!(plan_budget_s >= 0)) throw InputError("PlanOptions", 0, "plan_budget_s", "must be >= 0");
 }
 
 double PlanSummary::RejectedWithoutSearch() const {
@@ -491,9 +570,11 @@ std::string PlanSummary::BriefReport() const {
       nodes_expanded, nodes_generated, pruned_hmax, pruned_order, pruned_dead_end);
   out += fmt::format(
       "  geometry: {} prefixes checked, {} filtered, {} pruned; {} candidate plans, {} searched "
-      "({} rejected, {} undecided), {} answered by no-goods; {:.0f}% rejected without search\n",
+      "({} rejected, {} undecided), {} answered by no-goods; {} searches deferred by their "
+      "budget, {} retried; {:.0f}% rejected without search\n",
       prefixes_checked, prefixes_filtered, prefixes_pruned, candidates, plans_searched,
-      plans_rejected, plans_undecided, plans_known, 100 * RejectedWithoutSearch());
+      plans_rejected, plans_undecided, plans_known, plans_deferred, plan_retries,
+      100 * RejectedWithoutSearch());
   out += fmt::format("  time: {:.3f} s (task {:.3f} s, filtering {:.3f} s, search {:.3f} s)\n",
                      time_s, task_time_s, filter_time_s, search_time_s);
   for (const LayerStats& l : layers) {

@@ -29,7 +29,8 @@ enum class PrefixVerdict {
 enum class PlanVerdict {
   kSolved,       ///< instantiated: the plan is executable
   kRejected,     ///< proved infeasible at the sampling resolution (a no-good)
-  kUndecided,    ///< the search stopped at a limit (cutoff, time) without a proof
+  kUndecided,    ///< the search stopped at a limit that more time does not lift (cutoff)
+  kOutOfTime,    ///< the search stopped at the time limit it was given: more time may decide
   kInterrupted,  ///< the interrupt flag was set
 };
 
@@ -45,6 +46,9 @@ class GeometricChecker {
   virtual PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) = 0;
   /// Searches the complete plan, within `time_limit_s` seconds (0: no limit).
   virtual PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) = 0;
+  /// Whether two symbolically independent actions may be swapped without changing what the
+  /// geometry says (the canonical order visits only one order of a pair that commutes).
+  virtual bool Commute(int /*a*/, int /*b*/) const { return true; }
 };
 
 /// How Plan ended.
@@ -91,6 +95,12 @@ struct PlanOptions {
   double time_limit_s = 0;
   /// Limit of one geometric search, seconds; 0: what is left of time_limit_s.
   double plan_time_limit_s = 0;
+  /// First time budget of one geometric search, seconds (0: none, every search gets
+  /// plan_time_limit_s or what is left). A search that its budget stops (kOutOfTime) is
+  /// deferred, not decided: after each layer every deferred plan is searched again with twice
+  /// its last budget, and after the last layer until each is decided, so that one hard plan
+  /// does not starve the others and the loop stays complete (docs/planning.md).
+  double plan_budget_s = 0.5;
   /// Optional stop flag (common/interrupt.h); not owned.
   const std::atomic<bool>* interrupt = nullptr;
   /// Optional progress sink (the CLI's progress line).
@@ -129,6 +139,8 @@ struct PlanSummary {
   int plans_rejected = 0;     ///< of which refuted (no-goods)
   int plans_undecided = 0;    ///< of which stopped at a limit
   int plans_known = 0;        ///< candidates answered by a no-good or an earlier verdict
+  int plans_deferred = 0;     ///< searches stopped by their time budget (to be retried)
+  int plan_retries = 0;       ///< searches of a deferred plan again, with a doubled budget
   std::vector<LayerStats> layers;
   double time_s = 0;
   double task_time_s = 0;    ///< in the symbolic search itself
@@ -136,7 +148,8 @@ struct PlanSummary {
   double search_time_s = 0;  ///< in CheckPlan
 
   /// Share of the geometric refutations that needed no geometric search:
-  /// prefixes_pruned / (prefixes_pruned + plans_rejected + plans_undecided); 0 when none.
+  /// prefixes_pruned / (prefixes_pruned + plans_rejected + plans_undecided), where a plan
+  /// deferred and then decided counts once; 0 when none.
   double RejectedWithoutSearch() const;
   /// A few lines for a terminal.
   std::string BriefReport() const;
