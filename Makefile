@@ -14,7 +14,7 @@ CMAKE_FLAGS ?=
 SANITIZE_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS = sequence scene robot_profile kinmap pddl mesh
+FUZZ_TARGETS = sequence scene robot_profile kinmap pddl mesh goal
 
 # A sanitizer report ends the process that made it with exit code 86 (never mistaken for
 # ctamp's exit codes 0-3). ASan and LSan reports are also written under

@@ -4,13 +4,14 @@
 #  * CTAMP_FUZZ=ON (clang, `make fuzz`): fuzz/<name>_fuzzer, libFuzzer executables.
 #  * otherwise, with the tests: <name>_replay, the same entry point with replay_main.cc, and
 #    the ctest test fuzz.replay.<name> replaying every seed and regression input.
-set(CTAMP_FUZZ_TARGETS sequence scene robot_profile kinmap pddl mesh)
+set(CTAMP_FUZZ_TARGETS sequence scene robot_profile kinmap pddl mesh goal)
 set(fuzz_deps_sequence ctamp_symbolic ctamp_scene)
 set(fuzz_deps_scene ctamp_scene)
 set(fuzz_deps_robot_profile ctamp_robot)
 set(fuzz_deps_kinmap ctamp_kinmap ZLIB::ZLIB)
 set(fuzz_deps_pddl ctamp_pddl)
 set(fuzz_deps_mesh ctamp_robot)
+set(fuzz_deps_goal ctamp_task)
 
 foreach(t IN LISTS CTAMP_FUZZ_TARGETS)
   if(CTAMP_FUZZ)

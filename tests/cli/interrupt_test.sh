@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# SIGINT (docs/RELIABILITY.md "Interrupts"): `ctamp experiment`, `ctamp solve` and
-# `ctamp kinmap build` stop cleanly on Ctrl-C with exit code 130; the experiment writes the
-# runs done so far, the solve its summary and solution with outcome interrupted, and the map
-# build leaves neither a map nor a temporary file.
+# SIGINT (docs/RELIABILITY.md "Interrupts"): `ctamp experiment`, `ctamp solve`, `ctamp plan`
+# and `ctamp kinmap build` stop cleanly on Ctrl-C with exit code 130; the experiment writes the
+# runs done so far, the solve its summary and solution with outcome interrupted, the plan its
+# summary of what was searched, and the map build leaves neither a map nor a temporary file.
 # Usage: bash interrupt_test.sh <ctamp binary> <source dir>
 set -u
 ctamp=$1
@@ -79,6 +79,34 @@ json_check "$tmp/solve.out" "j['outcome'] == 'interrupted' and j['samples'] > 0"
 json_check "$tmp/solution.json" "j['outcome'] == 'interrupted' and j['steps'] == []"
 python3 -c "import json; [json.loads(l) for l in open('$tmp/trace.jsonl')]" ||
   fail "the trace is not JSON lines after SIGINT"
+
+# --- plan: without a time budget per search (--plan-budget 0), the loop gets stuck in the
+# exhaustive search of a four-action plan whose last place is out of the left arm's reach
+# (hours). SIGINT once the trace shows that the two-action plans were refuted: exit 130, and
+# the JSON summary keeps what was found so far.
+"$ctamp" plan --scene regrasp_upside_down --plan-budget 0 --maps "$maps" --json \
+  --trace "$tmp/plan_trace.jsonl" >"$tmp/plan.out" 2>"$tmp/plan.err" &
+pid=$!
+two_refuted() { [ "$(grep -c '"verdict":"rejected","what":"plan"' "$tmp/plan_trace.jsonl" 2>/dev/null)" -ge 2 ]; }
+wait_for 60 two_refuted || fail "the plan refuted no two plans within 60 s"
+sleep 1
+interrupt "$pid"
+code=$?
+[ "$code" = 130 ] || { fail "plan exited $code after SIGINT, expected 130"; sed 's/^/  | /' "$tmp/plan.err" | head -5; }
+json_check "$tmp/plan.out" "j['outcome'] == 'interrupted' and j['plan'] == [] and j['plans_rejected'] >= 2 and j['plans_searched'] == j['plans_rejected'] + 1 and j['prefixes_filtered'] > 0 and j['searched_length'] >= 2 and 'interrupted' in j['message']"
+python3 -c "import json; [json.loads(l) for l in open('$tmp/plan_trace.jsonl')]" ||
+  fail "the plan trace is not JSON lines after SIGINT"
+# The text form prints the summary too.
+"$ctamp" plan --scene regrasp_upside_down --plan-budget 0 --maps "$maps" \
+  --trace "$tmp/plan_trace2.jsonl" >"$tmp/plan2.out" 2>"$tmp/plan2.err" &
+pid=$!
+two_refuted2() { [ "$(grep -c '"verdict":"rejected","what":"plan"' "$tmp/plan_trace2.jsonl" 2>/dev/null)" -ge 2 ]; }
+wait_for 60 two_refuted2 || fail "the plan refuted no two plans within 60 s"
+interrupt "$pid"
+code=$?
+[ "$code" = 130 ] || fail "plan (text) exited $code after SIGINT, expected 130"
+grep -q "^interrupted: interrupted in the layer of" "$tmp/plan2.out" || fail "the text output lacks the outcome: $(head -3 "$tmp/plan2.out")"
+grep -q "geometry: .* prefixes checked" "$tmp/plan2.out" || fail "the text output lacks the counts"
 
 # --- kinmap build at 2 cm (minutes of work): no map and no temporary file afterwards.
 mapdir="$tmp/fine"

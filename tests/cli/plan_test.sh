@@ -17,8 +17,10 @@ expect_exit 0 plan --scene regrasp_reachable --maps "$maps" --json
 json_check "j['format'] == 'ctamp-plan-result' and j['outcome'] == 'solved' and j['length'] == 2 and all(k in j for k in ['plan','prefixes_filtered','prefixes_pruned','plans_searched','time_s','layers'])"
 
 # The tray out of the left arm's reach: a regrasp, four actions; the files of --out.
-# (A candidate whose exhaustive search takes long on these coarse maps is cut by --plan-time-limit.)
-expect_exit 0 plan --scene regrasp_tray --maps "$maps" --plan-time-limit 3 --json --out "$tmp/tray"
+# (A candidate whose exhaustive search takes long on these coarse maps is cut by
+# --plan-time-limit; --plan-budget 0 so that no search depends on the machine's speed and the
+# round trip below finds the same plan.)
+expect_exit 0 plan --scene regrasp_tray --maps "$maps" --plan-time-limit 3 --plan-budget 0 --json --out "$tmp/tray"
 cp "$tmp/out" "$tmp/tray.json"
 json_check "j['outcome'] == 'solved' and j['length'] == 4 and j['plan'][-1].startswith('(place right_hand bottom tray oz2 cup1') and j['prefixes_pruned'] > 0"
 for f in plan.txt plan.pddl solution.json; do [ -s "$tmp/tray/$f" ] || fail "--out did not write $f"; done
@@ -34,7 +36,7 @@ expect_exit 0 pddl --scene regrasp_tray --out "$tmp/pddl"
 grep -q "(define (domain ctamp)" "$tmp/pddl/domain.pddl" || fail "domain.pddl lacks the domain"
 grep -qi "(fits cup1 tray oz2)" "$tmp/pddl/problem.pddl" || fail "problem.pddl lacks the fits facts"
 expect_exit 0 plan --domain "$tmp/pddl/domain.pddl" --problem "$tmp/pddl/problem.pddl" \
-  --scene regrasp_tray --maps "$maps" --plan-time-limit 3 --json
+  --scene regrasp_tray --maps "$maps" --plan-time-limit 3 --plan-budget 0 --json
 python3 -c "import json,sys; a=json.load(open('$tmp/tray.json'))['plan']; b=json.load(open('$tmp/out'))['plan']; sys.exit(0 if a == b else 1)" ||
   fail "planning from the exported PDDL gave another plan"
 
@@ -54,11 +56,13 @@ json_check "j['outcome'] == 'infeasible'"
 
 # Candidate plans from an external planner. The unreachable cup: the filter rejects the first
 # candidate at its first action, the culprit; the third starts with it and is refused at once.
+# Filterings: each of the first two candidates' network, then FindCulprit's two (the whole
+# network and its first action's).
 printf '(pick left_hand top oz1 cup1)\n(place left_hand top tray oz1 cup1)\n; cost = 2\n' >"$tmp/c1.plan"
 printf '(pick left_hand side oz1 cup1)\n(place left_hand side tray oz1 cup1)\n' >"$tmp/c2.plan"
 printf '(pick left_hand top oz1 cup1)\n(place left_hand top table ox1 cup1)\n' >"$tmp/c3.plan"
 expect_exit 1 plan --scene unreachable --candidates "$tmp/c1.plan" "$tmp/c2.plan" "$tmp/c3.plan" --maps "$maps" --json
-json_check "j['format'] == 'ctamp-candidates-result' and j['outcome'] == 'infeasible' and [c['verdict'] for c in j['candidates']] == ['rejected-by-filter', 'rejected-by-filter', 'rejected-by-no-good'] and [c['culprit'] for c in j['candidates']] == [1, 1, 1] and j['filtered'] == 4"
+json_check "j['format'] == 'ctamp-candidates-result' and j['outcome'] == 'infeasible' and [c['verdict'] for c in j['candidates']] == ['rejected-by-filter', 'rejected-by-filter', 'rejected-by-no-good'] and [c['culprit'] for c in j['candidates']] == [1, 1, 1] and j['filtered'] == 6"
 # Fig. 3 in planner output form is solved; a later candidate is not evaluated.
 sed -e '/^#/d' -e 's/^\([a-z_]*\) *\(.*\)$/(\1 \2)/' -e 's/  */ /g' "$src/data/sequences/regrasp_fig3.txt" >"$tmp/fig3.plan"
 expect_exit 0 plan --scene regrasp --candidates "$tmp/fig3.plan" "$tmp/c1.plan" --maps "$maps" --json --out "$tmp/cand"

@@ -31,6 +31,8 @@ nlohmann::json PlanResultToJson(const task::PlanSummary& s, const std::vector<st
           {"plans_rejected", s.plans_rejected},
           {"plans_undecided", s.plans_undecided},
           {"plans_known", s.plans_known},
+          {"plans_deferred", s.plans_deferred},
+          {"plan_retries", s.plan_retries},
           {"rejected_without_search", s.RejectedWithoutSearch()},
           {"time_s", s.time_s},
           {"task_time_s", s.task_time_s},

@@ -90,20 +90,27 @@ Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const Kinemati
                     const NetworkOptions& network_options, const FilterOptions& filter_options) {
   const int n = static_cast<int>(sequence.actions.size());
   Culprit culprit;
+  int filterings = 0;
   culprit.action = FirstInconsistentPrefix(
-      n, [&](int k) { return BuildNetworkPrefix(scene, sequence, k, network_options); }, bounds,
-      filter_options);
+      n,
+      [&](int k) {
+        ++filterings;
+        return BuildNetworkPrefix(scene, sequence, k, network_options);
+      },
+      bounds, filter_options);
   if (culprit.action == n && !sequence.finals.empty()) {
     NetworkOptions no_finals = network_options;
     no_finals.include_finals = false;
     const ConstraintNetwork without = BuildNetwork(scene, sequence, no_finals);
     DomainList domains = InitialDomains(without);
+    ++filterings;
     if (FilterDomainList(without, bounds, filter_options, &domains).consistent()) {
       // The first goal that, with those before it, leaves no consistent domain.
       const int m = static_cast<int>(sequence.finals.size());
       const int goal = FirstInconsistentPrefix(
           m,
           [&](int k) {
+            ++filterings;
             NetworkOptions first_k = network_options;
             first_k.num_finals = k;
             return BuildNetwork(scene, sequence, first_k);
@@ -113,6 +120,7 @@ Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const Kinemati
       culprit = Culprit{.action = 0, .finals = true, .final_line = sequence.finals[goal - 1].line};
     }
   }
+  culprit.filterings = filterings;
   return culprit;
 }
 

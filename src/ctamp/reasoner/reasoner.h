@@ -81,6 +81,8 @@ struct Culprit {
   /// With `finals`: the file line of the first `final` goal that, with the actions and the
   /// goals before it, makes the network inconsistent (the one to blame).
   int final_line = 0;
+  /// Networks FindCulprit filtered to find it.
+  int filterings = 0;
 };
 
 /// The culprit of an inconsistent network: FirstInconsistentPrefix over the actions (about

@@ -227,7 +227,7 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
       if (!Consistent(scene, sequence, setup, options)) {
         const Culprit culprit =
             FindCulprit(scene, sequence, setup.maps, options.network, options.search.filter);
-        result.filtered += 1;
+        result.filtered += culprit.filterings;
         report.verdict = "rejected-by-filter";
         report.culprit = culprit.action > 0 ? culprit.action : n;
         no_goods.push_back(lines_of(sequence, report.culprit));

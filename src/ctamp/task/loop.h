@@ -116,7 +116,9 @@ struct CandidatesResult {
   int solved_index = -1;  ///< into candidates; -1 when none
   std::optional<Sequence> sequence;
   std::optional<SolveReport> solve;
-  int filtered = 0;  ///< networks filtered (full plans and culprit prefixes)
+  /// Networks filtered: each candidate's whole network and every prefix network FindCulprit
+  /// filtered to find a rejected one's culprit.
+  int filtered = 0;
   double time_s = 0;
 };
 

@@ -38,9 +38,7 @@ LoopOptions Options(int max_length) {
 
 TEST(LoopTest, RegraspsWhenTheTrayIsOutOfTheLeftArmsReach) {
   const Problem p = LoadProblem("regrasp_tray");
-  LoopOptions options = Options(4);
-  // One candidate's exhaustive search takes long on the coarse maps; it becomes undecided.
-  options.plan.plan_time_limit_s = 5;
+  const LoopOptions options = Options(4);
   const LoopResult r = RunPlanningLoop(p.task, p.scene, e2e::SharedSetup(), options);
   ASSERT_EQ(r.plan.summary.status, PlanStatus::kSolved) << r.plan.summary.message;
   ASSERT_EQ(r.plan_text.size(), 4u);
@@ -56,6 +54,89 @@ TEST(LoopTest, RegraspsWhenTheTrayIsOutOfTheLeftArmsReach) {
   // Shorter symbolic plans do not exist; length-4 candidates were rejected on the way.
   EXPECT_GT(r.plan.summary.prefixes_filtered, 0);
   EXPECT_GT(r.plan.summary.prefixes_pruned, 0);
+}
+
+int IndexOf(const std::vector<std::string>& plan, const std::string& step) {
+  const auto it = std::find(plan.begin(), plan.end(), step);
+  return it == plan.end() ? -1 : static_cast<int>(it - plan.begin());
+}
+
+// §III-B's first variant: the left arm puts the cup down on the table and moves away, the
+// right arm takes it to the tray. The four-action plans whose last place is the left arm's
+// (out of reach) have exhaustive searches of hours: their budgets defer them.
+TEST(LoopTest, MovesTheLeftArmAwayBeforeTheRightArmTakesTheCup) {
+  const Problem p = LoadProblem("regrasp_upside_down");
+  const LoopResult r = RunPlanningLoop(p.task, p.scene, e2e::SharedSetup(), Options(5));
+  ASSERT_EQ(r.plan.summary.status, PlanStatus::kSolved) << r.plan.summary.message;
+  ASSERT_EQ(r.plan_text.size(), 5u);
+  const int away = IndexOf(r.plan_text, "(move_away left_hand)");
+  const int pick = IndexOf(r.plan_text, "(pick right_hand bottom oz2 cup1 table)");
+  ASSERT_GE(away, 0);
+  ASSERT_GE(pick, 0);
+  EXPECT_LT(away, pick);
+  EXPECT_EQ(r.plan_text.back(), "(place right_hand bottom tray oz2 cup1)");
+  EXPECT_GT(r.plan.summary.plans_deferred, 0);
+}
+
+// The shelf leaves room for one cup: cup1 is taken out from under it first.
+TEST(LoopTest, TakesTheCupOutFromUnderTheShelfBeforeStacking) {
+  const Problem p = LoadProblem("tower_shelf");
+  const LoopResult r = RunPlanningLoop(p.task, p.scene, e2e::SharedSetup(), Options(4));
+  ASSERT_EQ(r.plan.summary.status, PlanStatus::kSolved) << r.plan.summary.message;
+  ASSERT_EQ(r.plan_text.size(), 4u);
+  EXPECT_TRUE(r.plan_text[0].starts_with("(pick ") &&
+              r.plan_text[0].find(" cup1 tray)") != std::string::npos)
+      << r.plan_text[0];
+  EXPECT_TRUE(r.plan_text.back().starts_with("(stack ") &&
+              r.plan_text.back().find(" cup1 oz1 cup2)") != std::string::npos)
+      << r.plan_text.back();
+  EXPECT_GT(r.plan.summary.plans_rejected, 0);  // the plans that stack under the shelf
+}
+
+TEST(LoopTest, StacksThreeCupsInTheStackArea) {
+  const Problem p = LoadProblem("stack_three");
+  const LoopResult r = RunPlanningLoop(p.task, p.scene, e2e::SharedSetup(), Options(6));
+  ASSERT_EQ(r.plan.summary.status, PlanStatus::kSolved) << r.plan.summary.message;
+  ASSERT_EQ(r.plan_text.size(), 6u);
+  EXPECT_TRUE(r.plan_text.back().starts_with("(stack ")) << r.plan_text.back();
+  EXPECT_NE(r.plan_text.back().find(" cup2 oz1 cup3)"), std::string::npos) << r.plan_text.back();
+  EXPECT_GT(r.plan.summary.prefixes_pruned, 0);
+}
+
+// Five actions, not the six of data/sequences/fill_glass.txt: one arm carries the glass or the
+// bottle to the middle of the table (a place), the bottle is poured, and the arm at rest is
+// not in the pouring arm's way, so no move_away is needed (docs/planning.md).
+TEST(LoopTest, FillsTheGlassAfterBringingGlassAndBottleTogether) {
+  const Problem p = LoadProblem("fill_glass");
+  const LoopResult r = RunPlanningLoop(p.task, p.scene, e2e::SharedSetup(), Options(6));
+  ASSERT_EQ(r.plan.summary.status, PlanStatus::kSolved) << r.plan.summary.message;
+  ASSERT_EQ(r.plan_text.size(), 5u);
+  EXPECT_TRUE(r.plan_text[1].starts_with("(place ") || r.plan_text[2].starts_with("(place "))
+      << r.plan_text[1] << r.plan_text[2];
+  EXPECT_TRUE(r.plan_text[3].starts_with("(pour_prepare ")) << r.plan_text[3];
+  EXPECT_TRUE(r.plan_text[4].starts_with("(pour ")) << r.plan_text[4];
+  EXPECT_EQ(IndexOf(r.plan_text, "(move_away left_hand)"), -1);
+  EXPECT_EQ(IndexOf(r.plan_text, "(move_away right_hand)"), -1);
+  ASSERT_TRUE(r.solve.has_value());
+  EXPECT_EQ(r.solve->result.summary.outcome, SearchOutcome::kSolved);
+}
+
+TEST(LoopTest, MoveAwayNeverCommutesWithTheOtherArmsActions) {
+  const Problem p = LoadProblem("regrasp_upside_down");
+  const ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), SolveOptions{});
+  const auto find = [&](const std::string& text) {
+    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
+      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no action " << text;
+    return 0;
+  };
+  const int away = find("(move_away left_hand)");
+  const int pick_right = find("(pick right_hand bottom oz2 cup1 table)");
+  const int pick_left = find("(pick left_hand bottom oz2 cup1 table)");
+  EXPECT_FALSE(checker.Commute(away, pick_right));
+  EXPECT_FALSE(checker.Commute(pick_right, away));
+  EXPECT_TRUE(checker.Commute(pick_left, pick_right));
 }
 
 TEST(LoopTest, ProvesAnUnreachableGoalInfeasibleByPrefixFilteringAlone) {

@@ -114,6 +114,7 @@ class Searcher {
     }
     for (int length = options_.hmax_pruning ? h0 : 0; length <= options_.max_length; ++length) {
       const Clock::time_point layer_start = Clock::now();
+      const double layer_charged = Charged();
       LayerStats layer{.length = length};
       const long expanded_before = s.nodes_expanded;
       const int candidates_before = s.candidates;
@@ -121,9 +122,13 @@ class Searcher {
       path_.clear();
       projection_.clear();
       Visit v = Dfs(init, 0, length, -1);
-      // The plans this layer or earlier ones deferred, once more with twice the budget (and
-      // after the last layer until every one is decided).
-      if (!v.found && !v.stop) v = RetryDeferred(length == options_.max_length);
+      // The plans deferred so far, with doubled budgets, for as long as the layer took (the
+      // deeper layers, and the deferred plans, each get about half of the time), and after
+      // the last layer until every one is decided.
+      if (!v.found && !v.stop) {
+        v = RetryDeferred(length == options_.max_length ? std::numeric_limits<double>::infinity()
+                                                        : Charged() - layer_charged);
+      }
       layer.nodes_expanded = s.nodes_expanded - expanded_before;
       layer.candidates = s.candidates - candidates_before;
       layer.time_s = Seconds(layer_start);
@@ -287,6 +292,10 @@ class Searcher {
     }
   }
 
+  /// Seconds since the start, where a search stopped by its limit counts as the whole limit
+  /// (the time the loop balances between deeper layers and deferred plans).
+  double Charged() const { return Seconds(start_) + charged_extra_s_; }
+
   /// Every plan up to `length` actions decided, given the deferred plans still undecided.
   int SearchedLength(int length) const {
     for (const Deferred& d : deferred_) {
@@ -315,6 +324,8 @@ class Searcher {
     const PlanVerdict verdict = checker_->CheckPlan(plan, limit);
     const double dt = Seconds(t);
     s.search_time_s += dt;
+    // A search its limit stopped is charged the whole limit, also when it returned early.
+    if (verdict == PlanVerdict::kOutOfTime) charged_extra_s_ += std::max(0.0, limit - dt);
     const auto trace = [&](const char* verdict_text) {
       if (options_.trace) {
         options_.trace(
@@ -358,24 +369,34 @@ class Searcher {
     return v;
   }
 
-  /// Searches every deferred plan again with twice its last budget, in the order they were
-  /// deferred: once, or (`until_decided`) until none is left.
-  Visit RetryDeferred(bool until_decided) {
+  /// Searches the deferred plans again, each with twice its last budget, in passes over them
+  /// in the order they were deferred, until none is left or `allowance_s` seconds were spent
+  /// (checked between searches; infinite: until every one is decided).
+  Visit RetryDeferred(double allowance_s) {
     Visit v;
-    do {
-      const std::size_t n = deferred_.size();
-      for (std::size_t i = 0; i < n; ++i) {
+    const double start = Charged();
+    const auto spent = [&] { return Charged() - start; };
+    while (!deferred_.empty() && !v.found && !v.stop) {
+      // SearchPlan appends the plans deferred again to deferred_: they wait for the next pass.
+      std::deque<Deferred> queue = std::move(deferred_);
+      deferred_.clear();
+      while (!queue.empty()) {
         if (OutOfTime()) {
           v.stop = true;
-          return v;
+          break;
         }
-        const Deferred d = std::move(deferred_.front());
-        deferred_.pop_front();
+        if (spent() >= allowance_s) break;
+        const Deferred d = std::move(queue.front());
+        queue.pop_front();
         ++result_.summary.plan_retries;
         v = SearchPlan(d.plan, d.projection, 2 * d.budget);
-        if (v.found || v.stop) return v;
+        if (v.found || v.stop) break;
       }
-    } while (until_decided && !deferred_.empty());
+      // The plans not retried in this pass first, in their order, then those deferred again.
+      for (Deferred& d : deferred_) queue.push_back(std::move(d));
+      deferred_ = std::move(queue);
+      if (spent() >= allowance_s) break;
+    }
     return v;
   }
 
@@ -521,6 +542,7 @@ class Searcher {
     double budget = 0;  ///< the last budget it was given
   };
   std::deque<Deferred> deferred_;
+  double charged_extra_s_ = 0;  // see Charged()
   std::vector<int> path_;
   std::vector<int> projection_;  // the geometric actions of path_
   int layer_ = 0;

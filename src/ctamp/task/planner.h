@@ -100,7 +100,7 @@ struct PlanOptions {
   /// deferred, not decided: after each layer every deferred plan is searched again with twice
   /// its last budget, and after the last layer until each is decided, so that one hard plan
   /// does not starve the others and the loop stays complete (docs/planning.md).
-  double plan_budget_s = 0.5;
+  double plan_budget_s = 0.05;
   /// Optional stop flag (common/interrupt.h); not owned.
   const std::atomic<bool>* interrupt = nullptr;
   /// Optional progress sink (the CLI's progress line).

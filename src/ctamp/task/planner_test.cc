@@ -152,8 +152,12 @@ class ScriptedChecker : public GeometricChecker {
   std::vector<std::vector<std::string>> feasible;
   PlanVerdict otherwise = PlanVerdict::kRejected;
   std::atomic<bool>* interrupt_on_plan = nullptr;
+  /// Seconds the search of a plan (by its geometric actions' names) needs: with a smaller
+  /// limit (> 0) it stops with kOutOfTime.
+  std::map<std::vector<std::string>, double> needs;
   std::vector<std::vector<std::string>> prefixes_seen;
   std::vector<std::vector<std::string>> plans_seen;
+  std::vector<double> limits_seen;
 
   bool IsGeometric(int action) const override {
     return !symbolic.contains(task_.actions[action].name);
@@ -166,12 +170,17 @@ class ScriptedChecker : public GeometricChecker {
     }
     return PrefixVerdict::kConsistent;
   }
-  PlanVerdict CheckPlan(std::span<const int> plan, double) override {
+  PlanVerdict CheckPlan(std::span<const int> plan, double limit) override {
     plans_seen.push_back(Names(plan));
+    limits_seen.push_back(limit);
     if (interrupt_on_plan != nullptr) *interrupt_on_plan = true;
     std::vector<std::string> geometric;
     for (int a : plan) {
       if (IsGeometric(a)) geometric.push_back(task_.actions[a].name);
+    }
+    if (const auto it = needs.find(geometric);
+        it != needs.end() && limit > 0 && limit < it->second) {
+      return PlanVerdict::kOutOfTime;
     }
     for (const auto& f : feasible) {
       if (f == geometric) return PlanVerdict::kSolved;
@@ -335,6 +344,88 @@ TEST(PlannerTest, StopsOnTheInterruptFlag) {
   EXPECT_EQ(checker.plans_seen.size(), 1u);
 }
 
+// A hard plan of two actions (its search needs 100 s) and an easy one of three: the hard one's
+// search is stopped by its budget and deferred, so the easy one is found without waiting.
+TEST(PlannerTest, DefersAPlanItsBudgetStopsSoThatTheOthersAreSearched) {
+  TaskBuilder b;
+  b.Action("hard1", {"start"}, {"h"}, {"start"});
+  b.Action("hard2", {"h"}, {"goal"}, {});
+  b.Action("easy1", {"start"}, {"e1"}, {"start"});
+  b.Action("easy2", {"e1"}, {"e2"}, {});
+  b.Action("easy3", {"e2"}, {"goal"}, {});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  ScriptedChecker checker(b.task());
+  checker.needs[{"hard1", "hard2"}] = 100;
+  checker.feasible = {{"easy1", "easy2", "easy3"}};
+  const PlanResult r = Plan(b.task(), &checker, {.max_length = 3, .plan_budget_s = 0.05});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  EXPECT_EQ(checker.Names(r.plan), (std::vector<std::string>{"easy1", "easy2", "easy3"}));
+  EXPECT_EQ(r.summary.plans_deferred, 1 + r.summary.plan_retries);
+  // The hard plan never got more than a small budget, nor an unlimited search.
+  for (double limit : checker.limits_seen) {
+    EXPECT_GT(limit, 0);
+    EXPECT_LT(limit, 100);
+  }
+  // The hard plan is not decided: a plan of 2 actions may still exist.
+  EXPECT_EQ(r.summary.searched_length, 1);
+}
+
+// After the last layer the deferred plans are searched with doubled budgets until decided:
+// refuted, the outcome is infeasible (complete), not undecided.
+TEST(PlannerTest, RetriesDeferredPlansWithDoubledBudgetsUntilDecided) {
+  const pddl::GroundTask task = Chain(2);
+  ScriptedChecker checker(task);
+  checker.needs[{"step0", "step1"}] = 0.7;
+  const PlanResult r = Plan(task, &checker, {.max_length = 2, .plan_budget_s = 0.1});
+  EXPECT_EQ(r.summary.status, PlanStatus::kInfeasible) << r.summary.message;
+  EXPECT_EQ(r.summary.searched_length, 2);
+  EXPECT_EQ(r.summary.plans_searched, 1);
+  EXPECT_EQ(r.summary.plans_rejected, 1);
+  EXPECT_EQ(r.summary.plans_deferred, 3);
+  EXPECT_EQ(r.summary.plan_retries, 3);
+  ASSERT_EQ(checker.limits_seen.size(), 4u);
+  EXPECT_DOUBLE_EQ(checker.limits_seen[0], 0.1);
+  EXPECT_DOUBLE_EQ(checker.limits_seen[1], 0.2);
+  EXPECT_DOUBLE_EQ(checker.limits_seen[2], 0.4);
+  EXPECT_DOUBLE_EQ(checker.limits_seen[3], 0.8);
+}
+
+// plan_time_limit_s caps the budgets: a search it stops is undecided for good, not retried.
+TEST(PlannerTest, APlanStoppedByThePlanTimeLimitIsUndecidedNotDeferred) {
+  const pddl::GroundTask task = Chain(2);
+  ScriptedChecker checker(task);
+  checker.needs[{"step0", "step1"}] = 10;
+  const PlanResult r =
+      Plan(task, &checker, {.max_length = 2, .plan_time_limit_s = 0.3, .plan_budget_s = 0.1});
+  EXPECT_EQ(r.summary.status, PlanStatus::kUndecided);
+  EXPECT_EQ(r.summary.plans_undecided, 1);
+  ASSERT_EQ(checker.limits_seen.size(), 3u);  // 0.1, 0.2, then the cap 0.3
+  EXPECT_DOUBLE_EQ(checker.limits_seen[2], 0.3);
+}
+
+// A checker that forbids swapping two independent actions: both orders are visited.
+class OrderedChecker : public ScriptedChecker {
+ public:
+  using ScriptedChecker::ScriptedChecker;
+  bool Commute(int, int) const override { return false; }
+};
+
+TEST(PlannerTest, VisitsBothOrdersOfActionsThatDoNotCommuteGeometrically) {
+  TaskBuilder b;
+  for (const std::string x : {"x", "y"}) b.Action(x, {"start"}, {"got_" + x}, {});
+  b.Init({"start"});
+  b.Goal({"got_x", "got_y"});
+  ScriptedChecker commuting(b.task());
+  EXPECT_EQ(Plan(b.task(), &commuting, {.max_length = 2}).summary.status, PlanStatus::kInfeasible);
+  EXPECT_EQ(commuting.plans_seen.size(), 1u);
+  OrderedChecker ordered(b.task());
+  ordered.feasible = {{"y", "x"}};
+  const PlanResult r = Plan(b.task(), &ordered, {.max_length = 2});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  EXPECT_EQ(ordered.Names(r.plan), (std::vector<std::string>{"y", "x"}));
+}
+
 // A checker whose every search takes longer than the loop's whole budget.
 class SlowChecker : public ScriptedChecker {
  public:
@@ -379,6 +470,7 @@ TEST(PlannerTest, SolvesBlocksworldWithOptimalLength) {
 TEST(PlannerTest, ValidateRefusesImpossibleOptions) {
   EXPECT_THROW(PlanOptions{.max_length = -1}.Validate(), InputError);
   EXPECT_THROW(PlanOptions{.time_limit_s = -1}.Validate(), InputError);
+  EXPECT_THROW(PlanOptions{.plan_budget_s = -1}.Validate(), InputError);
   EXPECT_NO_THROW(PlanOptions{}.Validate());
 }
 

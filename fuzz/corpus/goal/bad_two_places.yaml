@@ -1,0 +1,3 @@
+goal:
+  - {object: cup1, on: tray}
+  - {object: cup1, on: table}

@@ -1,0 +1,3 @@
+goal:
+  - {filled: glass}
+  - {held: bottle}

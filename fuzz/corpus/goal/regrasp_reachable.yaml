@@ -1,0 +1,2 @@
+goal:
+  - {object: cup1, on: tray, orientation: Oz2}

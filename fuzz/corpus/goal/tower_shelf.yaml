@@ -1,0 +1,2 @@
+goal:
+  - {object: cup2, on: cup1}
