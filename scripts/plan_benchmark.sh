@@ -8,8 +8,8 @@ shift || true
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 problems=${PROBLEMS:-"regrasp_reachable regrasp_tray regrasp_upside_down unreachable fill_glass tower_shelf stack_three"}
-echo "| problem | loop | outcome | length | time s | candidates | plans searched | prefixes filtered | prefixes pruned | rejected without search |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| problem | loop | outcome | length | time s | search s | filter s | candidates | plans searched | rejected | deferred / retried | prefixes filtered | prefixes pruned | rejected without search |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for p in $problems; do
   for algorithm in saf dfs; do
     "$ctamp" plan --scene "$p" --algorithm "$algorithm" --json --quiet "$@" >"$out" 2>/dev/null
@@ -17,8 +17,9 @@ for p in $problems; do
 import json, sys
 j = json.load(open(sys.argv[3]))
 print(f"| {sys.argv[1]} | {sys.argv[2]} | {j['outcome']} | {j['length'] if j['outcome'] == 'solved' else '-'} | "
-      f"{j['time_s']:.2f} | {j['candidates']} | {j['plans_searched']} | {j['prefixes_filtered']} | "
-      f"{j['prefixes_pruned']} | {100 * j['rejected_without_search']:.0f}% |")
+      f"{j['time_s']:.2f} | {j['search_time_s']:.2f} | {j['filter_time_s']:.2f} | {j['candidates']} | "
+      f"{j['plans_searched']} | {j['plans_rejected']} | {j['plans_deferred']} / {j['plan_retries']} | "
+      f"{j['prefixes_filtered']} | {j['prefixes_pruned']} | {100 * j['rejected_without_search']:.0f}% |")
 PY
   done
 done

@@ -1,9 +1,10 @@
 # Filling the glass (§VII-C.2, §VIII Exp. 3) from a goal: the glass filled, the bottle still in
 # a hand. The scene is data/scenes/fill_glass.yaml with the glass moved far to the left (y 0.45)
 # and the bottle far to the right (y -0.50): the right arm, which alone reaches the bottle,
-# cannot pour into the glass where it stands, so the plan has to move the glass first with the
-# left arm, as the six actions of data/sequences/fill_glass.txt do (the geometry decides whether
-# the left arm must also move away). `ctamp plan --scene fill_glass`.
+# cannot pour into the glass where it stands, so the plan has to bring them together first:
+# the left arm moves the glass, as data/sequences/fill_glass.txt does, or the right arm puts the
+# bottle down where the left arm takes it. Five actions suffice: the six-action sequence's
+# move_away is not needed here (docs/planning.md says why). `ctamp plan --scene fill_glass`.
 # Format: docs/formats/scene.md, goals: docs/planning.md.
 name: fill_glass
 bodies:

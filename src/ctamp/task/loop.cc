@@ -1,5 +1,6 @@
 #include "ctamp/task/loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <numeric>
 #include <sstream>
@@ -152,7 +153,9 @@ PlanVerdict ReasonerChecker::CheckPlan(std::span<const int> plan, double time_li
   const std::string text = SequenceText(plan);
   Sequence sequence = ParseSequence(text, "plan.txt", scene_);
   SolveOptions options = options_;
-  options.search.time_limit_s = time_limit_s;
+  // The limit is for the search proper: the set-up (the network and its initial filtering,
+  // which grow with the plan) is added, estimated by the longest one so far.
+  options.search.time_limit_s = time_limit_s > 0 ? time_limit_s + setup_estimate_s_ : 0;
   options.explain_rejection = false;
   SolveReport report;
   if (sequence.actions.empty()) {
@@ -161,6 +164,7 @@ PlanVerdict ReasonerChecker::CheckPlan(std::span<const int> plan, double time_li
     report.result.summary.message = "no geometric action";
   } else {
     report = SolveSequence(setup_, scene_, sequence, options, search_trace_);
+    setup_estimate_s_ = std::max(setup_estimate_s_, report.result.summary.overhead_s);
   }
   const PlanVerdict verdict = VerdictOf(report.result.summary.outcome);
   if (verdict == PlanVerdict::kSolved) {

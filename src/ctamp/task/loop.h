@@ -39,6 +39,7 @@ class ReasonerChecker : public GeometricChecker {
 
   bool IsGeometric(int action) const override;
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override;
+  /// The time limit is for the search proper: the longest set-up so far is added to it.
   PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) override;
   /// False for a move_away and a geometric action of the other arm: a move_away's only purpose
   /// is to clear the way for what the other arm does next, so its order matters.
@@ -72,6 +73,7 @@ class ReasonerChecker : public GeometricChecker {
   const TraceSink& search_trace_;
   std::vector<ActionInfo> info_;
   std::map<std::string, bool> component_verdicts_;  // component text -> consistent
+  double setup_estimate_s_ = 0;                     // the longest search set-up (overhead_s) so far
   std::optional<Sequence> solved_sequence_;
   std::optional<SolveReport> solved_report_;
 };
