@@ -97,9 +97,10 @@ struct PlanOptions {
   double plan_time_limit_s = 0;
   /// First time budget of one geometric search, seconds (0: none, every search gets
   /// plan_time_limit_s or what is left). A search that its budget stops (kOutOfTime) is
-  /// deferred, not decided: after each layer every deferred plan is searched again with twice
-  /// its last budget, and after the last layer until each is decided, so that one hard plan
-  /// does not starve the others and the loop stays complete (docs/planning.md).
+  /// deferred, not decided: after each layer the deferred plans are searched again, each with
+  /// twice its last budget, for as long as the layer took, and after the last layer until each
+  /// is decided, so that one hard plan does not starve the others and the loop stays complete
+  /// (docs/planning.md).
   double plan_budget_s = 0.05;
   /// Optional stop flag (common/interrupt.h); not owned.
   const std::atomic<bool>* interrupt = nullptr;
