@@ -1,5 +1,6 @@
 #include "ctamp/task/loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <numeric>
 #include <sstream>
@@ -46,8 +47,9 @@ PlanVerdict VerdictOf(SearchOutcome outcome) {
     case SearchOutcome::kRejected:
       return PlanVerdict::kRejected;
     case SearchOutcome::kCutoff:
-    case SearchOutcome::kTimeout:
       return PlanVerdict::kUndecided;
+    case SearchOutcome::kTimeout:
+      return PlanVerdict::kOutOfTime;
     case SearchOutcome::kInterrupted:
       return PlanVerdict::kInterrupted;
   }
@@ -75,7 +77,15 @@ ReasonerChecker::ReasonerChecker(const pddl::GroundTask& task, const Scene& scen
     info_[i].geometric = true;
     info_[i].line = *line;
     info_[i].objects = TouchedObjects(Tokens(*line));
+    info_[i].move_away = Tokens(*line).front() == "move_away";
   }
+}
+
+bool ReasonerChecker::Commute(int a, int b) const {
+  const ActionInfo& x = info_.at(a);
+  const ActionInfo& y = info_.at(b);
+  if (!x.geometric || !y.geometric) return true;
+  return !x.move_away && !y.move_away;
 }
 
 bool ReasonerChecker::IsGeometric(int action) const { return info_.at(action).geometric; }
@@ -143,7 +153,9 @@ PlanVerdict ReasonerChecker::CheckPlan(std::span<const int> plan, double time_li
   const std::string text = SequenceText(plan);
   Sequence sequence = ParseSequence(text, "plan.txt", scene_);
   SolveOptions options = options_;
-  options.search.time_limit_s = time_limit_s;
+  // The limit is for the search proper: the set-up (the network and its initial filtering,
+  // which grow with the plan) is added, estimated by the longest one so far.
+  options.search.time_limit_s = time_limit_s > 0 ? time_limit_s + setup_estimate_s_ : 0;
   options.explain_rejection = false;
   SolveReport report;
   if (sequence.actions.empty()) {
@@ -152,6 +164,7 @@ PlanVerdict ReasonerChecker::CheckPlan(std::span<const int> plan, double time_li
     report.result.summary.message = "no geometric action";
   } else {
     report = SolveSequence(setup_, scene_, sequence, options, search_trace_);
+    setup_estimate_s_ = std::max(setup_estimate_s_, report.result.summary.overhead_s);
   }
   const PlanVerdict verdict = VerdictOf(report.result.summary.outcome);
   if (verdict == PlanVerdict::kSolved) {
@@ -218,7 +231,7 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
       if (!Consistent(scene, sequence, setup, options)) {
         const Culprit culprit =
             FindCulprit(scene, sequence, setup.maps, options.network, options.search.filter);
-        result.filtered += 1;
+        result.filtered += culprit.filterings;
         report.verdict = "rejected-by-filter";
         report.culprit = culprit.action > 0 ? culprit.action : n;
         no_goods.push_back(lines_of(sequence, report.culprit));
@@ -247,6 +260,7 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
           no_goods.push_back(lines_of(sequence, n));
           break;
         case PlanVerdict::kUndecided:
+        case PlanVerdict::kOutOfTime:
           report.verdict = "undecided";
           break;
         case PlanVerdict::kInterrupted:

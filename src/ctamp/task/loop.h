@@ -39,7 +39,11 @@ class ReasonerChecker : public GeometricChecker {
 
   bool IsGeometric(int action) const override;
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override;
+  /// The time limit is for the search proper: the longest set-up so far is added to it.
   PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) override;
+  /// False for a move_away and a geometric action of the other arm: a move_away's only purpose
+  /// is to clear the way for what the other arm does next, so its order matters.
+  bool Commute(int a, int b) const override;
 
   /// The sequence line of a geometric action (SequenceLine).
   const std::string& Line(int action) const;
@@ -57,6 +61,7 @@ class ReasonerChecker : public GeometricChecker {
  private:
   struct ActionInfo {
     bool geometric = false;
+    bool move_away = false;
     std::string line;
     std::vector<std::string> objects;  ///< the objects whose rows the action touches
   };
@@ -68,6 +73,7 @@ class ReasonerChecker : public GeometricChecker {
   const TraceSink& search_trace_;
   std::vector<ActionInfo> info_;
   std::map<std::string, bool> component_verdicts_;  // component text -> consistent
+  double setup_estimate_s_ = 0;                     // the longest search set-up (overhead_s) so far
   std::optional<Sequence> solved_sequence_;
   std::optional<SolveReport> solved_report_;
 };
@@ -112,7 +118,9 @@ struct CandidatesResult {
   int solved_index = -1;  ///< into candidates; -1 when none
   std::optional<Sequence> sequence;
   std::optional<SolveReport> solve;
-  int filtered = 0;  ///< networks filtered (full plans and culprit prefixes)
+  /// Networks filtered: each candidate's whole network and every prefix network FindCulprit
+  /// filtered to find a rejected one's culprit.
+  int filtered = 0;
   double time_s = 0;
 };
 
