@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ctamp/robot/numeric_ik.h"
+#include "ctamp/robot/semi_analytic_ik.h"
 #include "ctamp/robot/srs_ik.h"
 
 namespace ctamp {
@@ -36,6 +37,9 @@ std::vector<JointVector> PickDistinctSolutions(std::vector<JointVector> candidat
 std::unique_ptr<IkSolver> MakeIkSolver(const RobotModel& robot, Arm a) {
   if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
     return std::make_unique<AnalyticSrsIk>(robot, a, *g);
+  }
+  if (const std::optional<SemiAnalyticGeometry> g = DetectSemiAnalyticGeometry(robot, a)) {
+    return std::make_unique<SemiAnalyticIk>(robot, a, *g);
   }
   return std::make_unique<NumericIk>(robot, a);
 }

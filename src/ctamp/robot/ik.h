@@ -6,13 +6,15 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "ctamp/robot/robot_model.h"
 
 namespace ctamp {
 
-/// IK for one arm. Implementations: AnalyticSrsIk (exact, for SRS chains) and NumericIk.
+/// IK for one arm. Implementations: AnalyticSrsIk (exact, for SRS chains), SemiAnalyticIk (a
+/// spherical shoulder with offsets further out, e.g. Panda) and NumericIk (any other chain).
 class IkSolver {
  public:
   virtual ~IkSolver() = default;
@@ -37,6 +39,9 @@ class IkSolver {
 
   /// True for the exact analytic solver.
   virtual bool IsAnalytic() const = 0;
+
+  /// The solver's name in reports and JSON: "analytic_srs", "semi_analytic" or "numeric".
+  virtual std::string_view Name() const { return IsAnalytic() ? "analytic_srs" : "numeric"; }
 };
 
 /// Joint-space distance (radians, Euclidean) below which two IK solutions count as one.
@@ -48,8 +53,10 @@ std::vector<JointVector> PickDistinctSolutions(std::vector<JointVector> candidat
                                                const JointVector& q_near,
                                                const JointVector& closest, int count);
 
-/// The IK for arm `a` of `robot`: analytic when the chain's geometry is SRS (detected from the
-/// joint axes and origins, not from a flag), numeric otherwise. `robot` must outlive it.
+/// The IK for arm `a` of `robot`, chosen from the chain's geometry (detected from the joint
+/// axes and origins, not from a flag): analytic when it is SRS, semi-analytic when it has a
+/// spherical shoulder and joints 5 and 6 meet (DetectSemiAnalyticGeometry), numeric otherwise.
+/// `robot` must outlive it.
 std::unique_ptr<IkSolver> MakeIkSolver(const RobotModel& robot, Arm a);
 
 }  // namespace ctamp
