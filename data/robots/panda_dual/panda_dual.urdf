@@ -10,7 +10,7 @@
   <joint name="left_arm_mount" type="fixed">
     <parent link="bench"/>
     <child link="left_arm_link0"/>
-    <origin xyz="0 0.3 0.75" rpy="0 0 0"/>
+    <origin xyz="0.35 0.256 0.8" rpy="0 0 0"/>
   </joint>
   <link name="left_arm_link0">
     <collision>
@@ -122,7 +122,7 @@
   <joint name="right_arm_mount" type="fixed">
     <parent link="bench"/>
     <child link="right_arm_link0"/>
-    <origin xyz="0 -0.3 0.75" rpy="0 0 0"/>
+    <origin xyz="0.35 -0.256 0.8" rpy="0 0 0"/>
   </joint>
   <link name="right_arm_link0">
     <collision>

@@ -34,6 +34,7 @@
 #include "ctamp/kinmap/robot_maps.h"
 #include "ctamp/problem/problem.h"
 #include "ctamp/robot/ik.h"
+#include "ctamp/robot/reference_ik.h"
 #include "ctamp/robot/robot_model.h"
 
 extern char** environ;
@@ -338,6 +339,7 @@ void AddInfo(CLI::App* kinmap) {
 struct CheckArgs {
   MapFileArgs maps;
   CheckOptions options;
+  ReferenceIkOptions reference;
 };
 
 int RunCheck(const CheckArgs& args) {
@@ -345,11 +347,13 @@ int RunCheck(const CheckArgs& args) {
   const RobotModel robot = LoadRobot(args.maps.robot);
   fs::path path;
   const KinematicMaps maps = LoadMaps(args.maps, &robot, &path);
-  const auto left = MakeIkSolver(robot, Arm::kLeft);
-  const auto right = MakeIkSolver(robot, Arm::kRight);
+  // Not the maps' own IK: a numeric "no solution" would hide the misses it causes.
+  const auto left = MakeReferenceIk(robot, Arm::kLeft, args.reference);
+  const auto right = MakeReferenceIk(robot, Arm::kRight, args.reference);
   const CheckSummary s = CheckKinematicMaps(maps, {left.get(), right.get()}, args.options);
   if (args.maps.json) {
-    PrintJson(KinmapCheckToJson(s, args.options, left->IsAnalytic() && right->IsAnalytic()));
+    PrintJson(KinmapCheckToJson(s, args.options, left->IsAnalytic() && right->IsAnalytic(),
+                                {left->Name(), right->Name()}));
   } else {
     std::printf("%s", s.BriefReport().c_str());
   }
@@ -360,8 +364,18 @@ int RunCheck(const CheckArgs& args) {
 void AddCheck(CLI::App* kinmap) {
   auto args = std::make_shared<CheckArgs>();
   CLI::App* sub = kinmap->add_subcommand(
-      "check", "count conservativeness violations against the exact IK (exit 1 if any at centres)");
+      "check",
+      "count conservativeness violations against the exact or a reference IK (exit 1 if any at "
+      "centres)");
   AddMapFileArgs(sub, &args->maps);
+  sub->add_option("--reference-restarts", args->reference.restarts,
+                  "restarts of the reference's numeric IK (arms that are not SRS)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--reference-samples", args->reference.sweep_samples,
+                  "joint-7 samples of the reference's semi-analytic sweep")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
   sub->add_option("--samples", args->options.samples,
                   "random poses at cell centres (and as many off)")
       ->capture_default_str();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,14 @@
 namespace ctamp::cli {
 
 namespace {
+
+// The solver's name in text output: "analytic", "semi-analytic" or "numeric".
+std::string IkLabel(const IkSolver& ik) {
+  if (ik.Name() == "analytic_srs") return "analytic";
+  std::string name(ik.Name());
+  std::replace(name.begin(), name.end(), '_', '-');
+  return name;
+}
 
 using nlohmann::json;
 
@@ -114,8 +123,9 @@ int RunInfo(const RobotFiles& files, bool as_json) {
   for (Arm a : kBothArms) {
     const ArmChain& c = robot.arm(a);
     const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
-    text += fmt::format("arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link,
-                        c.tip_link, ik->IsAnalytic() ? "analytic (SRS)" : "numeric", c.reach);
+    text += fmt::format(
+        "arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link, c.tip_link,
+        ik->Name() == "analytic_srs" ? std::string("analytic (SRS)") : IkLabel(*ik), c.reach);
     if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
       text += fmt::format(
           "  SRS: shoulder {:.3f} {:.3f} {:.3f}, upper arm {:.3f} m, forearm {:.3f} m, wrist to "
@@ -184,13 +194,12 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
   const std::optional<JointVector> q = ik->SolveClosest(X_WT, q_near);
   const auto* srs = dynamic_cast<const AnalyticSrsIk*>(ik.get());
   json j{{"arm", ToString(a)},
-         {"solver", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+         {"solver", ik->Name()},
          {"exists", exists || q.has_value()},
          {"near", ToStd(q_near)},
          {"solution", q ? json(ToStd(*q)) : json(nullptr)}};
-  std::string text =
-      fmt::format("arm {} ({} IK): {}\n", ToString(a), ik->IsAnalytic() ? "analytic" : "numeric",
-                  exists || q ? "solution exists" : "no solution");
+  std::string text = fmt::format("arm {} ({} IK): {}\n", ToString(a), IkLabel(*ik),
+                                 exists || q ? "solution exists" : "no solution");
   if (q) {
     text += fmt::format("  closest to {}\n  q {}\n  TCP {}\n", JointsText(q_near), JointsText(*q),
                         PoseText(robot.TcpPose(a, *q)));
@@ -266,7 +275,7 @@ int RunCheck(const RobotFiles& files, int samples, unsigned seed, bool as_json) 
     const bool ok = solved == samples && exists == samples && max_p < 1e-6 && max_r < 1e-6;
     all_ok = all_ok && ok;
     j["arms"].push_back({{"arm", ToString(a)},
-                         {"solver", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+                         {"solver", ik->Name()},
                          {"samples", samples},
                          {"success_rate", rate},
                          {"exists_rate", static_cast<double>(exists) / samples},
@@ -278,9 +287,8 @@ int RunCheck(const RobotFiles& files, int samples, unsigned seed, bool as_json) 
         "arm {:<5} ({} IK): {} samples, success rate {:.4f}, exists rate {:.4f}, max position "
         "error {:.3g} m, max orientation error {:.3g} rad, mean IK {:.2f} us (closest to "
         "mid-range), mean existence test {:.2f} us\n",
-        ToString(a), ik->IsAnalytic() ? "analytic" : "numeric", samples, rate,
-        static_cast<double>(exists) / samples, max_p, max_r, 1e6 * ik_s / samples,
-        1e6 * exists_s / samples);
+        ToString(a), IkLabel(*ik), samples, rate, static_cast<double>(exists) / samples, max_p,
+        max_r, 1e6 * ik_s / samples, 1e6 * exists_s / samples);
   }
   j["ok"] = all_ok;
   std::cout << (as_json ? j.dump(2) + "\n" : text);

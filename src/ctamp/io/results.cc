@@ -164,7 +164,8 @@ ojson KinmapInfoToJson(const KinematicMaps& maps, const std::filesystem::path& f
   return j;
 }
 
-ojson KinmapCheckToJson(const CheckSummary& summary, const CheckOptions& options, bool exact_ik) {
+ojson KinmapCheckToJson(const CheckSummary& summary, const CheckOptions& options, bool exact_ik,
+                        const std::array<std::string_view, 2>& reference_ik) {
   // The counts at cell centres (the ones that must be 0) at the top, those off the centres
   // under "off_grid".
   ojson j = Header("ctamp-kinmap-check");
@@ -172,6 +173,7 @@ ojson KinmapCheckToJson(const CheckSummary& summary, const CheckOptions& options
   j["off_grid"] = CountsJson(summary.off_grid);
   j["seed"] = options.seed;
   j["exact_ik"] = exact_ik;
+  j["reference_ik"] = {{"left", reference_ik[0]}, {"right", reference_ik[1]}};
   j["time_s"] = summary.time_s;
   return j;
 }

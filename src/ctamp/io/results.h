@@ -7,8 +7,10 @@
 // same keys in every result (culprit_action, culprit_line, culprit_text, culprit_finals,
 // culprit_final_lines), null or empty when there is none.
 
+#include <array>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "ctamp/kinmap/build_maps.h"
 #include "ctamp/kinmap/check_maps.h"
@@ -45,7 +47,10 @@ nlohmann::ordered_json KinmapInfoToJson(const KinematicMaps& maps,
 
 /// A conservativeness check (CheckKinematicMaps): format "ctamp-kinmap-check".
 /// @param exact_ik  both arms' IK is analytic (the check is then exact)
+/// @param reference_ik  the IK the check ran per arm (IkSolver::Name: "analytic_srs", or
+///                      "reference" for MakeReferenceIk's search)
 nlohmann::ordered_json KinmapCheckToJson(const CheckSummary& summary, const CheckOptions& options,
-                                         bool exact_ik);
+                                         bool exact_ik,
+                                         const std::array<std::string_view, 2>& reference_ik);
 
 }  // namespace ctamp

@@ -33,7 +33,7 @@ json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
     json arm{{"arm", ToString(a)},
              {"base_link", c.base_link},
              {"tip_link", c.tip_link},
-             {"ik", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+             {"ik", ik->Name()},
              {"reach_m", c.reach},
              {"base_pose", PoseToJson(robot.ArmBasePose(a))},
              {"tcp_offset", PoseToJson(c.X_FT)},

@@ -10,6 +10,7 @@
 #include "ctamp/common/data_dir.h"
 #include "ctamp/common/error.h"
 #include "ctamp/robot/ik.h"
+#include "ctamp/robot/semi_analytic_ik.h"
 #include "ctamp/robot/srs_ik.h"
 
 namespace ctamp {
@@ -101,6 +102,28 @@ ArmSetup MakeArmSetup(const RobotModel& robot, Arm a) {
     w.d_max = std::sqrt(std::max(0.0, base + cross * cmax)) + kSlack;
     setup.p_W_shoulder = w.p_WS;
     setup.reach = w.d_max + w.p_TW.norm() + kSlack;
+    setup.wrist = w;
+  } else if (const std::optional<SemiAnalyticGeometry> g = DetectSemiAnalyticGeometry(robot, a)) {
+    // |SW| lies in ShoulderWristRange. W turns about axis 7, which is fixed in the TCP frame:
+    // on a circle of radius r about C, W's foot on axis 7, so |SC| lies within r of that range
+    // (the wrist filter's point is C), and |S T| <= |SW| + max |WT| over the circle.
+    const SemiAnalyticIk ik(robot, a, *g);
+    const auto [d_min, d_max] = ik.ShoulderWristRange();
+    const Eigen::Vector3d& w7 = g->w[kArmDofs - 1];
+    const Eigen::Vector3d C = g->p[kArmDofs - 1] + w7 * w7.dot(g->W - g->p[kArmDofs - 1]);
+    const double r = (g->W - C).norm();
+    const Eigen::Isometry3d X_TW = g->X_WT0.inverse(Eigen::Isometry);
+    const Eigen::Vector3d p_TC = X_TW * C;
+    const Eigen::Vector3d a_T = X_TW.linear() * w7;
+    const double rho = (p_TC - a_T * a_T.dot(p_TC)).norm();
+    constexpr double kSlack = 1e-9;
+    WristFilter w;
+    w.p_WS = g->S;
+    w.p_TW = p_TC;
+    w.d_min = std::max(0.0, d_min - r) - kSlack;
+    w.d_max = d_max + r + kSlack;
+    setup.p_W_shoulder = g->S;
+    setup.reach = d_max + std::sqrt(p_TC.squaredNorm() + r * r + 2 * r * rho) + kSlack;
     setup.wrist = w;
   } else {
     std::array<Eigen::Vector3d, kArmDofs> p, axes;

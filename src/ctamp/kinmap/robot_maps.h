@@ -23,9 +23,11 @@ std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot);
 /// The build inputs of arm `a`: IK from MakeIkSolver (one solver per thread). For an SRS arm
 /// (DetectSrsGeometry) the reach ball is centred on the shoulder centre S with radius
 /// max |SW| + |WT| and the wrist filter is on, with [d_min, d_max] the range of |SW| over the
-/// elbow joint's limits; otherwise the ball is the chain's first joint origin and
-/// ArmChain::reach, without a wrist filter. For the right arm, mirror_D = MirrorSymmetry(robot).
-/// `robot` must outlive the setup.
+/// elbow joint's limits. For a semi-analytic arm (DetectSemiAnalyticGeometry) the ball is
+/// centred on S with radius max |SW| + max |WT|, and the wrist filter tests |SC|, C the foot of
+/// W on axis 7 (fixed in the TCP frame), against that range widened by |WC|. Otherwise the
+/// ball is the chain's first joint origin and ArmChain::reach, without a wrist filter. For the
+/// right arm, mirror_D = MirrorSymmetry(robot). `robot` must outlive the setup.
 ArmSetup MakeArmSetup(const RobotModel& robot, Arm a);
 
 /// BuildKinematicMaps for both arms of `robot`.

@@ -1,5 +1,5 @@
 ctamp_module(NAME robot
-  SOURCES arm.cc robot_model.cc mesh.cc srs_ik.cc numeric_ik.cc semi_analytic_ik.cc ik.cc
+  SOURCES arm.cc robot_model.cc mesh.cc srs_ik.cc numeric_ik.cc semi_analytic_ik.cc reference_ik.cc ik.cc
   DEPS ctamp_common ctamp_geometry Eigen3::Eigen ctamp_ext_urdfdom yaml-cpp assimp::assimp
        tinyxml2::tinyxml2)
 ctamp_test(robot_model_test DEPS ctamp_robot)

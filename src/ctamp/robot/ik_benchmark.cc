@@ -1,12 +1,15 @@
 // IK and FK timings on the default robot: the exact existence test for reachable poses, poses
-// that fail only on joint limits and poses out of reach; the closest solution; FK.
+// that fail only on joint limits and poses out of reach; the closest solution; FK. Then the
+// Panda-like arm of data/robots/panda_dual: the semi-analytic IK against the numeric one.
 
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <vector>
 
+#include "ctamp/common/data_dir.h"
 #include "ctamp/robot/numeric_ik.h"
+#include "ctamp/robot/semi_analytic_ik.h"
 #include "ctamp/robot/srs_ik.h"
 
 namespace ctamp {
@@ -148,6 +151,102 @@ void BM_LinkPosesBothArms(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LinkPosesBothArms);
+
+const RobotModel& Panda() {
+  static const RobotModel robot =
+      RobotModel::Load(DataDir() / "robots" / "panda_dual" / "panda_dual.urdf",
+                       DataDir() / "robots" / "panda_dual" / "panda_dual.profile.yaml");
+  return robot;
+}
+
+const SemiAnalyticIk& PandaIk() {
+  static const SemiAnalyticIk ik(Panda(), Arm::kLeft,
+                                 *DetectSemiAnalyticGeometry(Panda(), Arm::kLeft));
+  return ik;
+}
+
+// FK of random configurations of the Panda's left arm, and random poses around its shoulder
+// (about half of them reachable).
+struct PandaPoses {
+  std::vector<Eigen::Isometry3d> reachable, random;
+  std::vector<JointVector> q;
+};
+
+const PandaPoses& PandaTestPoses() {
+  static const PandaPoses poses = [] {
+    PandaPoses p;
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> s(-1.0, 1.0);
+    const ArmChain& c = Panda().arm(Arm::kLeft);
+    const Eigen::Vector3d S = PandaIk().geometry().S;
+    for (int k = 0; k < 1000; ++k) {
+      p.q.push_back(c.RandomWithinLimits(&rng));
+      p.reachable.push_back(Panda().TcpPose(Arm::kLeft, p.q.back()));
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = Eigen::Quaterniond(Eigen::Vector4d(s(rng), s(rng), s(rng), s(rng)).normalized())
+                       .toRotationMatrix();
+      X.translation() = S + 0.8 * Eigen::Vector3d(s(rng), s(rng), s(rng));
+      p.random.push_back(X);
+    }
+    return p;
+  }();
+  return poses;
+}
+
+void BM_PandaSemiAnalyticHasSolutionReachable(benchmark::State& state) {
+  const auto& poses = PandaTestPoses().reachable;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(PandaIk().HasSolution(poses[i]));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_PandaSemiAnalyticHasSolutionReachable);
+
+void BM_PandaSemiAnalyticHasSolutionRandomPose(benchmark::State& state) {
+  const auto& poses = PandaTestPoses().random;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(PandaIk().HasSolution(poses[i]));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_PandaSemiAnalyticHasSolutionRandomPose);
+
+void BM_PandaSemiAnalyticSolveClosestNearMidRange(benchmark::State& state) {
+  const auto& poses = PandaTestPoses().reachable;
+  const ArmChain& c = Panda().arm(Arm::kLeft);
+  const JointVector mid = 0.5 * (c.LowerLimits() + c.UpperLimits());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(PandaIk().SolveClosest(poses[i], mid));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_PandaSemiAnalyticSolveClosestNearMidRange);
+
+void BM_PandaSemiAnalyticSolveClosestNearOriginal(benchmark::State& state) {
+  const PandaPoses& p = PandaTestPoses();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(PandaIk().SolveClosest(p.reachable[i], p.q[i]));
+    i = (i + 1) % p.q.size();
+  }
+}
+BENCHMARK(BM_PandaSemiAnalyticSolveClosestNearOriginal);
+
+void BM_PandaNumericSolveClosestNearMidRange(benchmark::State& state) {
+  static const NumericIk numeric(Panda(), Arm::kLeft);
+  const auto& poses = PandaTestPoses().reachable;
+  const ArmChain& c = Panda().arm(Arm::kLeft);
+  const JointVector mid = 0.5 * (c.LowerLimits() + c.UpperLimits());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(numeric.SolveClosest(poses[i], mid));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_PandaNumericSolveClosestNearMidRange);
 
 }  // namespace
 }  // namespace ctamp

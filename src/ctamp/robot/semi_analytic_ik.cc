@@ -148,8 +148,8 @@ struct SemiAnalyticIk::Target {
   Eigen::Isometry3d A;
 };
 
-SemiAnalyticIk::SemiAnalyticIk(const RobotModel& robot, Arm a,
-                               const SemiAnalyticGeometry& geometry, SemiAnalyticIkOptions options)
+SemiAnalyticIk::SemiAnalyticIk(const RobotModel& robot, Arm a, const SemiAnalyticGeometry& geometry,
+                               SemiAnalyticIkOptions options)
     : g_(geometry), options_(options) {
   options_.Validate();
   lo_ = robot.arm(a).LowerLimits();
@@ -169,8 +169,37 @@ SemiAnalyticIk::SemiAnalyticIk(const RobotModel& robot, Arm a,
   d2_max_ = base - 2 * u4v4_ * cmin;
   n3_ = g_.w[2].unitOrthogonal();
   c3_ = g_.w[2];
+  C7_ = g_.p[6] + g_.w[6] * g_.w[6].dot(g_.W - g_.p[6]);
+  r7_ = (g_.W - C7_).norm();
   const int n = options_.sweep_samples;
   hint_.store(n / 2, std::memory_order_relaxed);
+}
+
+std::pair<double, double> SemiAnalyticIk::ShoulderWristRange() const {
+  return {std::sqrt(std::max(0.0, d2_min_)), std::sqrt(std::max(0.0, d2_max_))};
+}
+
+bool SemiAnalyticIk::ProvablyUnreachable(const Eigen::Isometry3d& X_WT) const {
+  // At joint-7 angle q7, W sits at C + r (cos(-q7) e1 + sin(-q7) e2) (world), C = A C7, e1 from
+  // C to A W, e2 = a x e1 about axis a = A w7, so |S W|^2 = |S - C|^2 + r^2 - 2 r rho
+  // cos(-q7 - psi), rho and psi the length and angle of S - C's part in the circle's plane.
+  const Eigen::Isometry3d A = MakeTarget(X_WT).A;
+  const Eigen::Vector3d C = A * C7_;
+  const Eigen::Vector3d d = g_.S - C;
+  const double base = d.squaredNorm() + r7_ * r7_;
+  double lo = base, hi = base;
+  if (r7_ > kDegenerate) {
+    const Eigen::Vector3d a = A.linear() * g_.w[6];
+    const Eigen::Vector3d e1 = (A * g_.W - C) / r7_;
+    const Eigen::Vector3d e2 = a.cross(e1);
+    const double x = d.dot(e1), y = d.dot(e2);
+    const double rho = std::hypot(x, y), psi = std::atan2(y, x);
+    const auto [cmin, cmax] = CosRange(-hi_[6] - psi, -lo_[6] - psi);
+    lo = base - 2 * r7_ * rho * cmax;
+    hi = base - 2 * r7_ * rho * cmin;
+  }
+  const double slack = 1e-9 * (d2_max_ + 1);
+  return hi < d2_min_ - slack || lo > d2_max_ + slack;
 }
 
 SemiAnalyticIk::Target SemiAnalyticIk::MakeTarget(const Eigen::Isometry3d& X_WT) const {
@@ -213,10 +242,9 @@ int SemiAnalyticIk::Evaluate(const Target& t, double q7, const JointVector& q_ne
           !WrapInto(t6[wrist], lo_[5], hi_[5], q_near[5], &sol[5]))
         continue;
       // E_1 E_2 E_3 = H = G E_6^-1 E_5^-1 E_4^-1, a rotation about S: its rotation part R_H.
-      const Eigen::Matrix3d R_H = G.linear() *
-                                  Eigen::AngleAxisd(-sol[5], g_.w[5]).toRotationMatrix() *
-                                  Eigen::AngleAxisd(-sol[4], g_.w[4]).toRotationMatrix() *
-                                  E4inv.linear();
+      const Eigen::Matrix3d R_H =
+          G.linear() * Eigen::AngleAxisd(-sol[5], g_.w[5]).toRotationMatrix() *
+          Eigen::AngleAxisd(-sol[4], g_.w[4]).toRotationMatrix() * E4inv.linear();
       // Subproblem 2, joints 1-2: R_1 R_2 w_3 = R_H w_3 (R_3 fixes w_3).
       std::array<double, 2> t1, t2;
       if (Subproblem2(g_.w[0], g_.w[1], c3_, R_H * c3_, q_near[0], &t1, &t2) == 0) continue;
@@ -227,11 +255,10 @@ int SemiAnalyticIk::Evaluate(const Target& t, double q7, const JointVector& q_ne
             !WrapInto(t2[shoulder], lo_[1], hi_[1], q_near[1], &sol[1]))
           continue;
         // Subproblem 1, joint 3: R_3 = R_2^-1 R_1^-1 R_H, read off on a normal of axis 3.
-        const Eigen::Vector3d n = Eigen::AngleAxisd(-sol[1], g_.w[1]).toRotationMatrix() *
-                                  (Eigen::AngleAxisd(-sol[0], g_.w[0]).toRotationMatrix() *
-                                   (R_H * n3_));
-        if (!WrapInto(Subproblem1(g_.w[2], n3_, n, q_near[2]), lo_[2], hi_[2], q_near[2],
-                      &sol[2]))
+        const Eigen::Vector3d n =
+            Eigen::AngleAxisd(-sol[1], g_.w[1]).toRotationMatrix() *
+            (Eigen::AngleAxisd(-sol[0], g_.w[0]).toRotationMatrix() * (R_H * n3_));
+        if (!WrapInto(Subproblem1(g_.w[2], n3_, n, q_near[2]), lo_[2], hi_[2], q_near[2], &sol[2]))
           continue;
         (*q)[b] = sol;
         mask |= 1 << b;
@@ -241,12 +268,13 @@ int SemiAnalyticIk::Evaluate(const Target& t, double q7, const JointVector& q_ne
   return mask;
 }
 
-int SemiAnalyticIk::SolutionsAt(const Eigen::Isometry3d& X_WT, double q7,
-                                const JointVector& q_near, std::array<JointVector, 8>* q) const {
+int SemiAnalyticIk::SolutionsAt(const Eigen::Isometry3d& X_WT, double q7, const JointVector& q_near,
+                                std::array<JointVector, 8>* q) const {
   return Evaluate(MakeTarget(X_WT), q7, q_near, -1, q);
 }
 
 bool SemiAnalyticIk::HasSolution(const Eigen::Isometry3d& X_WT) const {
+  if (ProvablyUnreachable(X_WT)) return false;
   const Target t = MakeTarget(X_WT);
   const int n = options_.sweep_samples;
   const int k0 = std::clamp(hint_.load(std::memory_order_relaxed), 0, n - 1);
@@ -302,6 +330,7 @@ void SemiAnalyticIk::Refine(const Target& t, int b, double a, double c, const Jo
 
 std::optional<JointVector> SemiAnalyticIk::SolveClosest(const Eigen::Isometry3d& X_WT,
                                                         const JointVector& q_near) const {
+  if (ProvablyUnreachable(X_WT)) return std::nullopt;
   const Target t = MakeTarget(X_WT);
   // The two best (joint-7 angle, branch) points, by |q - q_near|^2.
   struct Point {
@@ -311,26 +340,35 @@ std::optional<JointVector> SemiAnalyticIk::SolveClosest(const Eigen::Isometry3d&
   };
   std::array<Point, 2> top;
   std::array<JointVector, 8> q;
+  // The second point must lie in another basin: another branch, or two grid steps away (a
+  // neighbour of the best point on its branch refines to the same minimum).
+  double separation = 0;
   const auto visit = [&](double q7) {
     const int mask = Evaluate(t, q7, q_near, -1, &q);
     for (int b = 0; b < 8; ++b) {
       if ((mask >> b & 1) == 0) continue;
       const double f = (q[b] - q_near).squaredNorm();
+      if (f >= top[1].cost) continue;
+      const auto same_basin = [&](const Point& p) {
+        return p.branch == b && std::abs(p.q[6] - q7) < separation;
+      };
       if (f < top[0].cost) {
-        top[1] = top[0];
+        if (!same_basin(top[0])) top[1] = top[0];
         top[0] = {f, b, q[b]};
-      } else if (f < top[1].cost && (top[0].branch != b || top[0].q[6] != q7)) {
+      } else if (!same_basin(top[0])) {
         top[1] = {f, b, q[b]};
       }
     }
   };
+  int n = options_.closest_samples;
+  separation = 2.5 * (hi_[6] - lo_[6]) / (n - 1);
   visit(std::clamp(q_near[6], lo_[6], hi_[6]));
   // q_near is a solution (to rounding): nothing is closer.
   if (top[0].cost < 1e-20) return top[0].q;
-  int n = options_.closest_samples;
   for (int k = 0; k < n; ++k) visit(Sample(k, n));
   if (top[0].branch < 0) {
     n = options_.sweep_samples;
+    separation = 2.5 * (hi_[6] - lo_[6]) / (n - 1);
     for (int k = 0; k < n; ++k) visit(Sample(k, n));
     if (top[0].branch < 0) return std::nullopt;
   }
@@ -341,8 +379,8 @@ std::optional<JointVector> SemiAnalyticIk::SolveClosest(const Eigen::Isometry3d&
     if (p.branch < 0) continue;
     JointVector local = p.q;
     double local_cost = p.cost;
-    Refine(t, p.branch, std::max(lo_[6], p.q[6] - h), std::min(hi_[6], p.q[6] + h), q_near,
-           &local, &local_cost);
+    Refine(t, p.branch, std::max(lo_[6], p.q[6] - h), std::min(hi_[6], p.q[6] + h), q_near, &local,
+           &local_cost);
     if (local_cost < best_cost) {
       best_cost = local_cost;
       best = local;

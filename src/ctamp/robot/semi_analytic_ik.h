@@ -29,8 +29,8 @@ namespace ctamp {
 /// world frame at q = 0: X_WT(q) = E_1(q_1) ... E_7(q_7) X_WT0, E_i(θ) the rotation by θ about
 /// the line through p[i] with direction w[i].
 struct SemiAnalyticGeometry {
-  std::array<Eigen::Vector3d, kArmDofs> p;  ///< a point of each joint axis
-  std::array<Eigen::Vector3d, kArmDofs> w;  ///< each joint axis, unit
+  std::array<Eigen::Vector3d, kArmDofs> p;                  ///< a point of each joint axis
+  std::array<Eigen::Vector3d, kArmDofs> w;                  ///< each joint axis, unit
   Eigen::Isometry3d X_WT0 = Eigen::Isometry3d::Identity();  ///< the TCP at q = 0
   Eigen::Vector3d S = Eigen::Vector3d::Zero();  ///< where axes 1, 2 and 3 meet (the shoulder)
   Eigen::Vector3d W = Eigen::Vector3d::Zero();  ///< where axes 5 and 6 meet
@@ -51,9 +51,9 @@ struct SemiAnalyticIkOptions {
   /// included); HasSolution is exact up to feasible joint-7 arcs narrower than their spacing.
   int sweep_samples = 96;
   /// Joint-7 angles of the closest-solution search's first grid (besides q_near's own).
-  int closest_samples = 24;
+  int closest_samples = 16;
   /// Golden-section steps that refine the best grid points.
-  int refine_steps = 24;
+  int refine_steps = 16;
   /// Joint-7 angles of AlternativeSolutions's grid.
   int alternative_samples = 24;
   /// @throws InputError for a count below 2 (sweep, closest, alternatives) or below 0.
@@ -74,7 +74,8 @@ class SemiAnalyticIk final : public IkSolver {
 
   bool HasSolution(const Eigen::Isometry3d& X_WT) const override;
   /// The solution nearest q_near on a joint-7 grid (q_near's own angle first: exact whenever
-  /// q_near is a solution), the best two refined by golden-section search along their branch;
+  /// q_near is a solution), the best points of two basins (another branch, or 2.5 grid steps
+  /// apart) refined by golden-section search along their branch;
   /// when the grid finds none, the sweep's samples, so that it succeeds whenever HasSolution
   /// does.
   std::optional<JointVector> SolveClosest(const Eigen::Isometry3d& X_WT,
@@ -95,7 +96,15 @@ class SemiAnalyticIk final : public IkSolver {
   int SolutionsAt(const Eigen::Isometry3d& X_WT, double q7, const JointVector& q_near,
                   std::array<JointVector, 8>* q) const;
 
+  /// True when no joint-7 angle within its limits puts |S W| within ShoulderWristRange: a
+  /// proof that X_WT has no solution (exact, no sampling). HasSolution and SolveClosest test it
+  /// first.
+  bool ProvablyUnreachable(const Eigen::Isometry3d& X_WT) const;
+
   const SemiAnalyticGeometry& geometry() const { return g_; }
+  /// The range of |S W| (metres) over joint 4's limits: a necessary condition for IK, since
+  /// joints 1-3 turn about S and 5-6 about W.
+  std::pair<double, double> ShoulderWristRange() const;
 
  private:
   struct Target;
@@ -116,8 +125,10 @@ class SemiAnalyticIk final : public IkSolver {
   // Subproblem 3 of the elbow: W relative to axis 4 and S relative to axis 4, projected.
   Eigen::Vector3d u4_, v4_;
   double along4_ = 0, theta0_4_ = 0, u4v4_ = 0;
-  double d2_min_ = 0, d2_max_ = 0;  // |SW|^2 over joint 4's limits
-  Eigen::Vector3d c3_, n3_;         // a point on axis 3 besides S; a unit normal of axis 3
+  double d2_min_ = 0, d2_max_ = 0;    // |SW|^2 over joint 4's limits
+  Eigen::Vector3d c3_, n3_;           // axis 3's direction; a unit normal of axis 3
+  Eigen::Vector3d C7_;                // the foot of W on axis 7 at q = 0
+  double r7_ = 0;                     // |W C7|
   mutable std::atomic<int> hint_{0};  // sweep sample of the last success
 };
 

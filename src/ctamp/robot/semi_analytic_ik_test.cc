@@ -12,9 +12,9 @@ namespace ctamp {
 namespace {
 
 const RobotModel& Panda() {
-  static const RobotModel robot = RobotModel::Load(
-      DataDir() / "robots" / "panda_dual" / "panda_dual.urdf",
-      DataDir() / "robots" / "panda_dual" / "panda_dual.profile.yaml");
+  static const RobotModel robot =
+      RobotModel::Load(DataDir() / "robots" / "panda_dual" / "panda_dual.urdf",
+                       DataDir() / "robots" / "panda_dual" / "panda_dual.profile.yaml");
   return robot;
 }
 
@@ -98,10 +98,66 @@ TEST(SemiAnalyticIkTest, FindsSolutionsOfRandomReachablePoses) {
   }
 }
 
+// The closest solution to mid-range (as `robot check` asks) is mostly as close as the best of a
+// dense joint-7 sampling (about 9 in 10); the others lie in basins the 16-point grid misses.
+TEST(SemiAnalyticIkTest, ClosestSolutionMatchesADenseSearch) {
+  const SemiAnalyticIk ik(Panda(), Arm::kLeft, *DetectSemiAnalyticGeometry(Panda(), Arm::kLeft));
+  const ArmChain& chain = Panda().arm(Arm::kLeft);
+  std::mt19937 rng(17);
+  int compared = 0, as_good = 0;
+  for (int k = 0; k < 150; ++k) {
+    const Eigen::Isometry3d X = Panda().TcpPose(Arm::kLeft, chain.RandomWithinLimits(&rng));
+    const JointVector q_near = 0.5 * (chain.LowerLimits() + chain.UpperLimits());
+    double dense = 1e9;
+    std::array<JointVector, 8> s;
+    constexpr int kDense = 3000;
+    for (int i = 0; i < kDense; ++i) {
+      const double q7 = chain.joints[6].lower +
+                        (chain.joints[6].upper - chain.joints[6].lower) * i / (kDense - 1);
+      const int mask = ik.SolutionsAt(X, q7, q_near, &s);
+      for (int b = 0; b < 8; ++b) {
+        if (mask >> b & 1) dense = std::min(dense, (s[b] - q_near).norm());
+      }
+    }
+    const std::optional<JointVector> q = ik.SolveClosest(X, q_near);
+    if (dense == 1e9) continue;
+    ASSERT_TRUE(q.has_value()) << k;
+    ++compared;
+    as_good += (*q - q_near).norm() <= dense + 1e-3;
+  }
+  EXPECT_GT(compared, 140);
+  EXPECT_GE(as_good, compared * 85 / 100);
+}
+
+// The exact rejection never rejects a pose that has a solution, and rejects poses far away.
+TEST(SemiAnalyticIkTest, ProvablyUnreachableIsANecessaryCondition) {
+  for (Arm a : kBothArms) {
+    const SemiAnalyticIk ik(Panda(), a, *DetectSemiAnalyticGeometry(Panda(), a));
+    std::mt19937 rng(23);
+    for (int k = 0; k < 2000; ++k) {
+      const Eigen::Isometry3d X = Panda().TcpPose(a, Panda().arm(a).RandomWithinLimits(&rng));
+      ASSERT_FALSE(ik.ProvablyUnreachable(X)) << k;
+    }
+    std::uniform_real_distribution<double> u(-1, 1);
+    int proven = 0;
+    for (int k = 0; k < 2000; ++k) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())
+                       .toRotationMatrix();
+      X.translation() = ik.geometry().S + 1.1 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      if (!ik.ProvablyUnreachable(X)) continue;
+      ++proven;
+      EXPECT_FALSE(ik.HasSolution(X));
+    }
+    EXPECT_GT(proven, 500);
+  }
+}
+
 TEST(SemiAnalyticIkTest, RejectsPosesOutOfReach) {
   const SemiAnalyticIk ik(Panda(), Arm::kLeft, *DetectSemiAnalyticGeometry(Panda(), Arm::kLeft));
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Panda().ArmBasePose(Arm::kLeft).translation() + Eigen::Vector3d(1.2, 0, 0.3);
+  EXPECT_TRUE(ik.ProvablyUnreachable(far));
   EXPECT_FALSE(ik.HasSolution(far));
   EXPECT_FALSE(ik.SolveClosest(far, JointVector::Zero()).has_value());
 }
