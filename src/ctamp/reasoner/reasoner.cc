@@ -26,11 +26,20 @@ std::unique_ptr<RobotSetup> LoadRobotSetup(const RobotFiles& files,
   return setup;
 }
 
+JointVector StartConfiguration(const RobotModel& robot, const Scene& scene, Arm arm) {
+  const JointVector& q = scene.initial_q[Index(arm)];
+  const ArmChain& chain = robot.arm(arm);
+  if (q.isZero(0) && !chain.WithinLimits(q)) {
+    return q.cwiseMax(chain.LowerLimits()).cwiseMin(chain.UpperLimits());
+  }
+  return q;
+}
+
 void FillArmData(const RobotModel& robot, const Scene& scene, SearchProblem* problem) {
   for (Arm arm : kBothArms) {
     const int a = Index(arm);
-    problem->q_start[a] = scene.initial_q[a];
-    problem->q_home[a] = scene.initial_q[a];
+    problem->q_start[a] = StartConfiguration(robot, scene, arm);
+    problem->q_home[a] = problem->q_start[a];
     problem->lower[a] = robot.arm(arm).LowerLimits();
     problem->upper[a] = robot.arm(arm).UpperLimits();
   }

@@ -103,8 +103,14 @@ void RequireCollisionFreeInitialState(const FclCollisionWorld& world, const Scen
 /// The same with a collision world built for the check (default FclWorldOptions).
 void RequireCollisionFreeInitialState(const RobotModel& robot, const Scene& scene);
 
-/// The search problem's arm data from a robot and a scene: start = home = the scene's initial
-/// configuration, joint limits from the robot.
+/// The arm's start configuration in `scene`: its initial_q, except that an arm the scene leaves
+/// at zero (the format's default) where zero lies outside the joint limits starts at zero
+/// clamped into them (a Panda's joint 4 lies within [-3.07, -0.07]).
+JointVector StartConfiguration(const RobotModel& robot, const Scene& scene, Arm arm);
+
+/// The search problem's arm data from a robot and a scene: start = home = StartConfiguration,
+/// joint limits from the robot.
+
 void FillArmData(const RobotModel& robot, const Scene& scene, SearchProblem* problem);
 
 }  // namespace ctamp
