@@ -1,5 +1,6 @@
 <?xml version="1.0"?>
-<!-- Test robot: two 7-DoF arms with shoulder and elbow offsets (not SRS). -->
+<!-- Test robot: two 7-DoF arms with shoulder and elbow offsets: neither SRS nor Panda-like
+     (axis 3 misses the point where axes 1 and 2 meet), so they get the numeric IK. -->
 <robot name="offset_arms">
   <link name="base">
     <collision><origin xyz="0 0 0.5"/><geometry><cylinder radius="0.15" length="1.0"/></geometry></collision>
@@ -34,7 +35,7 @@
   <joint name="left_joint3" type="revolute">
     <parent link="left_link2"/>
     <child link="left_link3"/>
-    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <origin xyz="0.03 0 0.1" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.9" upper="2.9" effort="10" velocity="1"/>
   </joint>
@@ -128,7 +129,7 @@
   <joint name="right_joint3" type="revolute">
     <parent link="right_link2"/>
     <child link="right_link3"/>
-    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <origin xyz="0.03 0 0.1" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.9" upper="2.9" effort="10" velocity="1"/>
   </joint>
