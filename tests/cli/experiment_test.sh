@@ -29,7 +29,8 @@ import csv, json, sys
 d, name = sys.argv[1], sys.argv[2]
 rows = list(csv.DictReader(open(d + "/runs.csv")))
 assert list(rows[0].keys()) == ["run", "seed", "algorithm", "outcome", "configs", "samples",
-    "time_s", "overhead_s", "filter_time_s", "path_time_s", "ik_calls", "collision_checks"], rows[0]
+    "time_s", "overhead_s", "filter_time_s", "path_time_s", "ik_calls", "collision_checks",
+    "cpu_time_s"], rows[0]
 assert [(r["run"], r["algorithm"]) for r in rows] == [("0", "dfs"), ("0", "saf"), ("1", "dfs"), ("1", "saf")]
 assert all(r["outcome"] in ("solved", "rejected", "cutoff", "timeout") for r in rows)
 assert all(int(r["configs"]) <= 40 and float(r["time_s"]) >= 0 for r in rows)
@@ -75,7 +76,8 @@ same_but_times() {  # same_but_times DIR DIR
   python3 - "$1" "$2" <<'PY'
 import json, sys
 times = {"wall_time_s", "time_s", "overhead_s_mean", "solved_time_s_mean", "rejected_time_s_mean",
-         "time_ratio_dfs_over_saf", "median_time_ratio_dfs_over_saf"}
+         "time_ratio_dfs_over_saf", "median_time_ratio_dfs_over_saf", "cpu_time_s",
+         "cpu_time_ratio_dfs_over_saf", "median_cpu_time_ratio_dfs_over_saf"}
 def strip(j):
     if isinstance(j, dict):
         return {k: strip(v) for k, v in j.items() if k not in times}

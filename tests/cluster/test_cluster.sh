@@ -125,9 +125,10 @@ same_experiment() {
   python3 - "$1" "$2" <<'PY'
 import csv, json, sys
 a, b = sys.argv[1:3]
-timing_cols = {"time_s", "overhead_s", "filter_time_s", "path_time_s"}
+timing_cols = {"time_s", "overhead_s", "filter_time_s", "path_time_s", "cpu_time_s"}
 timing_keys = {"wall_time_s", "time_s", "overhead_s_mean", "solved_time_s_mean",
-               "rejected_time_s_mean", "time_ratio_dfs_over_saf", "median_time_ratio_dfs_over_saf"}
+               "rejected_time_s_mean", "time_ratio_dfs_over_saf", "median_time_ratio_dfs_over_saf",
+               "cpu_time_s", "cpu_time_ratio_dfs_over_saf", "median_cpu_time_ratio_dfs_over_saf"}
 def rows(d):
     with open(f"{d}/runs.csv") as f:
         r = list(csv.DictReader(f))

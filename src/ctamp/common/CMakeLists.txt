@@ -7,7 +7,7 @@ add_custom_target(ctamp_build_commit
   BYPRODUCTS ${CTAMP_BUILD_COMMIT_CC}
   COMMENT "" VERBATIM)
 ctamp_module(NAME common
-  SOURCES error.cc progress.cc data_dir.cc interrupt.cc atomic_file.cc shard.cc
+  SOURCES error.cc progress.cc data_dir.cc interrupt.cc atomic_file.cc shard.cc cpu_time.cc
           ${CTAMP_BUILD_COMMIT_CC}
   DEPS Threads::Threads)
 add_dependencies(ctamp_common ctamp_build_commit)

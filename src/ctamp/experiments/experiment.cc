@@ -198,13 +198,14 @@ bool SameSolution(const RunRecord& a, const RunRecord& b) {
 std::string RunsCsv(const ExperimentResult& result) {
   std::string out =
       "run,seed,algorithm,outcome,configs,samples,time_s,overhead_s,filter_time_s,"
-      "path_time_s,ik_calls,collision_checks\n";
+      "path_time_s,ik_calls,collision_checks,cpu_time_s\n";
   for (const RunRecord& r : result.records) {
     const SearchSummary& s = r.summary;
     out +=
-        fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{}\n", r.run, r.seed,
+        fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{:.6f}\n", r.run, r.seed,
                     ToString(r.algorithm), ToString(s.outcome), s.configs, s.samples, s.time_s,
-                    s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls, s.collision_checks);
+                    s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls, s.collision_checks,
+                    s.cpu_time_s);
   }
   return out;
 }
@@ -277,7 +278,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   for (const RunRecord& r : result.records) by[r.algorithm].push_back(&r);
   nlohmann::json algos = nlohmann::json::object();
   for (const Algorithm a : o.algorithms) {
-    std::vector<double> configs, times, overheads, solved_times, rejected_times;
+    std::vector<double> configs, times, cpu_times, overheads, solved_times, rejected_times;
     std::vector<double> filter_calls, filters_skipped, backjumped, collision_checks;
     nlohmann::json outcomes = {
         {"solved", 0}, {"rejected", 0}, {"cutoff", 0}, {"timeout", 0}, {"interrupted", 0}};
@@ -286,6 +287,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
       const SearchSummary& s = r->summary;
       configs.push_back(s.configs);
       times.push_back(s.time_s);
+      cpu_times.push_back(s.cpu_time_s);
       overheads.push_back(s.overhead_s);
       filter_calls.push_back(s.filter_calls);
       filters_skipped.push_back(s.filters_skipped);
@@ -302,6 +304,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
     algos[std::string(ToString(a))] = {
         {"configs", Stats(configs)},
         {"time_s", Stats(times)},
+        {"cpu_time_s", Stats(cpu_times)},
         {"overhead_s_mean", Mean(overheads)},
         {"filter_calls_mean", Mean(filter_calls)},
         {"filters_skipped_mean", Mean(filters_skipped)},
@@ -357,6 +360,11 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
     const double saf_configs = algos[name]["configs"]["mean"].get<double>();
     const double dfs_time = algos["dfs"]["time_s"]["mean"].get<double>();
     const double saf_time = algos[name]["time_s"]["mean"].get<double>();
+    // DFS's statistic `key` of `what` over the other algorithm's, 0 when that one is 0.
+    const auto ratio = [&](const char* what, const char* key) {
+      const double o = algos[name][what][key].get<double>();
+      return o > 0 ? algos["dfs"][what][key].get<double>() / o : 0.0;
+    };
     j[other == Algorithm::kSaf ? "comparison" : "comparison_saf_paper"] = {
         {"false_rejections", false_rejections},
         {"false_rejection_runs", false_rejection_runs},
@@ -371,10 +379,9 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
         {"saf_fewer_configs", saf_fewer},
         {"configs_ratio_dfs_over_saf", saf_configs > 0 ? dfs_configs / saf_configs : 0.0},
         {"time_ratio_dfs_over_saf", saf_time > 0 ? dfs_time / saf_time : 0.0},
-        {"median_time_ratio_dfs_over_saf", algos[name]["time_s"]["median"].get<double>() > 0
-                                               ? algos["dfs"]["time_s"]["median"].get<double>() /
-                                                     algos[name]["time_s"]["median"].get<double>()
-                                               : 0.0}};
+        {"median_time_ratio_dfs_over_saf", ratio("time_s", "median")},
+        {"cpu_time_ratio_dfs_over_saf", ratio("cpu_time_s", "mean")},
+        {"median_cpu_time_ratio_dfs_over_saf", ratio("cpu_time_s", "median")}};
   }
   return j;
 }

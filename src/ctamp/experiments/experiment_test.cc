@@ -143,11 +143,11 @@ TEST_P(ExperimentRunTest, WritesWellFormedCsvAndSummaryWithoutFalseRejections) {
   std::getline(in, line);
   EXPECT_EQ(line,
             "run,seed,algorithm,outcome,configs,samples,time_s,overhead_s,filter_time_s,"
-            "path_time_s,ik_calls,collision_checks");
+            "path_time_s,ik_calls,collision_checks,cpu_time_s");
   int rows = 0;
   while (std::getline(in, line)) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 11) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 12) << line;
   }
   EXPECT_EQ(rows, 4);
   const nlohmann::json j = SummaryJson(r);

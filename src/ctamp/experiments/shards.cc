@@ -142,6 +142,7 @@ json RecordJson(const RunRecord& r) {
           {"overhead_s", s.overhead_s},
           {"filter_time_s", s.filter_time_s},
           {"path_time_s", s.path_time_s},
+          {"cpu_time_s", s.cpu_time_s},
           {"instances", r.instances},
           {"configurations", configurations},
           {"unreachable_object", r.unreachable_object}};
@@ -177,6 +178,7 @@ RunRecord RecordFromJson(const json& j) {
   s.overhead_s = j.at("overhead_s").get<double>();
   s.filter_time_s = j.at("filter_time_s").get<double>();
   s.path_time_s = j.at("path_time_s").get<double>();
+  s.cpu_time_s = j.at("cpu_time_s").get<double>();
   r.instances = j.at("instances").get<std::vector<int>>();
   for (const json& q : j.at("configurations")) {
     const std::vector<double> v = q.get<std::vector<double>>();

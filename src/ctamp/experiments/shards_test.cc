@@ -39,6 +39,7 @@ ExperimentResult WholeResult(int runs) {
       s.overhead_s = a == Algorithm::kSaf ? 0.0003 * run : 0;
       s.filter_time_s = s.overhead_s / 3;
       s.path_time_s = 0.1 / (run + 1);
+      s.cpu_time_s = 0.9 * s.time_s;
       if (s.outcome == SearchOutcome::kSolved) {
         rec.instances = {run, run + 1, 2};
         for (int i = 0; i < 3; ++i) {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "ctamp/common/cpu_time.h"
 #include "ctamp/common/error.h"
 #include "ctamp/filter/filter.h"
 
@@ -54,11 +55,14 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
 
   SolveReport report;
   ConstraintNetwork network;
+  double network_cpu_s = 0;
   const bool saf = UsesNetwork(options.search.algorithm);
   if (saf) {
     const Clock::time_point start = Clock::now();
+    const double start_cpu_s = ThreadCpuSeconds();
     network = BuildNetwork(scene, sequence, options.network);
     report.network_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    network_cpu_s = ThreadCpuSeconds() - start_cpu_s;
     report.num_variables = static_cast<int>(network.variables.size());
     report.num_constraints = CountPaperRows(network);
     problem.network = &network;
@@ -75,6 +79,7 @@ SolveReport SolveSequence(const RobotSetup& setup, const Scene& scene, const Seq
   SearchSummary& summary = report.result.summary;
   summary.overhead_s += report.network_time_s;
   summary.time_s += report.network_time_s;
+  summary.cpu_time_s += network_cpu_s;
   if (saf && options.explain_rejection && summary.outcome == SearchOutcome::kRejected &&
       summary.samples == 0) {
     const Culprit culprit =

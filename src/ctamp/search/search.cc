@@ -8,6 +8,7 @@
 #include <numbers>
 #include <utility>
 
+#include "ctamp/common/cpu_time.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
 #include "ctamp/geometry/hybrid_pose.h"
@@ -98,7 +99,8 @@ class SearchRun {
         finals_(ResolveFinalAngles(*problem.scene, *problem.sequence)),
         last_assigning_(LastAssigningAction()),
         filter_below_(-1),
-        start_(Clock::now()) {
+        start_(Clock::now()),
+        start_cpu_s_(ThreadCpuSeconds()) {
     if (options_.time_limit_s > 0) {
       deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(options_.time_limit_s));
@@ -152,6 +154,7 @@ class SearchRun {
       }
     }
     summary_.time_s = SecondsSince(start_);
+    summary_.cpu_time_s = ThreadCpuSeconds() - start_cpu_s_;
     if (solved && options_.smooth) Smooth();
     result.summary = summary_;
     if (solved) result.steps = std::move(steps_);
@@ -691,6 +694,7 @@ class SearchRun {
   // actions up to it are filtered.
   int filter_below_;
   const Clock::time_point start_;
+  const double start_cpu_s_;
   Clock::time_point deadline_ = Clock::time_point::max();
   Stop stop_ = Stop::kNone;
   SearchSummary summary_;

@@ -187,6 +187,9 @@ struct SearchSummary {
   /// filtering during search, IK, collision checks, path planning.
   double time_s = 0;
   double overhead_s = 0;
+  /// CPU seconds of the search's thread over what time_s covers (ThreadCpuSeconds): on a
+  /// machine shared with other work it leaves out the time the thread waited for a core.
+  double cpu_time_s = 0;
   double filter_time_s = 0;
   double ik_time_s = 0;
   double collision_time_s = 0;

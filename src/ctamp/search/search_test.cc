@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <numbers>
 #include <random>
 #include <set>
+#include <thread>
 
 #include "ctamp/constraints/build_network.h"
 #include "ctamp/geometry/hybrid_pose.h"
@@ -158,6 +160,30 @@ TEST(SearchTest, SolvesWithoutBacktrackingWhenEverythingSucceeds) {
   EXPECT_EQ(result.summary.backtracks, 0);
   ASSERT_EQ(result.steps.size(), 2u);
   EXPECT_EQ(f.planner.calls(), 2u);
+}
+
+TEST(SearchTest, ReportsTheCpuTimeOfItsThreadWithoutTheTimeItWaits) {
+  // Each path request waits 20 ms without using the CPU, as a thread does that waits for a
+  // core on a loaded machine: wall time counts it, CPU time does not.
+  constexpr double kWaitS = 0.02;
+  Fixture f(kPickPlace, {}, {}, [](const PathRequest&) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(kWaitS));
+    return PathStatus::kSolved;
+  });
+  for (const Algorithm a : {Algorithm::kDfs, Algorithm::kSaf}) {
+    SearchOptions options = DfsOptions(3, 4);
+    options.algorithm = a;
+    const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+    const FakeBounds bounds;
+    f.problem.network = &network;
+    f.problem.bounds = &bounds;
+    const SearchResult result = Search(f.problem, options);
+    ASSERT_EQ(result.summary.outcome, SearchOutcome::kSolved) << ToString(a);
+    ASSERT_EQ(result.summary.configs, 2);
+    EXPECT_GT(result.summary.cpu_time_s, 0) << ToString(a);
+    EXPECT_LE(result.summary.cpu_time_s, result.summary.time_s - 2 * kWaitS * 0.9)
+        << ToString(a);
+  }
 }
 
 TEST(SearchTest, TheGraspIsRigidFromPickToPlace) {
