@@ -60,7 +60,7 @@ diff <(strip "$tmp/stacking/runs.csv") <(strip "$tmp/stacking-1/runs.csv") >/dev
 expect_exit 0 experiment stacking --out "$tmp/stacking-seeded" "${small[@]}" --seeded-order --ik-alternatives 4 --no-lookahead --no-plot
 check_dir "$tmp/stacking-seeded" stacking
 json_check "$tmp/stacking-seeded/summary.json" "j['shuffle_instances'] is True and j['ik_alternatives'] == 4 and j['lookahead'] is False"
-json_check "$tmp/stacking/summary.json" "j['shuffle_instances'] is False and j['ik_alternatives'] == 8 and j['lookahead'] is True and j['backjump'] is True and j['lazy_domain_list'] is False"
+json_check "$tmp/stacking/summary.json" "j['shuffle_instances'] is False and j['ik_alternatives'] == 8 and j['lookahead'] is True and j['backjump'] is True and j['lazy_domain_list'] is False and j['linearize_memory'] is True"
 expect_exit 2 experiment stacking --out "$tmp/x" --ik-alternatives -1
 
 # Shards (docs/cluster.md): the two shards of the stacking runs merge into the rows, instances

@@ -76,6 +76,10 @@ void AddSearchOptions(CLI::App* sub, SearchOptions* options) {
   sub->add_flag_callback(
       "--no-backjump", [options] { options->backjump = false; },
       "saf: chronological backtracking instead of culprit-directed backjumping");
+  sub->add_flag_callback(
+      "--no-linearize-memory", [options] { options->linearize_memory = false; },
+      "saf: linearise the kinematic maps anew at every request instead of answering repeated "
+      "ones from memory");
 }
 
 Arm ParseArmOption(const std::string& text) {

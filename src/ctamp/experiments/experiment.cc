@@ -201,11 +201,10 @@ std::string RunsCsv(const ExperimentResult& result) {
       "path_time_s,ik_calls,collision_checks,cpu_time_s\n";
   for (const RunRecord& r : result.records) {
     const SearchSummary& s = r.summary;
-    out +=
-        fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{:.6f}\n", r.run, r.seed,
-                    ToString(r.algorithm), ToString(s.outcome), s.configs, s.samples, s.time_s,
-                    s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls, s.collision_checks,
-                    s.cpu_time_s);
+    out += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{:.6f}\n", r.run,
+                       r.seed, ToString(r.algorithm), ToString(s.outcome), s.configs, s.samples,
+                       s.time_s, s.overhead_s, s.filter_time_s, s.path_time_s, s.ik_calls,
+                       s.collision_checks, s.cpu_time_s);
   }
   return out;
 }
@@ -265,6 +264,7 @@ nlohmann::json SummaryJson(const ExperimentResult& result) {
   j["adaptive_filter"] = o.search.adaptive_filter;
   j["lazy_domain_list"] = o.search.lazy_domain_list;
   j["backjump"] = o.search.backjump;
+  j["linearize_memory"] = o.search.linearize_memory;
   j["shuffle_instances"] = o.shuffle_instances;
   j["wall_time_s"] = result.wall_time_s;
   j["samples_per_action"] = {{"pick", o.search.pick_samples},

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <utility>
 
@@ -12,6 +13,7 @@
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
 #include "ctamp/geometry/hybrid_pose.h"
+#include "ctamp/kinmap/memoized_bounds.h"
 #include "ctamp/search/instances.h"
 
 namespace ctamp {
@@ -96,6 +98,9 @@ class SearchRun {
         adaptive_(improved_ && options.adaptive_filter),
         backjump_(improved_ && options.backjump),
         lazy_(improved_ && options.lazy_domain_list),
+        memo_(problem.bounds != nullptr && improved_ && options.linearize_memory
+                  ? std::make_unique<MemoizedBounds>(*problem.bounds)
+                  : nullptr),
         finals_(ResolveFinalAngles(*problem.scene, *problem.sequence)),
         last_assigning_(LastAssigningAction()),
         filter_below_(-1),
@@ -165,6 +170,8 @@ class SearchRun {
   enum class Stop { kNone, kCutoff, kTimeout, kInterrupted };
 
   FilterCache* Cache() { return options_.filter_cache ? &filter_cache_ : nullptr; }
+  // The maps' linear bounds, through the memory of this search when linearize_memory is on.
+  const KinematicBounds& Bounds() const { return memo_ ? *memo_ : *problem_.bounds; }
 
   // §VIII-B: each raw path of the solution is shortcut in the world it was planned in.
   void Smooth() {
@@ -289,8 +296,7 @@ class SearchRun {
   // FilterDomainList (Alg. 3), or with lazy_domain_list only until a domain stays consistent.
   FilterSummary FilterList(DomainList* domains) {
     if (!lazy_) {
-      return FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, domains,
-                              Cache());
+      return FilterDomainList(*problem_.network, Bounds(), options_.filter, domains, Cache());
     }
     FilterSummary total;
     total.status = FilterSummary::Status::kInconsistent;
@@ -298,7 +304,7 @@ class SearchRun {
     for (std::size_t i = 0; i < domains->size(); ++i) {
       Domain& d = (*domains)[i];
       const FilterSummary one =
-          FilterDomain(*problem_.network, *problem_.bounds, options_.filter, &d, Cache());
+          FilterDomain(*problem_.network, Bounds(), options_.filter, &d, Cache());
       total.lp_solves += one.lp_solves;
       if (!one.consistent()) continue;
       // Keep this one filtered and every later one as it was.
@@ -688,6 +694,7 @@ class SearchRun {
   const bool adaptive_;
   const bool backjump_;
   const bool lazy_;
+  const std::unique_ptr<MemoizedBounds> memo_;
   const FinalAngles finals_;
   const int last_assigning_;
   // Adaptive filtering: the deepest action the search has backtracked out of; assignments of

@@ -3,9 +3,9 @@
 // Geometric backtrack search (§VI-B): plain depth-first search (DFS, the paper's baseline),
 // SearchAndFilter exactly as the paper's Algorithm 2 (saf-paper: the domain check of each
 // sampled instance and FilterDomainList after assigning it), and our SAF, Algorithm 2 with
-// five improvements that each have a switch (docs/search.md): the look-ahead, filtering after
-// the geometric tests, adaptive filtering, the lazy domain list and culprit-directed
-// backjumping. All share one
+// six improvements that each have a switch (docs/search.md): the look-ahead, filtering after
+// the geometric tests, adaptive filtering, the lazy domain list, culprit-directed
+// backjumping and the memory of the maps' linearisations. All share one
 // implementation and the same IK choice, so that the differences measured come from the
 // search alone (§VIII-B).
 
@@ -34,7 +34,7 @@ namespace ctamp {
 
 /// Which search: DFS; the paper's Algorithm 2 exactly; Algorithm 2 with our improvements
 /// (SearchOptions::lookahead, filter_after_checks, adaptive_filter, lazy_domain_list,
-/// backjump).
+/// backjump, linearize_memory).
 enum class Algorithm { kDfs, kSafPaper, kSaf };
 /// "dfs", "saf-paper" or "saf".
 std::string_view ToString(Algorithm a);
@@ -131,6 +131,12 @@ struct SearchOptions {
   /// object or the grasp its pose, set the arm's configuration), not to the previous one.
   /// Complete: it skips only choices that cannot lead to a solution.
   bool backjump = true;
+  /// SAF only, ours: answer a Linearize of the kinematic maps that this search asked before
+  /// from memory (MemoizedBounds): the initial filtering linearises each kinematic constraint
+  /// once per domain on the same boxes, and each filtering during the search re-linearises
+  /// the constraints whose boxes the last assignment did not change. Same bounds bit for bit,
+  /// so the same search; time only.
+  bool linearize_memory = true;
   /// Options of FilterDomainList at every step (SAF only).
   FilterOptions filter;
   /// Let each filtering skip the LP components an earlier one of this search left at their

@@ -166,7 +166,7 @@ TEST(SearchTest, ReportsTheCpuTimeOfItsThreadWithoutTheTimeItWaits) {
   // Each path request waits 20 ms without using the CPU, as a thread does that waits for a
   // core on a loaded machine: wall time counts it, CPU time does not.
   constexpr double kWaitS = 0.02;
-  Fixture f(kPickPlace, {}, {}, [](const PathRequest&) {
+  Fixture f(kPickPlace, {}, {}, [=](const PathRequest&) {
     std::this_thread::sleep_for(std::chrono::duration<double>(kWaitS));
     return PathStatus::kSolved;
   });
@@ -181,8 +181,7 @@ TEST(SearchTest, ReportsTheCpuTimeOfItsThreadWithoutTheTimeItWaits) {
     ASSERT_EQ(result.summary.outcome, SearchOutcome::kSolved) << ToString(a);
     ASSERT_EQ(result.summary.configs, 2);
     EXPECT_GT(result.summary.cpu_time_s, 0) << ToString(a);
-    EXPECT_LE(result.summary.cpu_time_s, result.summary.time_s - 2 * kWaitS * 0.9)
-        << ToString(a);
+    EXPECT_LE(result.summary.cpu_time_s, result.summary.time_s - 2 * kWaitS * 0.9) << ToString(a);
   }
 }
 
@@ -456,6 +455,52 @@ TEST(SearchTest, SafPrunesAPlacementThatMakesTheRestInfeasible) {
   EXPECT_GE(saf.steps[1].after.X_WO[1].translation().y(), 0.1 - 0.011);
 }
 
+// The memory of Linearize answers: the same search (the same bounds bit for bit), with fewer
+// requests reaching the maps.
+TEST(SearchTest, TheLinearizeMemoryAnswersRepeatedRequestsWithoutChangingTheSearch) {
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "place left_hand top table Oz1 cup2\n"
+      "move_away left_hand\n"
+      "pick right_hand top Oz1 cup2\n");
+  const FakeIk right_ik([](const Eigen::Isometry3d& X) { return X.translation().y() >= 0.1; });
+  f.problem.ik[Index(Arm::kRight)] = &right_ik;
+  class CountingBounds final : public KinematicBounds {
+   public:
+    LinearBounds Linearize(Arm arm, std::string_view pair, const Box3& box) const override {
+      ++calls;
+      return reach.Linearize(arm, pair, box);
+    }
+    FakeBounds reach{
+        [](Arm arm, const Box3& box) { return arm == Arm::kLeft || box.hi.y() >= 0.1; }};
+    mutable int calls = 0;
+  } bounds;
+  const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
+  f.problem.network = &network;
+  f.problem.bounds = &bounds;
+  SearchOptions options = DfsOptions(3, 40);
+  options.algorithm = Algorithm::kSaf;
+  options.adaptive_filter = false;  // filter every assignment: many requests
+  options.linearize_memory = false;
+  const SearchResult fresh = Search(f.problem, options);
+  const int fresh_calls = bounds.calls;
+  bounds.calls = 0;
+  options.linearize_memory = true;
+  const SearchResult remembered = Search(f.problem, options);
+  ASSERT_EQ(fresh.summary.outcome, SearchOutcome::kSolved) << fresh.summary.BriefReport();
+  ASSERT_EQ(remembered.summary.outcome, SearchOutcome::kSolved);
+  EXPECT_GT(fresh.summary.filter_calls, 1);
+  EXPECT_EQ(remembered.summary.filter_calls, fresh.summary.filter_calls);
+  EXPECT_EQ(remembered.summary.lp_solves, fresh.summary.lp_solves);
+  EXPECT_EQ(remembered.summary.configs, fresh.summary.configs);
+  ASSERT_EQ(remembered.steps.size(), fresh.steps.size());
+  for (std::size_t i = 0; i < fresh.steps.size(); ++i) {
+    EXPECT_EQ(remembered.steps[i].instance, fresh.steps[i].instance);
+    EXPECT_EQ(remembered.steps[i].q, fresh.steps[i].q);
+  }
+  EXPECT_LT(bounds.calls, fresh_calls);
+}
+
 // The look-ahead prunes an instance when no instance of the next action lies inside the
 // filtered domains: here the right TCP's angle must lie in [0.1, 0.3] (bounds, not IK), which
 // only a few placement angles of cup2 allow with the 3 grasp angles of the right pick. Without
@@ -569,6 +614,7 @@ TEST(SearchTest, TheLazyDomainListFiltersUntilADomainStaysConsistent) {
   };
   SearchOptions options = DfsOptions(3, 4);
   options.adaptive_filter = false;
+  options.linearize_memory = false;  // the Linearize calls below count the filtering work
   options.lazy_domain_list = false;
   CountingBounds eager_bounds, lazy_bounds;
   const auto eager = SearchBoth(&f, eager_bounds, options, Algorithm::kSaf);
