@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <utility>
 
+#include "ctamp/common/cpu_time.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
 #include "ctamp/geometry/hybrid_pose.h"
+#include "ctamp/kinmap/memoized_bounds.h"
 #include "ctamp/search/instances.h"
 
 namespace ctamp {
@@ -95,10 +98,14 @@ class SearchRun {
         adaptive_(improved_ && options.adaptive_filter),
         backjump_(improved_ && options.backjump),
         lazy_(improved_ && options.lazy_domain_list),
+        memo_(problem.bounds != nullptr && improved_ && options.linearize_memory
+                  ? std::make_unique<MemoizedBounds>(*problem.bounds)
+                  : nullptr),
         finals_(ResolveFinalAngles(*problem.scene, *problem.sequence)),
         last_assigning_(LastAssigningAction()),
         filter_below_(-1),
-        start_(Clock::now()) {
+        start_(Clock::now()),
+        start_cpu_s_(ThreadCpuSeconds()) {
     if (options_.time_limit_s > 0) {
       deadline_ = start_ + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(options_.time_limit_s));
@@ -152,6 +159,7 @@ class SearchRun {
       }
     }
     summary_.time_s = SecondsSince(start_);
+    summary_.cpu_time_s = ThreadCpuSeconds() - start_cpu_s_;
     if (solved && options_.smooth) Smooth();
     result.summary = summary_;
     if (solved) result.steps = std::move(steps_);
@@ -162,6 +170,8 @@ class SearchRun {
   enum class Stop { kNone, kCutoff, kTimeout, kInterrupted };
 
   FilterCache* Cache() { return options_.filter_cache ? &filter_cache_ : nullptr; }
+  // The maps' linear bounds, through the memory of this search when linearize_memory is on.
+  const KinematicBounds& Bounds() const { return memo_ ? *memo_ : *problem_.bounds; }
 
   // §VIII-B: each raw path of the solution is shortcut in the world it was planned in.
   void Smooth() {
@@ -286,8 +296,7 @@ class SearchRun {
   // FilterDomainList (Alg. 3), or with lazy_domain_list only until a domain stays consistent.
   FilterSummary FilterList(DomainList* domains) {
     if (!lazy_) {
-      return FilterDomainList(*problem_.network, *problem_.bounds, options_.filter, domains,
-                              Cache());
+      return FilterDomainList(*problem_.network, Bounds(), options_.filter, domains, Cache());
     }
     FilterSummary total;
     total.status = FilterSummary::Status::kInconsistent;
@@ -295,7 +304,7 @@ class SearchRun {
     for (std::size_t i = 0; i < domains->size(); ++i) {
       Domain& d = (*domains)[i];
       const FilterSummary one =
-          FilterDomain(*problem_.network, *problem_.bounds, options_.filter, &d, Cache());
+          FilterDomain(*problem_.network, Bounds(), options_.filter, &d, Cache());
       total.lp_solves += one.lp_solves;
       if (!one.consistent()) continue;
       // Keep this one filtered and every later one as it was.
@@ -685,12 +694,14 @@ class SearchRun {
   const bool adaptive_;
   const bool backjump_;
   const bool lazy_;
+  const std::unique_ptr<MemoizedBounds> memo_;
   const FinalAngles finals_;
   const int last_assigning_;
   // Adaptive filtering: the deepest action the search has backtracked out of; assignments of
   // actions up to it are filtered.
   int filter_below_;
   const Clock::time_point start_;
+  const double start_cpu_s_;
   Clock::time_point deadline_ = Clock::time_point::max();
   Stop stop_ = Stop::kNone;
   SearchSummary summary_;
