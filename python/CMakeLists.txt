@@ -18,7 +18,7 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 
 set(package_dir ${PROJECT_BINARY_DIR}/python/ctamp)
 pybind11_add_module(ctamp_python MODULE src/ctamp_module.cc)
-target_link_libraries(ctamp_python PRIVATE ctamp_service ctamp_io ctamp_reasoner ctamp_problem)
+target_link_libraries(ctamp_python PRIVATE ctamp_service ctamp_io ctamp_reasoner ctamp_problem ctamp_task)
 target_compile_options(ctamp_python PRIVATE -Wall -Wextra)
 set_target_properties(ctamp_python PROPERTIES OUTPUT_NAME _ctamp
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})

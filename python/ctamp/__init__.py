@@ -9,11 +9,14 @@ Load a robot once, then check or instantiate symbolic action sequences::
     ctamp.filter(robot, scene, seq).consistent     # Alg. 3: is it geometrically consistent?
     r = ctamp.solve(robot, scene, seq, algorithm="saf", seed=0)
     r.outcome, r.steps[0].q, r.steps[0].path       # numpy arrays
+    p = ctamp.plan(robot, "regrasp_reachable")     # the task-planning loop, from a goal
+    p.plan, p.steps[0].q                           # the plan; its solution's numpy arrays
 
-Results carry the fields of ``ctamp filter --json`` / ``ctamp solve --json``
-(docs/formats/results.md); ``to_dict()`` returns that document. Bad input raises
-``ctamp.InputError`` (a ``ValueError``) with ``file``, ``line`` and ``field``. ``filter`` and
-``solve`` release the GIL, so threads run them in parallel. See docs/python.md.
+Results carry the fields of ``ctamp filter --json`` / ``ctamp solve --json`` / ``ctamp plan
+--json`` (docs/formats/results.md, docs/cli/plan.md); ``to_dict()`` returns that document. Bad
+input raises ``ctamp.InputError`` (a ``ValueError``) with ``file``, ``line`` and ``field``.
+``filter``, ``solve`` and ``plan`` release the GIL, so threads run them in parallel. See
+docs/python.md.
 """
 
 import copy
@@ -30,9 +33,11 @@ __all__ = [
     "StopFlag",
     "FilterResult",
     "SolveResult",
+    "PlanResult",
     "Step",
     "filter",
     "solve",
+    "plan",
     "robot_info",
 ]
 
@@ -72,7 +77,7 @@ class _Document:
         return copy.deepcopy(self._document)
 
     def __repr__(self):
-        keys = ("outcome", "consistent", "configs", "culprit_action", "time_s")
+        keys = ("outcome", "consistent", "configs", "length", "culprit_action", "time_s")
         shown = ", ".join(f"{k}={self._document[k]!r}" for k in keys if k in self._document)
         return f"{type(self).__name__}({shown})"
 
@@ -127,6 +132,25 @@ class SolveResult(_Document):
         return self._document["outcome"] == "solved"
 
 
+class PlanResult(_Document):
+    """The result of ``plan`` (format "ctamp-plan-result"): ``outcome`` ("solved",
+    "infeasible", "undecided", "timeout", "interrupted"), ``message``, ``plan`` (the actions in
+    plan-file form, "(pick left_hand top oz1 cup1 table)"), ``length``, ``bound``,
+    ``searched_length``, the planner's counts, ``*_time_s`` and ``layers``; ``solution`` is the
+    solution document of the plan's geometric actions (docs/formats/solution.md) and ``steps``
+    its steps with numpy arrays (empty unless solved with a scene)."""
+
+    def __init__(self, document, solution):
+        super().__init__(document)
+        self.__dict__["solution"] = solution
+        self.__dict__["steps"] = [Step(s) for s in solution.get("steps", [])]
+
+    @property
+    def solved(self):
+        """True when a plan was found (and, with a scene, instantiated)."""
+        return self._document["outcome"] == "solved"
+
+
 def filter(robot, scene, sequence):  # noqa: A001 (the command's name)
     """Builds the sequence's constraint network and filters its domains (Alg. 3), as
     ``ctamp filter``. Returns a FilterResult. Raises InputError for bad input."""
@@ -145,6 +169,52 @@ def solve(robot, scene, sequence, *, stop=None, **options):
                         f"{sorted(_ctamp.solve_option_names())}")
     report, solution = _ctamp.solve_json(robot, scene, sequence, json.dumps(options), stop)
     return SolveResult(json.loads(report), json.loads(solution))
+
+
+def plan(robot, scene=None, goal=None, *, domain=None, problem=None, domain_text=None,
+         problem_text=None, objects=(), stop=None, **options):
+    """Plans from a goal with the geometric reasoner in the loop, as ``ctamp plan``.
+
+    ``scene``: a path or the name of a shipped problem or scene (data/problems/ first), a dict
+    with the YAML's keys (a ``goal`` key among them), or a ``Scene`` (with its overrides; its
+    goal section is read from its file or YAML); ``objects`` are NAME=x,y,z,yaw overrides of a
+    scene named by a string or a dict. ``goal``: a goal file or shipped problem name, a list of
+    goal atoms (``[{"object": "cup1", "on": "tray"}]``) or a dict with the key ``goal``;
+    default: the scene's ``goal:`` section. ``domain`` and ``problem`` (paths) or
+    ``domain_text`` and ``problem_text`` (PDDL text) plan from PDDL instead, checked against
+    ``scene`` when one is given, purely symbolically otherwise. ``options`` are plan's
+    command-line options without dashes (max_length=6, algorithm="dfs", time_limit=30.0,
+    plan_time_limit=3.0, no_prefix_filter=True, seed=2, ...); ``stop``, a StopFlag, stops it
+    from another thread (outcome "interrupted"). Returns a PlanResult. Raises InputError for
+    bad input and TypeError for an unknown option."""
+    unknown = sorted(set(options) - set(_ctamp.plan_option_names()))
+    if unknown:
+        raise TypeError(f"plan() got unknown options {unknown}; known: "
+                        f"{sorted(_ctamp.plan_option_names())}")
+    params = dict(options)
+    scene_object = None
+    if isinstance(scene, Scene):
+        if objects:
+            raise TypeError("plan(): objects go with a scene name or dict; a Scene has its own")
+        scene_object = scene
+    elif isinstance(scene, dict):
+        params["scene_yaml"] = json.dumps(scene, indent=1)
+    elif scene is not None:
+        params["scene"] = str(scene)
+    if objects:
+        params["object"] = list(objects)
+    if isinstance(goal, (list, tuple)):
+        params["goal_yaml"] = json.dumps({"goal": list(goal)}, indent=1)
+    elif isinstance(goal, dict):
+        params["goal_yaml"] = json.dumps(goal, indent=1)
+    elif goal is not None:
+        params["goal"] = str(goal)
+    for key, value in (("domain", domain), ("problem", problem), ("domain_text", domain_text),
+                       ("problem_text", problem_text)):
+        if value is not None:
+            params[key] = str(value)
+    report, solution = _ctamp.plan_json(robot, scene_object, json.dumps(params), stop)
+    return PlanResult(json.loads(report), json.loads(solution))
 
 
 def robot_info(robot):

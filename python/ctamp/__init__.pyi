@@ -1,6 +1,6 @@
 """Type hints of the ctamp package (docs/python.md)."""
 
-from typing import Any, Dict, List, Optional, Sequence as _Seq
+from typing import Any, Dict, List, Optional, Sequence as _Seq, Union
 
 import numpy
 
@@ -70,8 +70,50 @@ class SolveResult:
     def __getattr__(self, name: str) -> Any: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+class PlanResult:
+    """``ctamp plan --json``'s document as attributes, with the solution and its steps."""
+
+    format: str
+    version: int
+    outcome: str
+    message: str
+    bound: int
+    searched_length: int
+    plan: List[str]
+    length: int
+    nodes_expanded: int
+    nodes_generated: int
+    prefixes_checked: int
+    prefixes_filtered: int
+    prefixes_pruned: int
+    candidates: int
+    plans_searched: int
+    plans_rejected: int
+    plans_undecided: int
+    time_s: float
+    layers: List[Dict[str, Any]]
+    solution: Dict[str, Any]
+    steps: List[Step]
+    @property
+    def solved(self) -> bool: ...
+    def __getattr__(self, name: str) -> Any: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
 def filter(robot: Robot, scene: Scene, sequence: Sequence) -> FilterResult: ...
 def solve(
     robot: Robot, scene: Scene, sequence: Sequence, *, stop: Optional[StopFlag] = None, **options: Any
 ) -> SolveResult: ...
+def plan(
+    robot: Robot,
+    scene: Union[str, Dict[str, Any], Scene, None] = None,
+    goal: Union[str, List[Dict[str, Any]], Dict[str, Any], None] = None,
+    *,
+    domain: Optional[str] = None,
+    problem: Optional[str] = None,
+    domain_text: Optional[str] = None,
+    problem_text: Optional[str] = None,
+    objects: _Seq[str] = ...,
+    stop: Optional[StopFlag] = None,
+    **options: Any,
+) -> PlanResult: ...
 def robot_info(robot: Robot) -> Dict[str, Any]: ...

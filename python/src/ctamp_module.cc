@@ -1,5 +1,5 @@
-// The `ctamp._ctamp` extension (docs/python.md): the library's loaders, filter and solve for
-// Python. Results cross as the JSON documents of io/results.h (the same serialisers as
+// The `ctamp._ctamp` extension (docs/python.md): the library's loaders, filter, solve and plan
+// for Python. Results cross as the JSON documents of io/results.h (the same serialisers as
 // `--json` and the service), which ctamp/__init__.py turns into objects with numpy arrays.
 // Long calls release the GIL; this file and the exception translator are the module's only
 // boundary that catches.
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ctamp/common/error.h"
+#include "ctamp/io/plan_result.h"
 #include "ctamp/io/results.h"
 #include "ctamp/io/robot_info.h"
 #include "ctamp/io/solution.h"
@@ -23,6 +24,7 @@
 #include "ctamp/reasoner/filter_report.h"
 #include "ctamp/reasoner/reasoner.h"
 #include "ctamp/service/methods.h"
+#include "ctamp/task/plan_problem.h"
 
 namespace py = pybind11;
 
@@ -35,10 +37,12 @@ struct PyRobot {
   RobotFiles files;
 };
 
-/// A scene and the overrides applied to it.
+/// A scene, the overrides applied to it, and its YAML text when it was given as text (plan
+/// reads the scene's goal section from its file or text).
 struct PyScene {
   Scene scene;
   std::vector<std::string> objects;
+  std::optional<std::string> yaml;
 };
 
 /// A sequence and the scene it was parsed against (a sequence refers to the scene's objects).
@@ -102,6 +106,42 @@ std::pair<std::string, std::string> Solve(const PyRobot& robot, const PyScene& s
           SolutionToJson(context, report.result).dump()};
 }
 
+/// `ctamp plan --json` for the inputs and options of `params_json` (the service's plan params;
+/// `scene`, when given, stands for scene_yaml or scene and object), and the solution document
+/// ("{}" unless solved with a scene).
+std::pair<std::string, std::string> Plan(const PyRobot& robot, const PyScene* scene,
+                                         const std::string& params_json, StopFlag* stop) {
+  service::Json params = ParseOptions(params_json);
+  if (scene != nullptr) {
+    if (scene->yaml) {
+      params["scene_yaml"] = *scene->yaml;
+    } else {
+      params["scene"] = scene->scene.file.string();
+    }
+    params["object"] = scene->objects;
+  }
+  const task::PlanProblemSpec spec = service::PlanSpecFromParams(params, nullptr);
+  const std::vector<std::string> objects = spec.objects;
+  task::LoopOptions options = service::PlanOptionsFromParams(params);
+  if (stop != nullptr) {
+    options.plan.interrupt = &stop->flag;
+    options.solve.search.interrupt = &stop->flag;
+  }
+  const py::gil_scoped_release release;
+  const task::PlanProblem problem = task::LoadPlanProblem(spec);
+  const task::LoopResult result = task::RunPlanProblem(problem, robot.setup.get(), options);
+  std::string solution = "{}";
+  if (result.sequence && result.solve) {
+    const SolutionContext context{.robot = &robot.setup->robot,
+                                  .scene = &*problem.scene,
+                                  .sequence = &*result.sequence,
+                                  .options = &options.solve.search,
+                                  .overrides = &objects};
+    solution = SolutionToJson(context, result.solve->result).dump();
+  }
+  return {PlanResultToJson(result.plan.summary, result.plan_text).dump(), solution};
+}
+
 }  // namespace
 }  // namespace ctamp::python
 
@@ -128,10 +168,12 @@ PYBIND11_MODULE(_ctamp, m) {
     }
   });
 
-  py::class_<StopFlag>(m, "StopFlag", "A flag that stops a running solve from another thread.")
+  py::class_<StopFlag>(m, "StopFlag",
+                       "A flag that stops a running solve or plan from another thread.")
       .def(py::init<>())
       .def(
-          "set", [](StopFlag& s) { s.flag.store(true); }, "Stop the solves given this flag.")
+          "set", [](StopFlag& s) { s.flag.store(true); },
+          "Stop the solves and plans given this flag.")
       .def(
           "clear", [](StopFlag& s) { s.flag.store(false); }, "Reset the flag.")
       .def(
@@ -169,7 +211,7 @@ PYBIND11_MODULE(_ctamp, m) {
           "load",
           [](const std::string& name_or_path, const std::vector<std::string>& objects) {
             return std::make_shared<PyScene>(
-                PyScene{LoadSceneWithOverrides(name_or_path, objects), objects});
+                PyScene{LoadSceneWithOverrides(name_or_path, objects), objects, std::nullopt});
           },
           py::arg("name_or_path"), py::arg("objects") = std::vector<std::string>{},
           "A scene file, or the name of a shipped scene, with NAME=x,y,z,yaw overrides.")
@@ -178,7 +220,7 @@ PYBIND11_MODULE(_ctamp, m) {
           [](const std::string& yaml, const std::vector<std::string>& objects,
              const std::string& file) {
             return std::make_shared<PyScene>(
-                PyScene{service::SceneFromYaml(yaml, file, objects), objects});
+                PyScene{SceneFromYaml(yaml, file, objects), objects, yaml});
           },
           py::arg("yaml"), py::arg("objects") = std::vector<std::string>{},
           py::arg("file") = "<scene_yaml>", "A scene from YAML text; `file` names it in errors.")
@@ -234,4 +276,11 @@ PYBIND11_MODULE(_ctamp, m) {
   m.def(
       "solve_option_names", [] { return service::SolveOptionNames(); },
       "The keyword options solve takes.");
+  m.def("plan_json", &Plan, py::arg("robot"), py::arg("scene"), py::arg("params_json"),
+        py::arg("stop") = nullptr,
+        "`ctamp plan --json` and the solution document, as JSON strings (GIL released); "
+        "`scene` (or None) stands for the params' scene.");
+  m.def(
+      "plan_option_names", [] { return service::PlanOptionNames(); },
+      "The keyword options plan takes.");
 }

@@ -27,6 +27,7 @@
 #include "ctamp/task/domain.h"
 #include "ctamp/task/goal.h"
 #include "ctamp/task/loop.h"
+#include "ctamp/task/plan_problem.h"
 #include "ctamp/task/planner.h"
 
 namespace ctamp::cli {
@@ -40,6 +41,7 @@ struct PlanArgs {
   std::string goal;
   std::string domain;
   std::string problem;
+  std::vector<std::string> objects;
   std::vector<std::string> candidates;
   std::string maps;
   std::string algorithm = "saf";
@@ -52,24 +54,6 @@ struct PlanArgs {
   task::PlanOptions plan;
   SearchOptions search;
 };
-
-// A problem (a scene with a goal) or a scene, as a path or a shipped name: data/problems/
-// first, then data/scenes/.
-fs::path ResolveSceneOrProblem(const std::string& arg) {
-  const fs::path problem = ResolveDataFile(arg, DataKind::kProblem);
-  if (fs::exists(problem)) return problem;
-  return ResolveDataFile(arg, DataKind::kScene);
-}
-
-// The goal of --goal, else the scene file's `goal:` section.
-task::Goal LoadGoalArg(const std::string& goal, const fs::path& scene_file, const Scene& scene) {
-  if (!goal.empty()) return task::LoadGoal(ResolveDataFile(goal, DataKind::kProblem), scene);
-  if (!task::HasGoalSection(scene_file)) {
-    throw InputError(scene_file.string(), 0, "goal",
-                     "the scene has no goal: section; pass --goal FILE (docs/planning.md)");
-  }
-  return task::LoadGoal(scene_file, scene);
-}
 
 void WriteTextFile(const fs::path& file, const std::string& text) {
   const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
@@ -152,7 +136,8 @@ SolveOptions MakeSolveOptions(PlanArgs& args) {
 int RunCandidates(PlanArgs& args) {
   if (args.scene.empty()) throw InputError("--candidates", 0, "", "needs --scene");
   const SolveOptions options = MakeSolveOptions(args);
-  const Scene scene = LoadScene(ResolveSceneOrProblem(args.scene));
+  const Scene scene =
+      LoadSceneWithOverrides(task::ResolveSceneOrProblem(args.scene).string(), args.objects);
   std::vector<task::Candidate> candidates;
   for (const std::string& file : args.candidates) {
     candidates.push_back(task::Candidate{.file = file, .steps = pddl::LoadPlan(file)});
@@ -168,7 +153,8 @@ int RunCandidates(PlanArgs& args) {
     const SolutionContext context{.robot = &setup->robot,
                                   .scene = &scene,
                                   .sequence = &*result.sequence,
-                                  .options = &options.search};
+                                  .options = &options.search,
+                                  .overrides = &args.objects};
     WriteJsonFile(fs::path(args.out) / "solution.json",
                   SolutionToJson(context, result.solve->result));
   }
@@ -192,41 +178,19 @@ int RunCandidates(PlanArgs& args) {
 int RunPlan(PlanArgs& args) {
   InstallInterruptHandler();
   if (!args.candidates.empty()) return RunCandidates(args);
-  const bool pddl_input = !args.domain.empty() || !args.problem.empty();
-  if (pddl_input && (args.domain.empty() || args.problem.empty())) {
-    throw InputError(args.domain.empty() ? "--problem" : "--domain", 0, "",
-                     "--domain and --problem go together");
-  }
-  if (pddl_input && !args.goal.empty()) {
-    throw InputError("--goal", 0, "", "the goal of a PDDL problem is in the problem file");
-  }
-  if (!pddl_input && args.scene.empty()) {
-    throw InputError("--scene", 0, "", "plan needs --scene, or --domain and --problem");
-  }
   args.plan.prefix_filter = !args.no_prefix_filter;
   args.plan.partial_order_reduction = !args.no_reduction;
   args.plan.interrupt = &InterruptFlag();
   args.plan.Validate();
   const SolveOptions solve = MakeSolveOptions(args);
-  // The baseline loop is the loop without constraints: DFS never filters.
-  if (solve.search.algorithm == Algorithm::kDfs) args.plan.prefix_filter = false;
-
-  std::optional<Scene> scene;
-  fs::path scene_file;
-  if (!args.scene.empty()) {
-    scene_file = ResolveSceneOrProblem(args.scene);
-    scene = LoadScene(scene_file);
-  }
-  pddl::Domain domain;
-  pddl::Problem problem;
-  if (pddl_input) {
-    domain = pddl::LoadDomain(args.domain);
-    problem = pddl::LoadProblem(args.problem, domain);
-  } else {
-    domain = task::MakeDomain();
-    problem = task::MakeProblem(*scene, LoadGoalArg(args.goal, scene_file, *scene));
-  }
-  const pddl::GroundTask ground = pddl::Ground(domain, problem);
+  const task::PlanProblem problem = task::LoadPlanProblem({.scene = args.scene,
+                                                           .objects = args.objects,
+                                                           .goal = args.goal,
+                                                           .domain = args.domain,
+                                                           .problem = args.problem});
+  const pddl::GroundTask& ground = problem.task;
+  const std::optional<Scene>& scene = problem.scene;
+  const fs::path& scene_file = problem.scene_file;
 
   std::ofstream trace_file;
   if (!args.trace.empty()) {
@@ -247,16 +211,10 @@ int RunPlan(PlanArgs& args) {
   ProgressLine progress(!args.quiet && !args.json);
   args.plan.progress = [&](const task::PlanProgress& p) { progress.Update(p); };
 
-  task::LoopResult result;
   std::unique_ptr<RobotSetup> setup;
-  if (scene) {
-    setup = LoadSetup(args);
-    result = task::RunPlanningLoop(ground, *scene, *setup,
-                                   task::LoopOptions{.plan = args.plan, .solve = solve});
-  } else {
-    result.plan = task::Plan(ground, nullptr, args.plan);
-    for (int a : result.plan.plan) result.plan_text.push_back(pddl::PlanText(ground.actions[a]));
-  }
+  if (scene) setup = LoadSetup(args);
+  const task::LoopResult result = task::RunPlanProblem(
+      problem, setup.get(), task::LoopOptions{.plan = args.plan, .solve = solve});
   const task::PlanSummary& summary = result.plan.summary;
 
   if (!args.out.empty() && summary.status == task::PlanStatus::kSolved) {
@@ -270,7 +228,8 @@ int RunPlan(PlanArgs& args) {
       const SolutionContext context{.robot = &setup->robot,
                                     .scene = &*scene,
                                     .sequence = &*result.sequence,
-                                    .options = &solve.search};
+                                    .options = &solve.search,
+                                    .overrides = &args.objects};
       WriteJsonFile(fs::path(args.out) / "solution.json",
                     SolutionToJson(context, result.solve->result));
     }
@@ -288,13 +247,11 @@ int RunPlan(PlanArgs& args) {
   return ExitCode(summary.status);
 }
 
-int RunPddl(const std::string& scene_arg, const std::string& goal, const std::string& out) {
-  const fs::path scene_file = ResolveSceneOrProblem(scene_arg);
-  const Scene scene = LoadScene(scene_file);
-  const pddl::Problem problem = task::MakeProblem(scene, LoadGoalArg(goal, scene_file, scene));
+int RunPddl(const std::string& scene, const std::string& goal, const std::string& out) {
+  const task::PlanProblem problem = task::LoadPlanProblem({.scene = scene, .goal = goal});
   MakeOutDir(out);
-  WriteTextFile(fs::path(out) / "domain.pddl", pddl::WriteDomain(task::MakeDomain()));
-  WriteTextFile(fs::path(out) / "problem.pddl", pddl::WriteProblem(problem));
+  WriteTextFile(fs::path(out) / "domain.pddl", pddl::WriteDomain(problem.domain));
+  WriteTextFile(fs::path(out) / "problem.pddl", pddl::WriteProblem(problem.problem));
   std::cout << "wrote " << (fs::path(out) / "domain.pddl").string() << " and "
             << (fs::path(out) / "problem.pddl").string() << '\n';
   return kExitOk;
@@ -309,6 +266,8 @@ void AddPlanCommand(CLI::App& app) {
   sub->add_option(
       "--scene", args->scene,
       "scene or problem YAML (with a goal: section), or a shipped problem or scene name");
+  sub->add_option("--object", args->objects,
+                  "NAME=x,y,z,yaw: replace an object's initial pose (repeatable)");
   sub->add_option("--goal", args->goal, "goal YAML (default: the scene's goal: section)");
   sub->add_option("--domain", args->domain, "PDDL domain (with --problem)");
   sub->add_option("--problem", args->problem,

@@ -87,7 +87,7 @@ void AddServeCommand(CLI::App& app) {
   auto args = std::make_shared<ServeArgs>();
   CLI::App* sub = app.add_subcommand(
       "serve",
-      "answer JSON-RPC 2.0 requests (filter, solve, robot_info, shutdown), one per line, on "
+      "answer JSON-RPC 2.0 requests (filter, solve, plan, robot_info, shutdown), one per line, on "
       "stdin/stdout or --listen; the robot and its maps are loaded once (docs/service.md)");
   AddRobotOptions(sub, &args->robot);
   AddMapsOption(sub, &args->maps);

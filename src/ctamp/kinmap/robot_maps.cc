@@ -123,6 +123,18 @@ std::filesystem::path MapCachePath(const RobotModel& robot, const KinmapOptions&
                                   robot.identity(), options.resolution, options.angle_step);
 }
 
+KinematicMaps LoadCachedMaps(const std::filesystem::path& path, std::string_view identity) {
+  KinematicMaps maps = KinematicMaps::Load(path, identity);
+  if (maps.format_version() < kKinmapFormatVersion) {
+    try {
+      maps.Save(path);
+    } catch (const InputError&) {
+      // A cache that cannot be written: this and later processes load the old file.
+    }
+  }
+  return maps;
+}
+
 KinematicMaps LoadOrBuildMaps(const RobotModel& robot, const KinmapOptions& options,
                               const std::filesystem::path& path_or_empty) {
   if (!path_or_empty.empty()) return KinematicMaps::Load(path_or_empty, robot.identity());
@@ -131,7 +143,7 @@ KinematicMaps LoadOrBuildMaps(const RobotModel& robot, const KinmapOptions& opti
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     try {
-      return KinematicMaps::Load(path, robot.identity());
+      return LoadCachedMaps(path, robot.identity());
     } catch (const InputError& e) {
       std::fprintf(stderr, "ctamp: cached kinematic maps are unusable (%s); rebuilding them\n",
                    e.what());

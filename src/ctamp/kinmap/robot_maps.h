@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <optional>
+#include <string_view>
 
 #include "ctamp/kinmap/build_maps.h"
 #include "ctamp/kinmap/kinematic_maps.h"
@@ -37,8 +38,15 @@ KinematicMaps BuildKinematicMaps(const RobotModel& robot, const KinmapOptions& o
 /// CacheDir() / "kinmap-<robot name>-<identity>-r<resolution>-a<angle step>.ctkm".
 std::filesystem::path MapCachePath(const RobotModel& robot, const KinmapOptions& options);
 
+/// Loads a cache file (KinematicMaps::Load with `identity`). A file of an older format version
+/// (it loads by copying its arrays) is saved again in the current one, atomically, so that the
+/// next process maps it in place; when that save fails (a read-only cache) the file stays.
+/// @throws InputError as KinematicMaps::Load.
+KinematicMaps LoadCachedMaps(const std::filesystem::path& path, std::string_view identity);
+
 /// The maps a command needs. With a non-empty `path_or_empty` (--maps FILE): loads that file,
-/// which must be for this robot. Otherwise loads MapCachePath(robot, options); when that file
+/// which must be for this robot. Otherwise loads MapCachePath(robot, options) (LoadCachedMaps,
+/// which upgrades a file of an older format version); when that file
 /// is missing or unusable (e.g. written by another format version), builds every pair (the
 /// options' pair list is ignored), says so on stderr, and saves the maps to the cache.
 /// @throws InputError when the given file is bad or the options are invalid.

@@ -92,18 +92,33 @@ ObjectOverride ParseObjectOverride(const std::string& text) {
   return out;
 }
 
+namespace {
+
+void ApplyOverrides(const std::vector<std::string>& overrides, Scene* scene) {
+  for (const std::string& text : overrides) {
+    const ObjectOverride o = ParseObjectOverride(text);
+    if (scene->FindObject(o.object) == nullptr) {
+      std::string known;
+      for (const MovableObject& m : scene->objects) known += (known.empty() ? "" : ", ") + m.name;
+      throw InputError(kObjectsField, 0, o.object, "unknown object (the scene has: " + known + ")");
+    }
+    OverrideObjectPose(scene, o.object, o.xyz_yaw);
+  }
+}
+
+}  // namespace
+
 Scene LoadSceneWithOverrides(const std::string& scene_arg,
                              const std::vector<std::string>& overrides) {
   Scene scene = LoadScene(ResolveDataFile(scene_arg, DataKind::kScene));
-  for (const std::string& text : overrides) {
-    const ObjectOverride o = ParseObjectOverride(text);
-    if (scene.FindObject(o.object) == nullptr) {
-      std::string known;
-      for (const MovableObject& m : scene.objects) known += (known.empty() ? "" : ", ") + m.name;
-      throw InputError(kObjectsField, 0, o.object, "unknown object (the scene has: " + known + ")");
-    }
-    OverrideObjectPose(&scene, o.object, o.xyz_yaw);
-  }
+  ApplyOverrides(overrides, &scene);
+  return scene;
+}
+
+Scene SceneFromYaml(const std::string& yaml, const std::string& file,
+                    const std::vector<std::string>& overrides) {
+  Scene scene = ParseScene(yaml, file);
+  ApplyOverrides(overrides, &scene);
   return scene;
 }
 

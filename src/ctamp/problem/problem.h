@@ -84,8 +84,15 @@ struct Problem {
 };
 
 /// Loads the scene of `scene` (ResolveDataFile) and applies `overrides` in order.
-/// @throws InputError as LoadScene, ParseObjectOverride and OverrideObjectPose.
+/// @throws InputError as LoadScene, ParseObjectOverride and OverrideObjectPose;
+///         ("ProblemSpec.objects", 0, name) for an object the scene does not have.
 Scene LoadSceneWithOverrides(const std::string& scene, const std::vector<std::string>& overrides);
+
+/// A scene from YAML text (inline, as the service's `scene_yaml`), its file named `file` in
+/// errors (e.g. "<scene_yaml>"), with `overrides` applied in order.
+/// @throws InputError as ParseScene and LoadSceneWithOverrides.
+Scene SceneFromYaml(const std::string& yaml, const std::string& file,
+                    const std::vector<std::string>& overrides);
 
 /// Loads a problem: the scene with its overrides, then the sequence against that scene.
 /// @throws InputError ("ProblemSpec.scene") when no scene is named; as LoadScene,

@@ -1,5 +1,6 @@
 #include "ctamp/service/dispatcher.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <new>
@@ -50,9 +51,20 @@ std::string RedactQuoted(const std::string& text) {
 
 namespace {
 
-/// The words of the input formats (scene, sequence, robot profile) a field may name; any
-/// other part of a field (a key or a name found in the file) is file content.
+/// The words of the input formats (scene, sequence, robot profile, goal) a field may name, also
+/// with a list index ("goal[0]"), and a PDDL error's "column N"; any other part of a field (a
+/// key or a name found in the file) is file content.
 bool IsFormatWord(std::string_view word) {
+  const auto digits = [](std::string_view t) {
+    return !t.empty() &&
+           std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (word.starts_with("column ") && digits(word.substr(7))) return true;
+  if (const std::size_t open = word.find('[');
+      open != std::string_view::npos && open > 0 && word.ends_with(']')) {
+    if (!digits(word.substr(open + 1, word.size() - open - 2))) return false;
+    word = word.substr(0, open);
+  }
   static const std::set<std::string, std::less<>> kWords = {
       "name",      "bodies",      "locations",    "objects",
       "initial_q", "size",        "position",     "body",
@@ -64,7 +76,8 @@ bool IsFormatWord(std::string_view word) {
       "keyword",   "parameters",  "grasp",        "object",
       "below",     "target",      "angle",        "left",
       "right",     "file",        "yaml",         "scene",
-      "sequence",  "pour_box"};
+      "sequence",  "pour_box",    "goal",         "on",
+      "filled",    "away",        "held"};
   return kWords.contains(word);
 }
 

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "ctamp/common/error.h"
+#include "ctamp/io/plan_result.h"
 #include "ctamp/io/results.h"
 #include "ctamp/io/robot_info.h"
 #include "ctamp/io/solution.h"
@@ -79,6 +80,30 @@ Json SolveMethod(const ServiceSetup& s, const Json& params, const RequestContext
   return result;
 }
 
+Json PlanMethod(const ServiceSetup& s, const Json& params, const RequestContext& context) {
+  RequireKnown(params, {PlanInputNames(), PlanOptionNames(), {"solution"}});
+  const bool with_solution = BoolParam(params, "solution", false);
+  task::LoopOptions options = PlanOptionsFromParams(params);
+  const task::PlanProblem problem = task::LoadPlanProblem(PlanSpecFromParams(params, s.roots));
+  options.plan.interrupt = context.stop;
+  options.solve.search.interrupt = context.stop;
+  const task::LoopResult result = task::RunPlanProblem(problem, s.setup, options);
+  Json answer = PlanResultToJson(result.plan.summary, result.plan_text);
+  if (with_solution) {
+    const std::vector<std::string> objects = StringListParam(params, "object");
+    answer["solution"] = nullptr;
+    if (result.sequence && result.solve) {
+      const SolutionContext solution_context{.robot = &s.setup->robot,
+                                             .scene = &*problem.scene,
+                                             .sequence = &*result.sequence,
+                                             .options = &options.solve.search,
+                                             .overrides = &objects};
+      answer["solution"] = SolutionToJson(solution_context, result.solve->result);
+    }
+  }
+  return answer;
+}
+
 Json RobotInfoMethod(const ServiceSetup& s, const Json& params) {
   RequireKnown(params, {});
   return RobotInfoToJson(s.setup->robot, ResolveRobotFiles(s.robot_files));
@@ -93,6 +118,62 @@ const std::vector<std::string>& SolveOptionNames() {
       "place_samples", "regrasp_samples", "pour_samples", "stack_samples",
       "instance_seed", "ik_alternatives", "no_lookahead", "no_smooth"};
   return kNames;
+}
+
+const std::vector<std::string>& PlanInputNames() {
+  static const std::vector<std::string> kNames = {"scene",     "scene_yaml",   "goal",
+                                                  "goal_yaml", "domain",       "domain_text",
+                                                  "problem",   "problem_text", "object"};
+  return kNames;
+}
+
+const std::vector<std::string>& PlanOptionNames() {
+  static const std::vector<std::string> kNames = {
+      "max_length",      "algorithm",       "no_prefix_filter", "no_reduction",
+      "time_limit",      "plan_time_limit", "max_configs",      "seed",
+      "path_time_limit", "pick_samples",    "place_samples",    "regrasp_samples"};
+  return kNames;
+}
+
+task::PlanProblemSpec PlanSpecFromParams(const Json& params, const AllowedRoots* roots) {
+  const auto text = [&](const std::string& key) -> std::optional<std::string> {
+    if (!params.contains(key)) return std::nullopt;
+    return StringParam(params, key, "");
+  };
+  task::PlanProblemSpec spec{.scene = StringParam(params, "scene", ""),
+                             .scene_yaml = text("scene_yaml"),
+                             .objects = StringListParam(params, "object"),
+                             .goal = StringParam(params, "goal", ""),
+                             .goal_yaml = text("goal_yaml"),
+                             .domain = StringParam(params, "domain", ""),
+                             .domain_text = text("domain_text"),
+                             .problem = StringParam(params, "problem", ""),
+                             .problem_text = text("problem_text")};
+  if (roots != nullptr) {
+    spec.check_file = [roots](const std::filesystem::path& file, std::string_view field) {
+      roots->Check(file, field);
+    };
+  }
+  return spec;
+}
+
+task::LoopOptions PlanOptionsFromParams(const Json& params) {
+  // The search options plan shares with solve, read by solve's code; `time_limit` is the
+  // loop's here, not one search's.
+  Json search_params = Json::object();
+  for (const char* key : {"algorithm", "max_configs", "seed", "path_time_limit", "pick_samples",
+                          "place_samples", "regrasp_samples"}) {
+    if (params.contains(key)) search_params[key] = params[key];
+  }
+  task::LoopOptions options{.solve = SolveOptionsFromParams(search_params)};
+  task::PlanOptions& plan = options.plan;
+  plan.max_length = IntParam(params, "max_length", plan.max_length);
+  plan.prefix_filter = !BoolParam(params, "no_prefix_filter", !plan.prefix_filter);
+  plan.partial_order_reduction = !BoolParam(params, "no_reduction", !plan.partial_order_reduction);
+  plan.time_limit_s = NumberParam(params, "time_limit", plan.time_limit_s);
+  plan.plan_time_limit_s = NumberParam(params, "plan_time_limit", plan.plan_time_limit_s);
+  plan.Validate();
+  return options;
 }
 
 SolveOptions SolveOptionsFromParams(const Json& params) {
@@ -129,16 +210,6 @@ SolveOptions SolveOptionsFromParams(const Json& params) {
   search.smooth = !BoolParam(params, "no_smooth", !search.smooth);
   search.Validate();
   return options;
-}
-
-Scene SceneFromYaml(const std::string& yaml, const std::string& file,
-                    const std::vector<std::string>& objects) {
-  Scene scene = ParseScene(yaml, file);
-  for (const std::string& text : objects) {
-    const ObjectOverride o = ParseObjectOverride(text);
-    OverrideObjectPose(&scene, o.object, o.xyz_yaw);
-  }
-  return scene;
 }
 
 RequestProblem LoadRequestProblem(const Json& params, const AllowedRoots* roots) {
@@ -179,6 +250,9 @@ MethodTable MakeMethods(const ServiceSetup& setup) {
   };
   methods["solve"] = [setup](const Json& params, const RequestContext& context) {
     return SolveMethod(setup, params, context);
+  };
+  methods["plan"] = [setup](const Json& params, const RequestContext& context) {
+    return PlanMethod(setup, params, context);
   };
   methods["robot_info"] = [setup](const Json& params, const RequestContext&) {
     return RobotInfoMethod(setup, params);

@@ -1,10 +1,11 @@
 #pragma once
 
-// The methods of `ctamp serve` (docs/service.md): `filter`, `solve` and `robot_info`, whose
-// params use the command line's option names (`--max-configs` is "max_configs") and whose
-// results are the documents `ctamp filter --json`, `ctamp solve --json` and `ctamp robot info
-// --json` print (io/results.h). Inputs resolve through the library's loader (problem.h), the
-// same as the command line's; the Python module uses the same parameter mapping.
+// The methods of `ctamp serve` (docs/service.md): `filter`, `solve`, `plan` and `robot_info`,
+// whose params use the command line's option names (`--max-configs` is "max_configs") and whose
+// results are the documents `ctamp filter --json`, `ctamp solve --json`, `ctamp plan --json`
+// and `ctamp robot info --json` print (io/results.h, io/plan_result.h). Inputs resolve through the
+// library's loader (problem.h), the same as the command line's; the Python module uses the same
+// parameter mapping.
 
 #include <filesystem>
 #include <string>
@@ -16,6 +17,8 @@
 #include "ctamp/service/dispatcher.h"
 #include "ctamp/service/security.h"
 #include "ctamp/symbolic/sequence.h"
+#include "ctamp/task/loop.h"
+#include "ctamp/task/plan_problem.h"
 
 namespace ctamp::service {
 
@@ -27,7 +30,7 @@ struct ServiceSetup {
   const AllowedRoots* roots = nullptr;
 };
 
-/// `filter`, `solve` and `robot_info` on `setup`.
+/// `filter`, `solve`, `plan` and `robot_info` on `setup`.
 MethodTable MakeMethods(const ServiceSetup& setup);
 
 /// A scene and a sequence named by a request.
@@ -44,12 +47,6 @@ struct RequestProblem {
 ///         outside the roots; InputError for bad inputs, as the command line.
 RequestProblem LoadRequestProblem(const Json& params, const AllowedRoots* roots);
 
-/// A scene from YAML text with overrides ("NAME=x,y,z,yaw") applied, its file named `file`
-/// in errors (e.g. "<scene_yaml>").
-/// @throws InputError as ParseScene, ParseObjectOverride and OverrideObjectPose.
-Scene SceneFromYaml(const std::string& yaml, const std::string& file,
-                    const std::vector<std::string>& objects);
-
 /// The solve options of `params` (solve's command-line options without dashes, `-` as `_`:
 /// algorithm, planner, seed, max_configs, time_limit, path_time_limit, path_checks,
 /// pick_samples, place_samples, regrasp_samples, pour_samples, stack_samples,
@@ -61,5 +58,26 @@ SolveOptions SolveOptionsFromParams(const Json& params);
 
 /// The names SolveOptionsFromParams reads.
 const std::vector<std::string>& SolveOptionNames();
+
+/// The plan problem of `params`, as `ctamp plan` takes it: `scene` (a path or a shipped
+/// problem or scene name) or `scene_yaml`, `goal` or `goal_yaml`, `domain` or `domain_text`,
+/// `problem` or `problem_text`, and `object` (one override or a list). Named files must lie
+/// under `roots` (when given); they are checked when the library resolves them.
+/// @throws RpcError(kInvalidParams) naming a mistyped param.
+task::PlanProblemSpec PlanSpecFromParams(const Json& params, const AllowedRoots* roots);
+
+/// The names PlanSpecFromParams reads.
+const std::vector<std::string>& PlanInputNames();
+
+/// The loop options of `params` (plan's command-line options without dashes, `-` as `_`:
+/// max_length, algorithm, no_prefix_filter, no_reduction, time_limit (the whole loop's),
+/// plan_time_limit, max_configs, seed, path_time_limit, pick_samples, place_samples,
+/// regrasp_samples), defaults as the command line's.
+/// @throws RpcError(kInvalidParams) naming a mistyped param; InputError as
+///         PlanOptions::Validate and SearchOptions::Validate.
+task::LoopOptions PlanOptionsFromParams(const Json& params);
+
+/// The names PlanOptionsFromParams reads.
+const std::vector<std::string>& PlanOptionNames();
 
 }  // namespace ctamp::service

@@ -1,0 +1,44 @@
+#include "ctamp/kinmap/robot_maps.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace ctamp {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small map file written by the format-version-2 writer (5 KB, top/Oz1 at 40 cm).
+const fs::path kVersion2 = fs::path(CTAMP_TEST_DATA_DIR) / "kinmap" / "v2_top_oz1_r0.4.ctkm";
+
+TEST(LoadCachedMapsTest, RewritesAnOlderFormatVersionInTheCurrentOne) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("ctamp_robot_maps_test_" +
+                        std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path cached = dir / "maps.ctkm";
+  fs::copy_file(kVersion2, cached);
+  ASSERT_EQ(KinematicMaps::Load(cached).format_version(), 2u);
+
+  const KinematicMaps first = LoadCachedMaps(cached, "");
+  EXPECT_EQ(first.format_version(), 2u);  // this load read the old file
+  const KinematicMaps again = KinematicMaps::Load(cached);
+  EXPECT_EQ(again.format_version(), kKinmapFormatVersion);
+  EXPECT_EQ(again.robot_identity(), first.robot_identity());
+  for (Arm a : kBothArms) {
+    EXPECT_EQ(again.map(a, 0).reachable, first.map(a, 0).reachable);
+    EXPECT_EQ(again.map(a, 0).gamma_min, first.map(a, 0).gamma_min);
+    EXPECT_EQ(again.map(a, 0).gamma_max, first.map(a, 0).gamma_max);
+  }
+  // A file of the current version is left as it is.
+  const fs::file_time_type written = fs::last_write_time(cached);
+  EXPECT_EQ(LoadCachedMaps(cached, "").format_version(), kKinmapFormatVersion);
+  EXPECT_EQ(fs::last_write_time(cached), written);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ctamp
