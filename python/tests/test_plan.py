@@ -39,6 +39,21 @@ def test_an_infeasible_goal_is_an_outcome_with_the_commands_fields(robot, cli):
     assert strip_times(result.to_dict()) == strip_times(expected)
 
 
+def test_object_overrides_apply_to_the_planned_scene(robot, cli):
+    # regrasp_reachable's cup1 moved out of reach: infeasible, where the shipped one is solved.
+    far = "cup1=1.10,-0.70,0.89,0"
+    result = ctamp.plan(robot, "regrasp_reachable", objects=[far], max_length=3)
+    assert result.outcome == "infeasible"
+    code, expected = cli("plan", "--scene", "regrasp_reachable", "--object", far,
+                         "--max-length", "3")
+    assert code == 1
+    assert strip_times(result.to_dict()) == strip_times(expected)
+    scene = ctamp.Scene.load(os.path.join(PROBLEMS, "regrasp_reachable.yaml"), objects=[far])
+    assert strip_times(ctamp.plan(robot, scene, max_length=3).to_dict()) == strip_times(expected)
+    with pytest.raises(TypeError):
+        ctamp.plan(robot, scene, objects=[far])
+
+
 GOAL = [{"object": "cup1", "on": "tray", "orientation": "Oz2"}]  # regrasp_reachable's
 
 

@@ -1,5 +1,6 @@
 """The service's `plan`: its answer is the document `ctamp plan --json` prints for the same
-inputs (a shipped problem, inline YAML, a PDDL problem planned symbolically); a bad goal is
+inputs (a shipped problem, with an override and options, inline YAML, a PDDL problem planned
+symbolically); a bad goal is
 -32602 with the goal's file, line and field; `$/cancel` and a request's deadline stop a running
 plan (with one worker, the next request is served only once the plan has stopped).
 Usage: plan_test.py <ctamp binary> <maps>"""
@@ -19,6 +20,10 @@ cases = [
     ({"scene": "regrasp_reachable"}, ["plan", "--scene", "regrasp_reachable"]),
     ({"scene": "unreachable", "max_length": 3}, ["plan", "--scene", "unreachable",
                                                   "--max-length", "3"]),
+    # cup1 moved out of reach: infeasible, where the problem as shipped is solved.
+    ({"scene": "regrasp_reachable", "object": "cup1=1.10,-0.70,0.89,0", "max_length": 3},
+     ["plan", "--scene", "regrasp_reachable", "--object", "cup1=1.10,-0.70,0.89,0",
+      "--max-length", "3"]),
     ({"domain": os.path.join(pddl, "blocksworld_domain.pddl"),
       "problem": os.path.join(pddl, "blocksworld_sussman.pddl")},
      ["plan", "--domain", os.path.join(pddl, "blocksworld_domain.pddl"), "--problem",
@@ -47,8 +52,8 @@ for i, (params, args) in enumerate(cases):
           f"{json.dumps(strip_times(got), indent=1)}\nvs\n"
           f"{json.dumps(strip_times(expected), indent=1)}")
     check(list(got) == list(expected), f"plan {params}: the keys come in another order")
-check(by_id[0]["result"]["outcome"] == "solved" and by_id[1]["result"]["outcome"] == "infeasible",
-      "the cases are a solved and an infeasible problem")
+check([by_id[i]["result"]["outcome"] for i in range(3)] == ["solved", "infeasible", "infeasible"],
+      "the cases are a solved problem and two infeasible ones")
 check(strip_times(by_id["inline"]["result"]) == strip_times(by_id[0]["result"]),
       "inline YAML answers differ from the named problem")
 error = by_id["goal"].get("error", {})
