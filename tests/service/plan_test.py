@@ -35,6 +35,8 @@ with open("data/problems/regrasp_reachable.yaml", encoding="utf-8") as f:
     problem_yaml = f.read()
 lines.append(json.dumps({"jsonrpc": "2.0", "id": "inline", "method": "plan",
                          "params": {"scene_yaml": problem_yaml}}))
+lines.append(json.dumps({"jsonrpc": "2.0", "id": "solution", "method": "plan",
+                         "params": {"scene": "regrasp_reachable", "solution": True}}))
 lines.append(json.dumps({"jsonrpc": "2.0", "id": "goal", "method": "plan", "params": {
     "scene": "regrasp", "goal_yaml": "goal:\n  - {object: cup1, on: tray}\n  - {object: cup7, "
     "on: tray}\n"}}))
@@ -56,6 +58,12 @@ check([by_id[i]["result"]["outcome"] for i in range(3)] == ["solved", "infeasibl
       "the cases are a solved problem and two infeasible ones")
 check(strip_times(by_id["inline"]["result"]) == strip_times(by_id[0]["result"]),
       "inline YAML answers differ from the named problem")
+with_solution = dict(by_id["solution"]["result"])
+solution = with_solution.pop("solution")
+check(strip_times(with_solution) == strip_times(by_id[0]["result"]),
+      "the answer with its solution differs from the plan result")
+check(solution["format"] == "ctamp-solution" and len(solution["steps"]) == 2,
+      f"the plan's solution: {str(solution)[:300]}")
 error = by_id["goal"].get("error", {})
 check(error.get("code") == -32602, f"bad goal: {by_id['goal']}")
 check(error.get("data") == {"file": "<goal_yaml>", "line": 3, "field": "goal[1].object"},
