@@ -148,7 +148,8 @@ task::PlanProblemSpec PlanSpecFromParams(const Json& params, const AllowedRoots*
                              .domain = StringParam(params, "domain", ""),
                              .domain_text = text("domain_text"),
                              .problem = StringParam(params, "problem", ""),
-                             .problem_text = text("problem_text")};
+                             .problem_text = text("problem_text"),
+                             .check_file = {}};
   if (roots != nullptr) {
     spec.check_file = [roots](const std::filesystem::path& file, std::string_view field) {
       roots->Check(file, field);
@@ -165,7 +166,7 @@ task::LoopOptions PlanOptionsFromParams(const Json& params) {
                           "place_samples", "regrasp_samples"}) {
     if (params.contains(key)) search_params[key] = params[key];
   }
-  task::LoopOptions options{.solve = SolveOptionsFromParams(search_params)};
+  task::LoopOptions options{.plan = {}, .solve = SolveOptionsFromParams(search_params)};
   task::PlanOptions& plan = options.plan;
   plan.max_length = IntParam(params, "max_length", plan.max_length);
   plan.prefix_filter = !BoolParam(params, "no_prefix_filter", !plan.prefix_filter);
