@@ -46,6 +46,11 @@ json OptionsJson(const ExperimentOptions& o) {
             {"path_time_limit_s", s.path_time_limit_s},
             {"domain_tolerance", s.domain_tolerance},
             {"lookahead", s.lookahead},
+            {"filter_after_checks", s.filter_after_checks},
+            {"adaptive_filter", s.adaptive_filter},
+            {"lazy_domain_list", s.lazy_domain_list},
+            {"backjump", s.backjump},
+            {"linearize_memory", s.linearize_memory},
             {"filter_cache", s.filter_cache},
             {"smooth", s.smooth}}}};
 }
@@ -75,6 +80,11 @@ ExperimentOptions OptionsFromJson(const json& j) {
   o.search.path_time_limit_s = s.at("path_time_limit_s").get<double>();
   o.search.domain_tolerance = s.at("domain_tolerance").get<double>();
   o.search.lookahead = s.at("lookahead").get<bool>();
+  o.search.filter_after_checks = s.at("filter_after_checks").get<bool>();
+  o.search.adaptive_filter = s.at("adaptive_filter").get<bool>();
+  o.search.lazy_domain_list = s.at("lazy_domain_list").get<bool>();
+  o.search.backjump = s.at("backjump").get<bool>();
+  o.search.linearize_memory = s.at("linearize_memory").get<bool>();
   o.search.filter_cache = s.at("filter_cache").get<bool>();
   o.search.smooth = s.at("smooth").get<bool>();
   return o;

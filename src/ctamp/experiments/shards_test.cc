@@ -196,6 +196,16 @@ TEST_F(ShardsTest, RefusesShardsOfDifferentExperimentsOptionsOrBuilds) {
   e = rewrite(
       [](ExperimentResult* r, ExperimentProvenance*) { r->options.search.lookahead = false; });
   EXPECT_EQ(e.field(), "options.search") << e.what();
+  // Every switch of the improved search decides rows too.
+  for (bool SearchOptions::*flag :
+       {&SearchOptions::filter_after_checks, &SearchOptions::adaptive_filter,
+        &SearchOptions::lazy_domain_list, &SearchOptions::backjump,
+        &SearchOptions::linearize_memory}) {
+    e = rewrite([flag](ExperimentResult* r, ExperimentProvenance*) {
+      r->options.search.*flag = !(r->options.search.*flag);
+    });
+    EXPECT_EQ(e.field(), "options.search") << e.what();
+  }
   e = rewrite(
       [](ExperimentResult* r, ExperimentProvenance*) { r->kind = ExperimentKind::kPickPlace; });
   EXPECT_EQ(e.field(), "experiment") << e.what();
