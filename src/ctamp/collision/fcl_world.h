@@ -84,6 +84,8 @@ class FclCollisionWorld : public CollisionChecker {
   /// Builds the world. `robot` and `scene` must outlive it.
   /// @throws InputError when `options` are invalid.
   FclCollisionWorld(const RobotModel& robot, const Scene& scene, FclWorldOptions options = {});
+  /// The robot it was built for.
+  const RobotModel& robot() const { return robot_; }
   ~FclCollisionWorld() override;
   FclCollisionWorld(const FclCollisionWorld&) = delete;
   FclCollisionWorld& operator=(const FclCollisionWorld&) = delete;

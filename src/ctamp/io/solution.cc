@@ -8,9 +8,10 @@
 namespace ctamp {
 namespace {
 
-nlohmann::json Vector(const JointVector& q) {
+// The arm's dofs angles; a 6-DoF arm's unused entry is not written (robot/arm.h).
+nlohmann::json Vector(const JointVector& q, int dofs) {
   nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < q.size(); ++i) out.push_back(q[i]);
+  for (int i = 0; i < dofs; ++i) out.push_back(q[i]);
   return out;
 }
 
@@ -22,9 +23,9 @@ nlohmann::json ObjectPoses(const Scene& scene, const WorldState& world) {
   return out;
 }
 
-nlohmann::json Configurations(const WorldState& world) {
-  return {{"left", Vector(world.q[Index(Arm::kLeft)])},
-          {"right", Vector(world.q[Index(Arm::kRight)])}};
+nlohmann::json Configurations(const RobotModel& robot, const WorldState& world) {
+  return {{"left", Vector(world.q[Index(Arm::kLeft)], robot.arm(Arm::kLeft).dofs)},
+          {"right", Vector(world.q[Index(Arm::kRight)], robot.arm(Arm::kRight).dofs)}};
 }
 
 // The path as it resolves from any folder ("" stays "").
@@ -74,7 +75,7 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
   nlohmann::json joint_names = nlohmann::json::object();
   for (Arm arm : kBothArms) {
     nlohmann::json names = nlohmann::json::array();
-    for (const ArmJoint& joint : robot.arm(arm).joints) names.push_back(joint.name);
+    for (const ArmJoint& joint : robot.arm(arm).ActiveJoints()) names.push_back(joint.name);
     joint_names[std::string(ToString(arm))] = names;
   }
   nlohmann::json doc = {
@@ -90,13 +91,15 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
       {"summary", SummaryCountsToJson(result.summary)},
       {"joint_names", joint_names},
       {"initial",
-       {{"q", Configurations(result.initial)}, {"objects", ObjectPoses(scene, result.initial)}}},
+       {{"q", Configurations(robot, result.initial)},
+        {"objects", ObjectPoses(scene, result.initial)}}},
   };
   nlohmann::json steps = nlohmann::json::array();
   for (const PlanStep& step : result.steps) {
     const Action& action = sequence.actions[step.action];
     nlohmann::json path = nlohmann::json::array();
-    for (const JointVector& q : step.path) path.push_back(Vector(q));
+    const int dofs = robot.arm(step.arm).dofs;
+    for (const JointVector& q : step.path) path.push_back(Vector(q, dofs));
     nlohmann::json entry = {{"action", step.action + 1},
                             {"line", action.line},
                             {"text", action.text},
@@ -105,7 +108,7 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
                             {"instance", step.instance},
                             {"sampled", step.sampled},
                             {"tcp", PoseToJson(step.X_WT)},
-                            {"q", Vector(step.q)},
+                            {"q", Vector(step.q, dofs)},
                             {"path", path}};
     if (!action.object.empty()) {
       const MovableObject* object = scene.FindObject(action.object);
@@ -117,7 +120,7 @@ nlohmann::json SolutionToJson(const SolutionContext& context, const SearchResult
   }
   doc["steps"] = std::move(steps);
   if (!result.steps.empty()) {
-    doc["final"] = {{"q", Configurations(result.steps.back().after)},
+    doc["final"] = {{"q", Configurations(robot, result.steps.back().after)},
                     {"objects", ObjectPoses(scene, result.steps.back().after)}};
   }
   return doc;

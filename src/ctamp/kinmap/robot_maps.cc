@@ -38,8 +38,9 @@ std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot) {
   const ArmChain& left = robot.arm(Arm::kLeft);
   const ArmChain& right = robot.arm(Arm::kRight);
   // q_right = sign .* q_left + offset, with the limit intervals mapped onto each other.
-  JointVector sign, offset;
-  for (int i = 0; i < kArmDofs; ++i) {
+  if (left.dofs != right.dofs) return std::nullopt;
+  JointVector sign = JointVector::Ones(), offset = JointVector::Zero();
+  for (int i = 0; i < left.dofs; ++i) {
     if ((pr[i] - M * pl[i]).norm() > kTol) return std::nullopt;
     // M Rot(a, q) M = Rot(M a, -q): a right axis M a turns by -q, an axis -M a by +q.
     if ((ar[i] - M * al[i]).norm() < kTol) {
@@ -65,8 +66,8 @@ std::optional<Eigen::Matrix3d> MirrorSymmetry(const RobotModel& robot) {
     return static_cast<double>(state >> 11) * 0x1.0p-53;
   };
   for (int trial = 0; trial < 50; ++trial) {
-    JointVector q;
-    for (int i = 0; i < kArmDofs; ++i) {
+    JointVector q = JointVector::Zero();
+    for (int i = 0; i < left.dofs; ++i) {
       q[i] = left.joints[i].lower + (left.joints[i].upper - left.joints[i].lower) * uniform();
     }
     const Eigen::Isometry3d X_L = robot.TcpPose(Arm::kLeft, q);

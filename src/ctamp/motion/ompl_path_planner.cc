@@ -119,7 +119,7 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
   OmplArmSpace arm_space(request.lower, request.upper, SubSeed(seed, 1),
                          options_.validity_resolution);
   auto validity =
-      std::make_shared<ArmValidityChecker>(arm_space.si.get(), request.lower, request.upper,
+      std::make_shared<ArmValidityChecker>(arm_space, request.lower, request.upper,
                                            MakeArmValidity(checker_, request.world, request.arm));
   arm_space.si->setStateValidityChecker(validity);
   arm_space.si->setup();
@@ -127,8 +127,8 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
   PathResult result;
   ob::ScopedState<> start(arm_space.space);
   ob::ScopedState<> goal(arm_space.space);
-  ToOmpl(request.q_start, start.get());
-  ToOmpl(request.q_goal, goal.get());
+  arm_space.ToOmpl(request.q_start, start.get());
+  arm_space.ToOmpl(request.q_goal, goal.get());
   const auto within = [&](const JointVector& q) {
     return (q.array() >= request.lower.array()).all() && (q.array() <= request.upper.array()).all();
   };
@@ -189,7 +189,7 @@ PathResult OmplPathPlanner::PlanPath(const PathRequest& request) const {
     result.status = PathStatus::kSolved;
     result.waypoints.reserve(path->getStateCount());
     for (std::size_t i = 0; i < path->getStateCount(); ++i) {
-      result.waypoints.push_back(FromOmpl(path->getState(i)));
+      result.waypoints.push_back(arm_space.FromOmpl(path->getState(i)));
     }
     // OMPL copies the goal state into the goal tree; keep the caller's exact values.
     result.waypoints.front() = request.q_start;

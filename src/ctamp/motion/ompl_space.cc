@@ -16,13 +16,29 @@ class SeededRealVectorSampler final : public ob::RealVectorStateSampler {
   }
 };
 
+// The first `dofs` joints from the state, the others from `fixed`.
+JointVector ReadState(const ob::State* state, int dofs, const JointVector& fixed) {
+  const double* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+  JointVector q = fixed;
+  for (int i = 0; i < dofs; ++i) q[i] = values[i];
+  return q;
+}
+
 }  // namespace
+
+int PlannedDofs(const JointVector& lower, const JointVector& upper) {
+  int n = kArmDofs;
+  while (n > 1 && lower[n - 1] == upper[n - 1]) --n;
+  return n;
+}
 
 OmplArmSpace::OmplArmSpace(const JointVector& lower, const JointVector& upper,
                            std::uint32_t sampler_seed, double validity_resolution)
-    : space(std::make_shared<ob::RealVectorStateSpace>(kArmDofs)) {
-  ob::RealVectorBounds bounds(kArmDofs);
-  for (int i = 0; i < kArmDofs; ++i) {
+    : dofs(PlannedDofs(lower, upper)),
+      fixed(lower),
+      space(std::make_shared<ob::RealVectorStateSpace>(dofs)) {
+  ob::RealVectorBounds bounds(dofs);
+  for (int i = 0; i < dofs; ++i) {
     bounds.setLow(i, lower[i]);
     bounds.setHigh(i, upper[i]);
   }
@@ -34,25 +50,29 @@ OmplArmSpace::OmplArmSpace(const JointVector& lower, const JointVector& upper,
   si->setStateValidityCheckingResolution(validity_resolution);
 }
 
-ArmValidityChecker::ArmValidityChecker(ob::SpaceInformation* si, const JointVector& lower,
+ArmValidityChecker::ArmValidityChecker(const OmplArmSpace& arm_space, const JointVector& lower,
                                        const JointVector& upper, JointValidityFn is_valid)
-    : ob::StateValidityChecker(si), lower_(lower), upper_(upper), is_valid_(std::move(is_valid)) {}
+    : ob::StateValidityChecker(arm_space.si.get()),
+      dofs_(arm_space.dofs),
+      fixed_(arm_space.fixed),
+      lower_(lower),
+      upper_(upper),
+      is_valid_(std::move(is_valid)) {}
 
 bool ArmValidityChecker::isValid(const ob::State* state) const {
-  const JointVector q = FromOmpl(state);
+  const JointVector q = ReadState(state, dofs_, fixed_);
   if ((q.array() < lower_.array()).any() || (q.array() > upper_.array()).any()) return false;
   ++checks_;
   return is_valid_(q);
 }
 
-void ToOmpl(const JointVector& q, ob::State* state) {
+void OmplArmSpace::ToOmpl(const JointVector& q, ob::State* state) const {
   double* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
-  for (int i = 0; i < kArmDofs; ++i) values[i] = q[i];
+  for (int i = 0; i < dofs; ++i) values[i] = q[i];
 }
 
-JointVector FromOmpl(const ob::State* state) {
-  const double* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
-  return Eigen::Map<const JointVector>(values);
+JointVector OmplArmSpace::FromOmpl(const ob::State* state) const {
+  return ReadState(state, dofs, fixed);
 }
 
 std::uint32_t SubSeed(std::uint64_t seed, std::uint64_t stream) {

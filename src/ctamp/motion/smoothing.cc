@@ -81,7 +81,7 @@ SmoothingSummary SmoothPath(const JointPath& path, const JointValidityFn& is_val
   SmoothingSummary summary;
   summary.length_before = PathLength(path);
   OmplArmSpace arm_space(lower, upper, SubSeed(options.seed, 3), options.validity_resolution);
-  auto validity = std::make_shared<ArmValidityChecker>(arm_space.si.get(), lower, upper, is_valid);
+  auto validity = std::make_shared<ArmValidityChecker>(arm_space, lower, upper, is_valid);
   arm_space.si->setStateValidityChecker(validity);
   arm_space.si->setup();
 
@@ -89,7 +89,7 @@ SmoothingSummary SmoothPath(const JointPath& path, const JointValidityFn& is_val
   {
     ob::State* state = arm_space.si->allocState();
     for (const JointVector& q : path) {
-      ToOmpl(q, state);
+      arm_space.ToOmpl(q, state);
       omplpath.append(state);
     }
     arm_space.si->freeState(state);
@@ -108,7 +108,7 @@ SmoothingSummary SmoothPath(const JointPath& path, const JointValidityFn& is_val
 
   summary.waypoints.reserve(omplpath.getStateCount());
   for (std::size_t i = 0; i < omplpath.getStateCount(); ++i) {
-    summary.waypoints.push_back(FromOmpl(omplpath.getState(i)));
+    summary.waypoints.push_back(arm_space.FromOmpl(omplpath.getState(i)));
   }
   summary.waypoints.front() = path.front();
   summary.waypoints.back() = path.back();

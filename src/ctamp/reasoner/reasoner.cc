@@ -1,5 +1,7 @@
 #include "ctamp/reasoner/reasoner.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 
 #include "ctamp/common/error.h"
@@ -118,6 +120,16 @@ Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const Kinemati
 
 std::vector<std::pair<std::string, std::string>> InitialStateCollisions(
     const FclCollisionWorld& world, const Scene& scene) {
+  for (Arm arm : kBothArms) {
+    const int given = scene.initial_q_size[Index(arm)];
+    const int dofs = world.robot().arm(arm).dofs;
+    if (given != 0 && given != dofs) {
+      throw InputError(scene.file.string(), scene.initial_q_line[Index(arm)],
+                       "initial_q." + std::string(ToString(arm)),
+                       fmt::format("gives {} joint angles; the {} arm of robot '{}' has {}", given,
+                                   ToString(arm), world.robot().name(), dofs));
+    }
+  }
   return world.CollidingPairs(InitialWorldState(scene));
 }
 

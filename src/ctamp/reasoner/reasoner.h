@@ -92,13 +92,16 @@ Culprit FindCulprit(const Scene& scene, const Sequence& sequence, const Kinemati
 /// The pairs of bodies that collide in the scene's initial state (InitialWorldState: the
 /// objects in their initial poses, the arms at the scene's initial configuration), named and
 /// sorted as FclCollisionWorld::CollidingPairs; empty when it is collision free.
+/// @throws InputError naming the scene's line when its initial_q gives an arm a number of
+///         angles other than the arm's dofs.
 std::vector<std::pair<std::string, std::string>> InitialStateCollisions(
     const FclCollisionWorld& world, const Scene& scene);
 
 /// Refuses a scene whose initial state is in collision (objects with each other or with fixed
 /// bodies, the robot at its initial configuration with itself or the scene): no instantiation
 /// can start there. SolveSequence calls it; so must every command that reasons on a scene.
-/// @throws InputError naming the scene file and the colliding pairs.
+/// @throws InputError naming the scene file and the colliding pairs, or as
+///         InitialStateCollisions.
 void RequireCollisionFreeInitialState(const FclCollisionWorld& world, const Scene& scene);
 /// The same with a collision world built for the check (default FclWorldOptions).
 void RequireCollisionFreeInitialState(const RobotModel& robot, const Scene& scene);

@@ -536,12 +536,15 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
       }
       joints.push_back(li);
     }
-    if (joints.size() != static_cast<std::size_t>(kArmDofs)) {
+    if (joints.size() < static_cast<std::size_t>(kMinArmDofs) ||
+        joints.size() > static_cast<std::size_t>(kArmDofs)) {
       throw InputError(pfile, ap.line, where,
                        "the chain from '" + ap.base_link + "' to '" + ap.tip_link + "' has " +
-                           std::to_string(joints.size()) + " revolute joints, expected 7");
+                           std::to_string(joints.size()) + " revolute joints, expected 6 or 7");
     }
+    chain.dofs = static_cast<int>(joints.size());
     RobotModel::ArmFk& fk = robot.fk_[Index(a)];
+    fk.dofs = chain.dofs;
     Eigen::Isometry3d X_acc = X_W0[base];  // fixed transform accumulated since the last joint
     std::size_t next = 0;
     for (int li : path) {
@@ -591,8 +594,8 @@ RobotModel RobotModelLoader::Build(const std::filesystem::path& urdf_path,
     std::array<Eigen::Vector3d, kArmDofs> p, axes;
     robot.JointAxes(a, JointVector::Zero(), &p, &axes);
     double reach = 0;
-    for (int i = 1; i < kArmDofs; ++i) reach += (p[i] - p[i - 1]).norm();
-    reach += (robot.TcpPose(a, JointVector::Zero()).translation() - p[kArmDofs - 1]).norm();
+    for (int i = 1; i < chain.dofs; ++i) reach += (p[i] - p[i - 1]).norm();
+    reach += (robot.TcpPose(a, JointVector::Zero()).translation() - p[chain.dofs - 1]).norm();
     chain.reach = reach;
   }
   return robot;
@@ -683,7 +686,7 @@ Eigen::Isometry3d RobotModel::FlangePose(Arm a, const JointVector& q) const {
   const ArmFk& fk = fk_[Index(a)];
   Eigen::Isometry3d X = fk.X_prev_J[0];
   X.linear() = X.linear() * AxisRotation(fk.axis[0], q[0]);
-  for (int i = 1; i < kArmDofs; ++i) {
+  for (int i = 1; i < fk.dofs; ++i) {
     X = X * fk.X_prev_J[i];
     X.linear() = X.linear() * AxisRotation(fk.axis[i], q[i]);
   }
@@ -698,11 +701,15 @@ void RobotModel::JointAxes(Arm a, const JointVector& q, std::array<Eigen::Vector
                            std::array<Eigen::Vector3d, kArmDofs>* axis_W) const {
   const ArmFk& fk = fk_[Index(a)];
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < kArmDofs; ++i) {
+  for (int i = 0; i < fk.dofs; ++i) {
     X = X * fk.X_prev_J[i];
     (*p_WJ)[i] = X.translation();
     (*axis_W)[i] = X.linear() * fk.axis[i];
     X.linear() = X.linear() * AxisRotation(fk.axis[i], q[i]);
+  }
+  for (int i = fk.dofs; i < kArmDofs; ++i) {
+    (*p_WJ)[i] = (X * fk.X_7F).translation();
+    (*axis_W)[i].setZero();
   }
 }
 

@@ -1,14 +1,16 @@
 #pragma once
 
-// The robot: a URDF (loaded with urdfdom) plus a robot profile YAML naming the two 7-DoF arm
-// chains, their TCP offsets and hand shapes. Immutable once loaded (the "model" of the
-// model/data split); forward kinematics are const member functions writing into caller storage.
+// The robot: a URDF (loaded with urdfdom) plus a robot profile YAML naming the two arm chains
+// (6 or 7 revolute joints each), their TCP offsets and hand shapes. Immutable once loaded (the
+// "model" of the model/data split); forward kinematics are const member functions writing into
+// caller storage.
 
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
 #include <memory>
 #include <random>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,7 +47,7 @@ struct RobotLink {
   /// Revolute joints rotate the child about `axis` (in J); fixed joints have `movable` false.
   bool movable = false;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  /// For a movable joint on an arm chain: which arm and which of its 7 joints; -1 otherwise
+  /// For a movable joint on an arm chain: which arm and which of its joints; -1 otherwise
   /// (other movable joints, e.g. fingers, are held at 0).
   int arm = -1;
   int arm_joint = -1;
@@ -59,11 +61,14 @@ struct ArmJoint {
   double upper = 0;  ///< radians
 };
 
-/// One 7-DoF arm as the profile names it.
+/// One arm (6 or 7 revolute joints) as the profile names it.
 struct ArmChain {
   Arm arm = Arm::kLeft;
   std::string base_link;  ///< the chain's first (fixed) link
-  std::string tip_link;   ///< the flange link, after the 7th joint
+  std::string tip_link;   ///< the flange link, after the last joint
+  /// The number of revolute joints, 6 or 7 (kMinArmDofs..kArmDofs).
+  int dofs = kArmDofs;
+  /// The joints in chain order; joints[dofs..] are unused: no name, limits [0, 0] (arm.h).
   std::array<ArmJoint, kArmDofs> joints;
   /// The TCP frame T in the tip (flange) frame F: the profile's TCP offset.
   Eigen::Isometry3d X_FT = Eigen::Isometry3d::Identity();
@@ -75,6 +80,8 @@ struct ArmChain {
   /// An upper bound on the distance from the shoulder (the first joint's origin) to the TCP.
   double reach = 0;
 
+  /// The arm's joints: joints[0..dofs).
+  std::span<const ArmJoint> ActiveJoints() const { return {joints.data(), std::size_t(dofs)}; }
   JointVector LowerLimits() const;
   JointVector UpperLimits() const;
   /// True when every joint angle lies within its limits (with `slack` radians).
@@ -108,9 +115,9 @@ class RobotModel {
  public:
   /// Loads a URDF and its robot profile.
   /// @throws InputError naming the file, the line or key and the field when either file is
-  ///         malformed or inconsistent (missing link, an arm chain that is not 7 revolute
-  ///         joints, NaN, a negative size, an unknown key), naming the link and the file for
-  ///         a collision mesh that is missing or unreadable, and the SRDF's line for a
+  ///         malformed or inconsistent (missing link, an arm chain that is not 6 or 7
+  ///         revolute joints, NaN, a negative size, an unknown key), naming the link and the file
+  ///         for a collision mesh that is missing or unreadable, and the SRDF's line for a
   ///         malformed SRDF or one naming an unknown link.
   static RobotModel Load(const std::filesystem::path& urdf, const std::filesystem::path& profile,
                          const RobotLoadOptions& options = {});
@@ -153,18 +160,21 @@ class RobotModel {
   void LinkPoses(const JointVector& q_left, const JointVector& q_right,
                  std::vector<Eigen::Isometry3d>* X_WL) const;
   /// The TCP pose X_WT and the geometric Jacobian: rows 0-2 the linear velocity of the TCP
-  /// point, rows 3-5 the angular velocity, both in the world frame; one column per joint.
+  /// point, rows 3-5 the angular velocity, both in the world frame; one column per joint, the
+  /// columns from the arm's dofs on zero.
   Eigen::Isometry3d TcpPoseAndJacobian(Arm a, const JointVector& q,
                                        Eigen::Matrix<double, 6, kArmDofs>* J_W) const;
   /// The world pose of joint i's frame (its URDF origin, before its own rotation) and its unit
-  /// axis in the world, at configuration q. For IK geometry checks.
+  /// axis in the world, at configuration q. For IK geometry checks. Entries from the arm's dofs
+  /// on hold the flange origin and a zero axis.
   void JointAxes(Arm a, const JointVector& q, std::array<Eigen::Vector3d, kArmDofs>* p_WJ,
                  std::array<Eigen::Vector3d, kArmDofs>* axis_W) const;
 
  private:
   /// The hot-path form of one arm's chain, fixed joints merged: T = X_prev_J[0] * R_0(q_0) *
-  /// X_prev_J[1] * ... * R_6(q_6) * X_7F is the flange pose.
+  /// X_prev_J[1] * ... * R_{n-1}(q_{n-1}) * X_7F is the flange pose, n = dofs.
   struct ArmFk {
+    int dofs = kArmDofs;
     std::array<Eigen::Isometry3d, kArmDofs> X_prev_J;
     std::array<Eigen::Vector3d, kArmDofs> axis;
     Eigen::Isometry3d X_7F = Eigen::Isometry3d::Identity();

@@ -282,10 +282,41 @@ TEST(RobotModelTest, RejectsUnknownTipLink) {
   EXPECT_NE(std::string(e.what()).find("left_arm_palm"), std::string::npos);
 }
 
-TEST(RobotModelTest, RejectsChainWithSixJoints) {
-  const InputError e = LoadError(kUrdf, kBad / "six_joints.profile.yaml");
+TEST(RobotModelTest, LoadsSixJointArmsWithTheUnusedEntryFixed) {
+  const std::filesystem::path dir = kRobots / "ur_dual";
+  const RobotModel robot = RobotModel::Load(dir / "ur_dual.urdf", dir / "ur_dual.profile.yaml");
+  for (Arm a : kBothArms) {
+    const ArmChain& chain = robot.arm(a);
+    EXPECT_EQ(chain.dofs, 6);
+    EXPECT_EQ(chain.ActiveJoints().size(), 6u);
+    EXPECT_EQ(chain.ActiveJoints().back().name, std::string(ToString(a)) + "_wrist_3_joint");
+    EXPECT_TRUE(chain.joints[6].name.empty());
+    EXPECT_EQ(chain.LowerLimits()[6], 0.0);
+    EXPECT_EQ(chain.UpperLimits()[6], 0.0);
+    // The UR5e's published DH parameters: at q = 0 the flange is at (a2 + a3, -(d4 + d6),
+    // d1 - d5) in the arm's base frame.
+    const Eigen::Vector3d p_BF =
+        robot.ArmBasePose(a).inverse() * robot.FlangePose(a, JointVector::Zero()).translation();
+    EXPECT_TRUE(p_BF.isApprox(Eigen::Vector3d(-0.8172, -0.2329, 0.0628), 1e-12)) << p_BF;
+    // The unused entry moves nothing and has a zero Jacobian column.
+    std::mt19937 rng(4);
+    JointVector q = chain.RandomWithinLimits(&rng);
+    EXPECT_EQ(q[6], 0.0);
+    EXPECT_TRUE(chain.WithinLimits(q));
+    Eigen::Matrix<double, 6, kArmDofs> J;
+    const Eigen::Isometry3d X = robot.TcpPoseAndJacobian(a, q, &J);
+    EXPECT_TRUE(J.col(6).isZero());
+    EXPECT_GT(J.col(5).norm(), 0.5);
+    q[6] = 1.0;
+    EXPECT_TRUE(robot.TcpPose(a, q).isApprox(X, 1e-15));
+    EXPECT_FALSE(chain.WithinLimits(q));
+  }
+}
+
+TEST(RobotModelTest, RejectsChainWithFiveJoints) {
+  const InputError e = LoadError(kUrdf, kBad / "five_joints.profile.yaml");
   EXPECT_EQ(e.field(), "arms.left");
-  EXPECT_NE(std::string(e.what()).find("6 revolute joints"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("5 revolute joints, expected 6 or 7"), std::string::npos);
 }
 
 TEST(RobotModelTest, RejectsUnknownProfileKeyWithItsLine) {

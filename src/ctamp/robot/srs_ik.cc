@@ -300,6 +300,7 @@ struct AnalyticSrsIk::EvalAngles {
 };
 
 std::optional<SrsGeometry> DetectSrsGeometry(const RobotModel& robot, Arm a, double tolerance) {
+  if (robot.arm(a).dofs != 7) return std::nullopt;
   std::array<Eigen::Vector3d, kArmDofs> p, w;
   robot.JointAxes(a, JointVector::Zero(), &p, &w);
   const Eigen::Vector3d& w0 = w[0];

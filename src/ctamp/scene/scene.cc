@@ -378,7 +378,11 @@ Scene ParseRoot(const Reader& r, const YAML::Node& root, const std::filesystem::
     for (Arm arm : kBothArms) {
       const std::string key = keys[Index(arm)];
       if (const YAML::Node v = q[key]) {
-        scene.initial_q[Index(arm)] = r.Vector(v, "initial_q." + key, {kArmDofs});
+        // 6 angles for a 6-DoF arm: its unused entry stays 0 (robot/arm.h).
+        const Eigen::VectorXd q_values = r.Vector(v, "initial_q." + key, {kMinArmDofs, kArmDofs});
+        scene.initial_q[Index(arm)].head(q_values.size()) = q_values;
+        scene.initial_q_size[Index(arm)] = static_cast<int>(q_values.size());
+        scene.initial_q_line[Index(arm)] = Reader::Line(v);
       }
     }
   }

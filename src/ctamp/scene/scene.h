@@ -91,6 +91,10 @@ struct Scene {
   /// The arms' configuration in the initial state, by Index(arm) (YAML `initial_q`, zero
   /// when absent).
   std::array<JointVector, 2> initial_q{JointVector::Zero(), JointVector::Zero()};
+  /// How many angles `initial_q` gave for each arm (6 or 7; 0 when absent) and the line, for
+  /// the check against the robot's arms (InitialStateCollisions in reasoner/reasoner.h).
+  std::array<int, 2> initial_q_size{0, 0};
+  std::array<int, 2> initial_q_line{0, 0};
 
   /// nullptr when there is no such object / location / body.
   const MovableObject* FindObject(std::string_view name) const;

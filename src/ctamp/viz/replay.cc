@@ -46,12 +46,13 @@ class Reader {
     return v;
   }
 
-  JointVector Joints(const json& j, const std::string& field) const {
-    if (!j.is_array() || j.size() != kArmDofs) {
-      Fail(field, fmt::format("expected {} joint angles", kArmDofs));
+  /// The arm's `dofs` angles; the unused entry of a 6-DoF arm stays 0 (robot/arm.h).
+  JointVector Joints(const json& j, const std::string& field, int dofs) const {
+    if (!j.is_array() || j.size() != static_cast<std::size_t>(dofs)) {
+      Fail(field, fmt::format("expected {} joint angles", dofs));
     }
-    JointVector q;
-    for (int i = 0; i < kArmDofs; ++i) q[i] = Number(j[i], fmt::format("{}[{}]", field, i));
+    JointVector q = JointVector::Zero();
+    for (int i = 0; i < dofs; ++i) q[i] = Number(j[i], fmt::format("{}[{}]", field, i));
     return q;
   }
 
@@ -119,7 +120,7 @@ ReplayResult ReplaySolution(const json& solution, const std::string& file, const
   for (Arm arm : kBothArms) {
     const std::string side(ToString(arm));
     const json& names = r.Member(joint_names, side, "joint_names");
-    const auto& joints = robot.arm(arm).joints;
+    const auto joints = robot.arm(arm).ActiveJoints();
     bool same = names.is_array() && names.size() == joints.size();
     for (std::size_t i = 0; same && i < joints.size(); ++i) {
       same = names[i].is_string() && names[i].get<std::string>() == joints[i].name;
@@ -147,7 +148,8 @@ ReplayResult ReplaySolution(const json& solution, const std::string& file, const
   const json& initial_q = r.Member(initial, "q", "initial");
   for (Arm arm : kBothArms) {
     const std::string side(ToString(arm));
-    world.q[Index(arm)] = r.Joints(r.Member(initial_q, side, "initial.q"), "initial.q." + side);
+    world.q[Index(arm)] =
+        r.Joints(r.Member(initial_q, side, "initial.q"), "initial.q." + side, robot.arm(arm).dofs);
   }
   const json& objects = r.Member(initial, "objects", "initial");
   if (!objects.is_object()) r.Fail("initial.objects", "expected an object");
@@ -186,12 +188,13 @@ ReplayResult ReplaySolution(const json& solution, const std::string& file, const
       if (object < 0) r.Fail(field + ".object", "no such object '" + step.object + "'");
     }
     const int a = Index(step.arm);
-    const JointVector q = r.Joints(r.Member(js, "q", field), field + ".q");
+    const int dofs = robot.arm(step.arm).dofs;
+    const JointVector q = r.Joints(r.Member(js, "q", field), field + ".q", dofs);
     JointPath path;
     const json& jpath = r.Member(js, "path", field);
     if (!jpath.is_array()) r.Fail(field + ".path", "expected an array of waypoints");
     for (std::size_t k = 0; k < jpath.size(); ++k) {
-      path.push_back(r.Joints(jpath[k], fmt::format("{}.path[{}]", field, k)));
+      path.push_back(r.Joints(jpath[k], fmt::format("{}.path[{}]", field, k), dofs));
     }
     if (path.empty()) path.push_back(q);
     out.steps.push_back(step);

@@ -3,7 +3,7 @@ name: justin_torso
 arms:
   left:
     base_link: left_arm_base
-    tip_link: left_arm_link6
+    tip_link: left_arm_link5
     # The TCP sits 0.10 m beyond the flange, between the fingers; z_T is the approach axis.
     tcp_offset: {xyz: [0, 0, 0.10], rpy: [0, 0, 0]}
     # A box around the hand, in the TCP frame: from the flange to 2 cm past the TCP.
