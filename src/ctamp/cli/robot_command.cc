@@ -23,6 +23,7 @@
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/robot/srs_ik.h"
+#include "ctamp/robot/ur_ik.h"
 
 namespace ctamp::cli {
 
@@ -62,10 +63,11 @@ std::vector<double> ParseNumbers(const std::string& text, int n, const std::stri
   return out;
 }
 
-JointVector ParseJoints(const std::string& text, const std::string& option) {
-  const std::vector<double> v = ParseNumbers(text, kArmDofs, option);
-  JointVector q;
-  for (int i = 0; i < kArmDofs; ++i) q[i] = v[i];
+// The arm's dofs angles (6 or 7); the unused entry stays 0 (robot/arm.h).
+JointVector ParseJoints(const std::string& text, const std::string& option, int dofs) {
+  const std::vector<double> v = ParseNumbers(text, dofs, option);
+  JointVector q = JointVector::Zero();
+  for (int i = 0; i < dofs; ++i) q[i] = v[i];
   return q;
 }
 
@@ -91,11 +93,11 @@ std::string PoseText(const Eigen::Isometry3d& X) {
       X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z());
 }
 
-std::vector<double> ToStd(const JointVector& q) { return {q.data(), q.data() + kArmDofs}; }
+std::vector<double> ToStd(const JointVector& q, int dofs) { return {q.data(), q.data() + dofs}; }
 
-std::string JointsText(const JointVector& q) {
+std::string JointsText(const JointVector& q, int dofs) {
   std::string s;
-  for (int i = 0; i < kArmDofs; ++i) s += fmt::format("{}{:.6f}", i ? "," : "", q[i]);
+  for (int i = 0; i < dofs; ++i) s += fmt::format("{}{:.6f}", i ? "," : "", q[i]);
   return s;
 }
 
@@ -115,7 +117,11 @@ int RunInfo(const RobotFiles& files, bool as_json) {
     const ArmChain& c = robot.arm(a);
     const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
     text += fmt::format("arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link,
-                        c.tip_link, ik->IsAnalytic() ? "analytic (SRS)" : "numeric", c.reach);
+                        c.tip_link,
+                        IkKind(*ik) == "analytic_srs"  ? "analytic (SRS)"
+                        : IkKind(*ik) == "analytic_ur" ? "analytic (UR-like, all branches)"
+                                                       : "numeric",
+                        c.reach);
     if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
       text += fmt::format(
           "  SRS: shoulder {:.3f} {:.3f} {:.3f}, upper arm {:.3f} m, forearm {:.3f} m, wrist to "
@@ -123,7 +129,7 @@ int RunInfo(const RobotFiles& files, bool as_json) {
           g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z(), g->d_se,
           g->d_ew, g->X_7T.translation().norm());
     }
-    for (const ArmJoint& jt : c.joints) {
+    for (const ArmJoint& jt : c.ActiveJoints()) {
       text += fmt::format("  {:<20} [{:8.2f}, {:8.2f}] deg\n", jt.name, jt.lower * 180 / M_PI,
                           jt.upper * 180 / M_PI);
     }
@@ -151,21 +157,22 @@ int RunInfo(const RobotFiles& files, bool as_json) {
 int RunFk(const RobotFiles& files, const std::string& arm_text, const std::string& q_text,
           bool as_json) {
   const Arm a = ParseArmOption(arm_text);
-  const JointVector q = ParseJoints(q_text, "--q");
   const RobotModel robot = LoadRobot(files);
   const ArmChain& c = robot.arm(a);
+  const JointVector q = ParseJoints(q_text, "--q", c.dofs);
   std::vector<std::string> names;
-  for (const ArmJoint& jt : c.joints) names.push_back(jt.name);
+  for (const ArmJoint& jt : c.ActiveJoints()) names.push_back(jt.name);
   const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
   const Eigen::Isometry3d X_WF = robot.FlangePose(a, q);
   if (as_json) {
     const json j{{"arm", ToString(a)},      {"joint_names", names},
-                 {"q", ToStd(q)},           {"within_limits", c.WithinLimits(q)},
+                 {"q", ToStd(q, c.dofs)},   {"within_limits", c.WithinLimits(q)},
                  {"tcp", PoseToJson(X_WT)}, {"flange", PoseToJson(X_WF)}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format("arm {} q {}{}\n  joints {}\n  TCP    {}\n  flange {}\n", ToString(a),
-                             JointsText(q), c.WithinLimits(q) ? "" : " (outside the joint limits)",
+                             JointsText(q, c.dofs),
+                             c.WithinLimits(q) ? "" : " (outside the joint limits)",
                              fmt::join(names, ","), PoseText(X_WT), PoseText(X_WF));
   }
   return kExitOk;
@@ -178,22 +185,23 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
   if (samples <= 0) throw InputError("--samples", 0, "", "must be positive");
   const RobotModel robot = LoadRobot(files);
   const ArmChain& c = robot.arm(a);
-  const JointVector q_near = near_text.empty() ? MidRange(c) : ParseJoints(near_text, "--near");
+  const JointVector q_near =
+      near_text.empty() ? MidRange(c) : ParseJoints(near_text, "--near", c.dofs);
   const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
   const bool exists = ik->HasSolution(X_WT);
   const std::optional<JointVector> q = ik->SolveClosest(X_WT, q_near);
   const auto* srs = dynamic_cast<const AnalyticSrsIk*>(ik.get());
   json j{{"arm", ToString(a)},
-         {"solver", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+         {"solver", IkKind(*ik)},
          {"exists", exists || q.has_value()},
-         {"near", ToStd(q_near)},
-         {"solution", q ? json(ToStd(*q)) : json(nullptr)}};
+         {"near", ToStd(q_near, c.dofs)},
+         {"solution", q ? json(ToStd(*q, c.dofs)) : json(nullptr)}};
   std::string text =
       fmt::format("arm {} ({} IK): {}\n", ToString(a), ik->IsAnalytic() ? "analytic" : "numeric",
                   exists || q ? "solution exists" : "no solution");
   if (q) {
-    text += fmt::format("  closest to {}\n  q {}\n  TCP {}\n", JointsText(q_near), JointsText(*q),
-                        PoseText(robot.TcpPose(a, *q)));
+    text += fmt::format("  closest to {}\n  q {}\n  TCP {}\n", JointsText(q_near, c.dofs),
+                        JointsText(*q, c.dofs), PoseText(robot.TcpPose(a, *q)));
   }
   if (srs) {
     json arcs = json::array();
@@ -209,7 +217,18 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
     }
     j["feasible_arm_angles"] = arcs;
   }
-  if (all) {
+  const auto* ur = dynamic_cast<const AnalyticUrIk*>(ik.get());
+  if (all && ur) {
+    // A UR-like arm has no self-motion: its solutions are its (at most 8) branches.
+    json sols = json::array();
+    const std::vector<JointVector> found = ur->Branches(X_WT, q_near);
+    for (const JointVector& b : found) {
+      sols.push_back({{"q", ToStd(b, c.dofs)}});
+      text += fmt::format("  branch  q {}\n", JointsText(b, c.dofs));
+    }
+    j["solutions"] = sols;
+    text += fmt::format("  {} branches within the joint limits\n", found.size());
+  } else if (all) {
     if (!srs) {
       throw InputError("--all", 0, "", "needs the analytic IK; this arm uses the numeric solver");
     }
@@ -220,9 +239,9 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
                       {"elbow", s.elbow},
                       {"shoulder", s.shoulder},
                       {"wrist", s.wrist},
-                      {"q", ToStd(s.q)}});
+                      {"q", ToStd(s.q, c.dofs)}});
       text += fmt::format("  psi {:+.4f} e{:+d} s{:+d} w{:+d}  q {}\n", s.psi, s.elbow, s.shoulder,
-                          s.wrist, JointsText(s.q));
+                          s.wrist, JointsText(s.q, c.dofs));
     }
     j["samples"] = samples;
     j["solutions"] = sols;
@@ -266,7 +285,7 @@ int RunCheck(const RobotFiles& files, int samples, unsigned seed, bool as_json) 
     const bool ok = solved == samples && exists == samples && max_p < 1e-6 && max_r < 1e-6;
     all_ok = all_ok && ok;
     j["arms"].push_back({{"arm", ToString(a)},
-                         {"solver", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+                         {"solver", IkKind(*ik)},
                          {"samples", samples},
                          {"success_rate", rate},
                          {"exists_rate", static_cast<double>(exists) / samples},

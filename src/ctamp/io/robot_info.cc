@@ -33,7 +33,7 @@ json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
     json arm{{"arm", ToString(a)},
              {"base_link", c.base_link},
              {"tip_link", c.tip_link},
-             {"ik", ik->IsAnalytic() ? "analytic_srs" : "numeric"},
+             {"ik", IkKind(*ik)},
              {"reach_m", c.reach},
              {"base_pose", PoseToJson(robot.ArmBasePose(a))},
              {"tcp_offset", PoseToJson(c.X_FT)},
@@ -47,7 +47,7 @@ json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
           {"shoulder",
            {g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z()}}};
     }
-    for (const ArmJoint& jt : c.joints) {
+    for (const ArmJoint& jt : c.ActiveJoints()) {
       arm["joints"].push_back({{"name", jt.name}, {"lower", jt.lower}, {"upper", jt.upper}});
     }
     j["arms"].push_back(arm);

@@ -4,6 +4,7 @@
 
 #include "ctamp/robot/numeric_ik.h"
 #include "ctamp/robot/srs_ik.h"
+#include "ctamp/robot/ur_ik.h"
 
 namespace ctamp {
 
@@ -37,7 +38,16 @@ std::unique_ptr<IkSolver> MakeIkSolver(const RobotModel& robot, Arm a) {
   if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
     return std::make_unique<AnalyticSrsIk>(robot, a, *g);
   }
+  if (const std::optional<UrGeometry> g = DetectUrGeometry(robot, a)) {
+    return std::make_unique<AnalyticUrIk>(robot, a, *g);
+  }
   return std::make_unique<NumericIk>(robot, a);
+}
+
+std::string_view IkKind(const IkSolver& ik) {
+  if (dynamic_cast<const AnalyticSrsIk*>(&ik)) return "analytic_srs";
+  if (dynamic_cast<const AnalyticUrIk*>(&ik)) return "analytic_ur";
+  return ik.IsAnalytic() ? "analytic" : "numeric";
 }
 
 }  // namespace ctamp

@@ -6,13 +6,15 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "ctamp/robot/robot_model.h"
 
 namespace ctamp {
 
-/// IK for one arm. Implementations: AnalyticSrsIk (exact, for SRS chains) and NumericIk.
+/// IK for one arm. Implementations: AnalyticSrsIk (exact, for SRS chains), AnalyticUrIk (exact,
+/// for UR-like 6-DoF chains) and NumericIk.
 class IkSolver {
  public:
   virtual ~IkSolver() = default;
@@ -48,8 +50,12 @@ std::vector<JointVector> PickDistinctSolutions(std::vector<JointVector> candidat
                                                const JointVector& q_near,
                                                const JointVector& closest, int count);
 
-/// The IK for arm `a` of `robot`: analytic when the chain's geometry is SRS (detected from the
-/// joint axes and origins, not from a flag), numeric otherwise. `robot` must outlive it.
+/// The IK for arm `a` of `robot`: analytic when the chain's geometry is SRS (7 joints) or
+/// UR-like (6 joints; ur_ik.h), detected from the joint axes and origins, not from a flag;
+/// numeric otherwise. `robot` must outlive it.
 std::unique_ptr<IkSolver> MakeIkSolver(const RobotModel& robot, Arm a);
+
+/// "analytic_srs", "analytic_ur" or "numeric": which solver `ik` is, for reports.
+std::string_view IkKind(const IkSolver& ik);
 
 }  // namespace ctamp

@@ -1,13 +1,16 @@
 // IK and FK timings on the default robot: the exact existence test for reachable poses, poses
-// that fail only on joint limits and poses out of reach; the closest solution; FK.
+// that fail only on joint limits and poses out of reach; the closest solution; FK. Then the
+// UR-like 6-DoF arm: the closest branch, all branches, and the numeric solver on it.
 
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <vector>
 
+#include "ctamp/common/data_dir.h"
 #include "ctamp/robot/numeric_ik.h"
 #include "ctamp/robot/srs_ik.h"
+#include "ctamp/robot/ur_ik.h"
 
 namespace ctamp {
 namespace {
@@ -148,6 +151,76 @@ void BM_LinkPosesBothArms(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LinkPosesBothArms);
+
+// The UR-like 6-DoF arm (data/robots/ur_dual, analytic IK of ur_ik.h), left arm: FK of 1000
+// random configurations within the limits.
+const RobotModel& UrRobot() {
+  static const RobotModel robot =
+      RobotModel::Load(DataDir() / "robots" / "ur_dual" / "ur_dual.urdf",
+                       DataDir() / "robots" / "ur_dual" / "ur_dual.profile.yaml");
+  return robot;
+}
+
+const AnalyticUrIk& UrIk() {
+  static const AnalyticUrIk ik(UrRobot(), Arm::kLeft, *DetectUrGeometry(UrRobot(), Arm::kLeft));
+  return ik;
+}
+
+const std::vector<Eigen::Isometry3d>& UrPoses() {
+  static const std::vector<Eigen::Isometry3d> poses = [] {
+    std::vector<Eigen::Isometry3d> out;
+    std::mt19937 rng(1);
+    for (int k = 0; k < 1000; ++k) {
+      out.push_back(
+          UrRobot().TcpPose(Arm::kLeft, UrRobot().arm(Arm::kLeft).RandomWithinLimits(&rng)));
+    }
+    return out;
+  }();
+  return poses;
+}
+
+JointVector UrMidRange() {
+  const ArmChain& c = UrRobot().arm(Arm::kLeft);
+  return 0.5 * (c.LowerLimits() + c.UpperLimits());
+}
+
+void BM_UrSolveClosestNearMidRange(benchmark::State& state) {
+  const auto& poses = UrPoses();
+  const JointVector mid = UrMidRange();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(UrIk().SolveClosest(poses[i], mid));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_UrSolveClosestNearMidRange);
+
+void BM_UrAllBranches(benchmark::State& state) {
+  const auto& poses = UrPoses();
+  const JointVector mid = UrMidRange();
+  std::size_t i = 0, branches = 0;
+  for (auto _ : state) {
+    const std::vector<JointVector> all = UrIk().Branches(poses[i], mid);
+    branches += all.size();
+    benchmark::DoNotOptimize(all.data());
+    i = (i + 1) % poses.size();
+  }
+  state.counters["branches"] =
+      benchmark::Counter(static_cast<double>(branches), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_UrAllBranches);
+
+void BM_UrNumericSolveClosestNearMidRange(benchmark::State& state) {
+  static const NumericIk numeric(UrRobot(), Arm::kLeft);
+  const auto& poses = UrPoses();
+  const JointVector mid = UrMidRange();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(numeric.SolveClosest(poses[i], mid));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_UrNumericSolveClosestNearMidRange);
 
 }  // namespace
 }  // namespace ctamp
