@@ -328,7 +328,8 @@ void AddRobotCommand(CLI::App& app) {
     auto as_json = std::make_shared<bool>(false);
     AddRobotOptions(sub, files.get());
     sub->add_option("--arm", *arm, "left or right")->required();
-    sub->add_option("--q", *q, "q1,...,q7 in radians, URDF joint order")->required();
+    sub->add_option("--q", *q, "the arm's 7 (or 6) angles q1,...,q7 in radians, URDF joint order")
+        ->required();
     AddJsonOption(sub, as_json.get());
     SetAction(sub, [=] { return RunFk(*files, *arm, *q, *as_json); });
   }
@@ -349,8 +350,9 @@ void AddRobotCommand(CLI::App& app) {
     sub->add_option("--pose", *pose,
                     "x,y,z,qw,qx,qy,qz: TCP pose in the world (metres, unit quaternion)")
         ->required();
-    sub->add_option("--near", *near,
-                    "q1,...,q7: return the solution closest to this (default: mid-range)");
+    sub->add_option(
+        "--near", *near,
+        "q1,...,q7 (6 for a 6-DoF arm): return the solution closest to this (default: mid-range)");
     sub->add_flag("--all", *all, "all analytic solutions on an arm-angle grid");
     sub->add_option("--samples", *samples, "arm angles in the --all grid (default 36)");
     AddJsonOption(sub, as_json.get());
