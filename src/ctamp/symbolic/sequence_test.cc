@@ -33,17 +33,19 @@ TEST(SequenceTest, EveryShippedSequenceParsesAgainstItsScene) {
   const std::map<std::string, std::string> scene_of = {{"pick_place", "pick_place"},
                                                        {"stacking", "stacking"},
                                                        {"fill_glass", "fill_glass"},
-                                                       {"regrasp_fig3", "regrasp"}};
+                                                       {"regrasp_fig3", "regrasp"},
+                                                       {"ur_bimanual", "ur_bimanual"}};
   int files = 0;
   for (const auto& entry : fs::directory_iterator(kData / "sequences")) {
     if (entry.path().extension() != ".txt") continue;
     const std::string stem = entry.path().stem().string();
     ASSERT_TRUE(scene_of.count(stem)) << "no scene known for " << entry.path();
     const Sequence seq = LoadSequence(entry.path(), ShippedScene(scene_of.at(stem)));
-    EXPECT_EQ(seq.actions.size(), stem == "regrasp_fig3" ? 4u : 6u) << stem;
+    EXPECT_EQ(seq.actions.size(), stem == "regrasp_fig3" || stem == "ur_bimanual" ? 4u : 6u)
+        << stem;
     ++files;
   }
-  EXPECT_EQ(files, 4);
+  EXPECT_EQ(files, 5);
 }
 
 TEST(SequenceTest, FillGlassHasTheSixActionsOfSectionVIIC2) {
