@@ -24,14 +24,17 @@
 #include "ctamp/robot/ik.h"
 #include "ctamp/robot/robot_model.h"
 #include "ctamp/robot/srs_ik.h"
+#include "ctamp/robot/ur_ik.h"
 
 namespace ctamp::cli {
 
 namespace {
 
-// The solver's name in text output: "analytic", "semi-analytic" or "numeric".
+// The solver's name in text output: "analytic (SRS)", "analytic (UR-like, all branches)",
+// "semi-analytic" or "numeric".
 std::string IkLabel(const IkSolver& ik) {
-  if (ik.Name() == "analytic_srs") return "analytic";
+  if (ik.Name() == "analytic_srs") return "analytic (SRS)";
+  if (ik.Name() == "analytic_ur") return "analytic (UR-like, all branches)";
   std::string name(ik.Name());
   std::replace(name.begin(), name.end(), '_', '-');
   return name;
@@ -71,10 +74,11 @@ std::vector<double> ParseNumbers(const std::string& text, int n, const std::stri
   return out;
 }
 
-JointVector ParseJoints(const std::string& text, const std::string& option) {
-  const std::vector<double> v = ParseNumbers(text, kArmDofs, option);
-  JointVector q;
-  for (int i = 0; i < kArmDofs; ++i) q[i] = v[i];
+// The arm's dofs angles (6 or 7); the unused entry stays 0 (robot/arm.h).
+JointVector ParseJoints(const std::string& text, const std::string& option, int dofs) {
+  const std::vector<double> v = ParseNumbers(text, dofs, option);
+  JointVector q = JointVector::Zero();
+  for (int i = 0; i < dofs; ++i) q[i] = v[i];
   return q;
 }
 
@@ -100,11 +104,11 @@ std::string PoseText(const Eigen::Isometry3d& X) {
       X.translation().x(), X.translation().y(), X.translation().z(), q.w(), q.x(), q.y(), q.z());
 }
 
-std::vector<double> ToStd(const JointVector& q) { return {q.data(), q.data() + kArmDofs}; }
+std::vector<double> ToStd(const JointVector& q, int dofs) { return {q.data(), q.data() + dofs}; }
 
-std::string JointsText(const JointVector& q) {
+std::string JointsText(const JointVector& q, int dofs) {
   std::string s;
-  for (int i = 0; i < kArmDofs; ++i) s += fmt::format("{}{:.6f}", i ? "," : "", q[i]);
+  for (int i = 0; i < dofs; ++i) s += fmt::format("{}{:.6f}", i ? "," : "", q[i]);
   return s;
 }
 
@@ -123,9 +127,8 @@ int RunInfo(const RobotFiles& files, bool as_json) {
   for (Arm a : kBothArms) {
     const ArmChain& c = robot.arm(a);
     const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
-    text += fmt::format(
-        "arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link, c.tip_link,
-        ik->Name() == "analytic_srs" ? std::string("analytic (SRS)") : IkLabel(*ik), c.reach);
+    text += fmt::format("arm {}: {} -> {}, IK {}, reach {:.3f} m\n", ToString(a), c.base_link,
+                        c.tip_link, IkLabel(*ik), c.reach);
     if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
       text += fmt::format(
           "  SRS: shoulder {:.3f} {:.3f} {:.3f}, upper arm {:.3f} m, forearm {:.3f} m, wrist to "
@@ -133,7 +136,7 @@ int RunInfo(const RobotFiles& files, bool as_json) {
           g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z(), g->d_se,
           g->d_ew, g->X_7T.translation().norm());
     }
-    for (const ArmJoint& jt : c.joints) {
+    for (const ArmJoint& jt : c.ActiveJoints()) {
       text += fmt::format("  {:<20} [{:8.2f}, {:8.2f}] deg\n", jt.name, jt.lower * 180 / M_PI,
                           jt.upper * 180 / M_PI);
     }
@@ -161,21 +164,22 @@ int RunInfo(const RobotFiles& files, bool as_json) {
 int RunFk(const RobotFiles& files, const std::string& arm_text, const std::string& q_text,
           bool as_json) {
   const Arm a = ParseArmOption(arm_text);
-  const JointVector q = ParseJoints(q_text, "--q");
   const RobotModel robot = LoadRobot(files);
   const ArmChain& c = robot.arm(a);
+  const JointVector q = ParseJoints(q_text, "--q", c.dofs);
   std::vector<std::string> names;
-  for (const ArmJoint& jt : c.joints) names.push_back(jt.name);
+  for (const ArmJoint& jt : c.ActiveJoints()) names.push_back(jt.name);
   const Eigen::Isometry3d X_WT = robot.TcpPose(a, q);
   const Eigen::Isometry3d X_WF = robot.FlangePose(a, q);
   if (as_json) {
     const json j{{"arm", ToString(a)},      {"joint_names", names},
-                 {"q", ToStd(q)},           {"within_limits", c.WithinLimits(q)},
+                 {"q", ToStd(q, c.dofs)},   {"within_limits", c.WithinLimits(q)},
                  {"tcp", PoseToJson(X_WT)}, {"flange", PoseToJson(X_WF)}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format("arm {} q {}{}\n  joints {}\n  TCP    {}\n  flange {}\n", ToString(a),
-                             JointsText(q), c.WithinLimits(q) ? "" : " (outside the joint limits)",
+                             JointsText(q, c.dofs),
+                             c.WithinLimits(q) ? "" : " (outside the joint limits)",
                              fmt::join(names, ","), PoseText(X_WT), PoseText(X_WF));
   }
   return kExitOk;
@@ -188,7 +192,8 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
   if (samples <= 0) throw InputError("--samples", 0, "", "must be positive");
   const RobotModel robot = LoadRobot(files);
   const ArmChain& c = robot.arm(a);
-  const JointVector q_near = near_text.empty() ? MidRange(c) : ParseJoints(near_text, "--near");
+  const JointVector q_near =
+      near_text.empty() ? MidRange(c) : ParseJoints(near_text, "--near", c.dofs);
   const std::unique_ptr<IkSolver> ik = MakeIkSolver(robot, a);
   const bool exists = ik->HasSolution(X_WT);
   const std::optional<JointVector> q = ik->SolveClosest(X_WT, q_near);
@@ -196,13 +201,13 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
   json j{{"arm", ToString(a)},
          {"solver", ik->Name()},
          {"exists", exists || q.has_value()},
-         {"near", ToStd(q_near)},
-         {"solution", q ? json(ToStd(*q)) : json(nullptr)}};
+         {"near", ToStd(q_near, c.dofs)},
+         {"solution", q ? json(ToStd(*q, c.dofs)) : json(nullptr)}};
   std::string text = fmt::format("arm {} ({} IK): {}\n", ToString(a), IkLabel(*ik),
                                  exists || q ? "solution exists" : "no solution");
   if (q) {
-    text += fmt::format("  closest to {}\n  q {}\n  TCP {}\n", JointsText(q_near), JointsText(*q),
-                        PoseText(robot.TcpPose(a, *q)));
+    text += fmt::format("  closest to {}\n  q {}\n  TCP {}\n", JointsText(q_near, c.dofs),
+                        JointsText(*q, c.dofs), PoseText(robot.TcpPose(a, *q)));
   }
   if (srs) {
     json arcs = json::array();
@@ -218,7 +223,18 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
     }
     j["feasible_arm_angles"] = arcs;
   }
-  if (all) {
+  const auto* ur = dynamic_cast<const AnalyticUrIk*>(ik.get());
+  if (all && ur) {
+    // A UR-like arm has no self-motion: its solutions are its (at most 8) branches.
+    json sols = json::array();
+    const std::vector<JointVector> found = ur->Branches(X_WT, q_near);
+    for (const JointVector& b : found) {
+      sols.push_back({{"q", ToStd(b, c.dofs)}});
+      text += fmt::format("  branch  q {}\n", JointsText(b, c.dofs));
+    }
+    j["solutions"] = sols;
+    text += fmt::format("  {} branches within the joint limits\n", found.size());
+  } else if (all) {
     if (!srs) {
       throw InputError("--all", 0, "", "needs the analytic IK; this arm uses the numeric solver");
     }
@@ -229,9 +245,9 @@ int RunIk(const RobotFiles& files, const std::string& arm_text, const std::strin
                       {"elbow", s.elbow},
                       {"shoulder", s.shoulder},
                       {"wrist", s.wrist},
-                      {"q", ToStd(s.q)}});
+                      {"q", ToStd(s.q, c.dofs)}});
       text += fmt::format("  psi {:+.4f} e{:+d} s{:+d} w{:+d}  q {}\n", s.psi, s.elbow, s.shoulder,
-                          s.wrist, JointsText(s.q));
+                          s.wrist, JointsText(s.q, c.dofs));
     }
     j["samples"] = samples;
     j["solutions"] = sols;
@@ -317,7 +333,8 @@ void AddRobotCommand(CLI::App& app) {
     auto as_json = std::make_shared<bool>(false);
     AddRobotOptions(sub, files.get());
     sub->add_option("--arm", *arm, "left or right")->required();
-    sub->add_option("--q", *q, "q1,...,q7 in radians, URDF joint order")->required();
+    sub->add_option("--q", *q, "the arm's 7 (or 6) angles q1,...,q7 in radians, URDF joint order")
+        ->required();
     AddJsonOption(sub, as_json.get());
     SetAction(sub, [=] { return RunFk(*files, *arm, *q, *as_json); });
   }
@@ -338,8 +355,9 @@ void AddRobotCommand(CLI::App& app) {
     sub->add_option("--pose", *pose,
                     "x,y,z,qw,qx,qy,qz: TCP pose in the world (metres, unit quaternion)")
         ->required();
-    sub->add_option("--near", *near,
-                    "q1,...,q7: return the solution closest to this (default: mid-range)");
+    sub->add_option(
+        "--near", *near,
+        "q1,...,q7 (6 for a 6-DoF arm): return the solution closest to this (default: mid-range)");
     sub->add_flag("--all", *all, "all analytic solutions on an arm-angle grid");
     sub->add_option("--samples", *samples, "arm angles in the --all grid (default 36)");
     AddJsonOption(sub, as_json.get());

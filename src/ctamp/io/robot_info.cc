@@ -47,7 +47,7 @@ json RobotInfoToJson(const RobotModel& robot, const RobotFiles& files) {
           {"shoulder",
            {g->X_WC.translation().x(), g->X_WC.translation().y(), g->X_WC.translation().z()}}};
     }
-    for (const ArmJoint& jt : c.joints) {
+    for (const ArmJoint& jt : c.ActiveJoints()) {
       arm["joints"].push_back({{"name", jt.name}, {"lower", jt.lower}, {"upper", jt.upper}});
     }
     j["arms"].push_back(arm);

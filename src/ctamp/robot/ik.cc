@@ -5,6 +5,7 @@
 #include "ctamp/robot/numeric_ik.h"
 #include "ctamp/robot/semi_analytic_ik.h"
 #include "ctamp/robot/srs_ik.h"
+#include "ctamp/robot/ur_ik.h"
 
 namespace ctamp {
 
@@ -40,6 +41,9 @@ std::unique_ptr<IkSolver> MakeIkSolver(const RobotModel& robot, Arm a) {
   }
   if (const std::optional<SemiAnalyticGeometry> g = DetectSemiAnalyticGeometry(robot, a)) {
     return std::make_unique<SemiAnalyticIk>(robot, a, *g);
+  }
+  if (const std::optional<UrGeometry> g = DetectUrGeometry(robot, a)) {
+    return std::make_unique<AnalyticUrIk>(robot, a, *g);
   }
   return std::make_unique<NumericIk>(robot, a);
 }

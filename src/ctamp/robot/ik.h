@@ -13,8 +13,9 @@
 
 namespace ctamp {
 
-/// IK for one arm. Implementations: AnalyticSrsIk (exact, for SRS chains), SemiAnalyticIk (a
-/// spherical shoulder with offsets further out, e.g. Panda) and NumericIk (any other chain).
+/// IK for one arm. Implementations: AnalyticSrsIk (exact, for SRS chains), AnalyticUrIk (exact,
+/// all branches, for UR-like 6-DoF chains), SemiAnalyticIk (a spherical shoulder with offsets
+/// further out, e.g. Panda) and NumericIk (any other chain).
 class IkSolver {
  public:
   virtual ~IkSolver() = default;
@@ -40,7 +41,8 @@ class IkSolver {
   /// True for the exact analytic solver.
   virtual bool IsAnalytic() const = 0;
 
-  /// The solver's name in reports and JSON: "analytic_srs", "semi_analytic" or "numeric".
+  /// The solver's name in reports and JSON: "analytic_srs", "analytic_ur", "semi_analytic",
+  /// "numeric" (or "reference", kinmap check's slow reference).
   virtual std::string_view Name() const { return IsAnalytic() ? "analytic_srs" : "numeric"; }
 };
 
@@ -54,9 +56,9 @@ std::vector<JointVector> PickDistinctSolutions(std::vector<JointVector> candidat
                                                const JointVector& closest, int count);
 
 /// The IK for arm `a` of `robot`, chosen from the chain's geometry (detected from the joint
-/// axes and origins, not from a flag): analytic when it is SRS, semi-analytic when it has a
-/// spherical shoulder and joints 5 and 6 meet (DetectSemiAnalyticGeometry), numeric otherwise.
-/// `robot` must outlive it.
+/// axes and origins, not from a flag): analytic when it is SRS (7 joints) or UR-like (6 joints;
+/// ur_ik.h), semi-analytic when it has a spherical shoulder and joints 5 and 6 meet
+/// (DetectSemiAnalyticGeometry), numeric otherwise. `robot` must outlive it.
 std::unique_ptr<IkSolver> MakeIkSolver(const RobotModel& robot, Arm a);
 
 }  // namespace ctamp
