@@ -1,7 +1,8 @@
 // IK and FK timings on the default robot: the exact existence test for reachable poses, poses
 // that fail only on joint limits and poses out of reach; the closest solution; FK. Then the
-// Panda-like arm of data/robots/panda_dual: the semi-analytic IK against the numeric one.
-// Then the UR-like 6-DoF arm of data/robots/ur_dual: the closest branch, all branches, and the numeric solver on it.
+// Panda-like arm of data/robots/panda_dual: the semi-analytic IK against the numeric one. Then
+// the UR-like 6-DoF arm of data/robots/ur_dual: the closest branch, all branches, and the
+// numeric solver on it.
 
 #include <benchmark/benchmark.h>
 
@@ -191,30 +192,6 @@ const PandaPoses& PandaTestPoses() {
       p.random.push_back(X);
     }
     return p;
-
-// The UR-like 6-DoF arm (data/robots/ur_dual, analytic IK of ur_ik.h), left arm: FK of 1000
-// random configurations within the limits.
-const RobotModel& UrRobot() {
-  static const RobotModel robot =
-      RobotModel::Load(DataDir() / "robots" / "ur_dual" / "ur_dual.urdf",
-                       DataDir() / "robots" / "ur_dual" / "ur_dual.profile.yaml");
-  return robot;
-}
-
-const AnalyticUrIk& UrIk() {
-  static const AnalyticUrIk ik(UrRobot(), Arm::kLeft, *DetectUrGeometry(UrRobot(), Arm::kLeft));
-  return ik;
-}
-
-const std::vector<Eigen::Isometry3d>& UrPoses() {
-  static const std::vector<Eigen::Isometry3d> poses = [] {
-    std::vector<Eigen::Isometry3d> out;
-    std::mt19937 rng(1);
-    for (int k = 0; k < 1000; ++k) {
-      out.push_back(
-          UrRobot().TcpPose(Arm::kLeft, UrRobot().arm(Arm::kLeft).RandomWithinLimits(&rng)));
-    }
-    return out;
   }();
   return poses;
 }
@@ -266,6 +243,40 @@ void BM_PandaNumericSolveClosestNearMidRange(benchmark::State& state) {
   const auto& poses = PandaTestPoses().reachable;
   const ArmChain& c = Panda().arm(Arm::kLeft);
   const JointVector mid = 0.5 * (c.LowerLimits() + c.UpperLimits());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(numeric.SolveClosest(poses[i], mid));
+    i = (i + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_PandaNumericSolveClosestNearMidRange);
+
+// The UR-like 6-DoF arm (data/robots/ur_dual, analytic IK of ur_ik.h), left arm: FK of 1000
+// random configurations within the limits.
+const RobotModel& UrRobot() {
+  static const RobotModel robot =
+      RobotModel::Load(DataDir() / "robots" / "ur_dual" / "ur_dual.urdf",
+                       DataDir() / "robots" / "ur_dual" / "ur_dual.profile.yaml");
+  return robot;
+}
+
+const AnalyticUrIk& UrIk() {
+  static const AnalyticUrIk ik(UrRobot(), Arm::kLeft, *DetectUrGeometry(UrRobot(), Arm::kLeft));
+  return ik;
+}
+
+const std::vector<Eigen::Isometry3d>& UrPoses() {
+  static const std::vector<Eigen::Isometry3d> poses = [] {
+    std::vector<Eigen::Isometry3d> out;
+    std::mt19937 rng(1);
+    for (int k = 0; k < 1000; ++k) {
+      out.push_back(
+          UrRobot().TcpPose(Arm::kLeft, UrRobot().arm(Arm::kLeft).RandomWithinLimits(&rng)));
+    }
+    return out;
+  }();
+  return poses;
+}
 
 JointVector UrMidRange() {
   const ArmChain& c = UrRobot().arm(Arm::kLeft);
@@ -308,8 +319,6 @@ void BM_UrNumericSolveClosestNearMidRange(benchmark::State& state) {
     i = (i + 1) % poses.size();
   }
 }
-BENCHMARK(BM_PandaNumericSolveClosestNearMidRange);
-
 BENCHMARK(BM_UrNumericSolveClosestNearMidRange);
 
 }  // namespace
