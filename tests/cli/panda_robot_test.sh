@@ -50,4 +50,23 @@ expect_exit 0 experiment pick-place --robot "$urdf" --maps "$maps" --runs 6 --se
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["dfs"]["outcomes"]["solved"] >= 4'
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["saf"]["outcomes"]["rejected"] == 0'
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["saf"]["outcomes"]["solved"] >= j["algorithms"]["dfs"]["outcomes"]["solved"]'
+# The same robot with package:// mesh URIs (the ROS convention): without a package path it is
+# exit 2 naming the file; with --package-path every command runs unchanged.
+mkdir -p "$tmp/pkgs/panda_dual"
+cp -r "$src/data/robots/panda_dual/meshes" "$tmp/pkgs/panda_dual/"
+sed 's|filename="meshes/|filename="package://panda_dual/meshes/|' "$urdf" >"$tmp/pkg.urdf"
+cp "$src/data/robots/panda_dual/panda_dual.profile.yaml" "$tmp/pkg.profile.yaml"
+grep -q 'package://panda_dual/meshes/' "$tmp/pkg.urdf" || fail "the URDF has no package:// URI"
+pkg=(--robot "$tmp/pkg.urdf" --package-path "$tmp/pkgs")
+expect_exit 2 robot info --robot "$tmp/pkg.urdf"
+expect_err "package://panda_dual/meshes/"
+expect_exit 0 robot info "${pkg[@]}" --json
+json_check 'j["collision"]["meshes"] == 19'
+expect_exit 0 scene check panda_sort "${pkg[@]}"
+expect_exit 0 kinmap build "${pkg[@]}" --resolution 0.1 --angle-step 0.2 --pair top/Oz1 --quiet \
+  --out "$tmp/pkg.ctkm"
+expect_exit 0 solve --scene panda_sort --sequence panda_sort "${pkg[@]}" --maps "$tmp/pkg.ctkm" \
+  --algorithm saf --json
+json_check 'j["outcome"] == "solved"'
+
 finish panda_robot_test

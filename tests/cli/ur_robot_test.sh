@@ -43,6 +43,9 @@ expect_err "initial_q.left: gives 7 joint angles; the left arm of robot 'ur_dual
 expect_exit 0 scene check ur_bimanual "${robot[@]}" --json
 json_check 'j["collision_free"] is True'
 expect_exit 0 kinmap build "${robot[@]}" --resolution 0.1 --angle-step 0.2 --out "$tmp/ur.ctkm"
+# Against the exact IK: no reachable pose at a cell centre is marked unreachable.
+expect_exit 0 kinmap check "$tmp/ur.ctkm" "${robot[@]}" --samples 400 --seed 2 --json
+json_check 'j["feasible"] > 40 and j["violations_cells"] == 0 and j["violations_linear"] == 0'
 for algorithm in dfs saf; do
   expect_exit 0 solve --scene ur_bimanual --sequence ur_bimanual "${robot[@]}" \
     --maps "$tmp/ur.ctkm" --algorithm "$algorithm" --out "$tmp/$algorithm.json"
@@ -58,5 +61,19 @@ expect_exit 0 experiment pick-place --out "$tmp/exp" --runs 2 --seed 3 --max-con
   "${robot[@]}" --maps "$tmp/ur.ctkm"
 json_check "$tmp/exp/summary.json" 'j["comparison"]["false_rejections"] == 0'
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["dfs"]["outcomes"]["solved"] + j["algorithms"]["saf"]["outcomes"]["solved"] > 0'
+
+# The same arms with package:// mesh URIs, found through ROS_PACKAGE_PATH.
+mkdir -p "$tmp/ros/ur_dual"
+cp -r "$src/data/robots/ur_dual/meshes" "$tmp/ros/ur_dual/"
+sed 's|filename="meshes/|filename="package://ur_dual/meshes/|' "$urdf" >"$tmp/ur_pkg.urdf"
+cp "$src/data/robots/ur_dual/ur_dual.profile.yaml" "$tmp/ur_pkg.profile.yaml"
+grep -q 'package://ur_dual/meshes/' "$tmp/ur_pkg.urdf" || fail "the URDF has no package:// URI"
+expect_exit 2 robot info --robot "$tmp/ur_pkg.urdf"
+expect_err "package://ur_dual/meshes/"
+export ROS_PACKAGE_PATH=$tmp/ros
+expect_exit 0 robot info --robot "$tmp/ur_pkg.urdf" --json
+json_check 'all(a["ik"] == "analytic_ur" for a in j["arms"])'
+expect_exit 0 scene check ur_bimanual --robot "$tmp/ur_pkg.urdf"
+unset ROS_PACKAGE_PATH
 
 finish ur_robot_test
