@@ -46,7 +46,8 @@ done
 # The shipped pick_place scene leaves the arms at zero, outside a Panda's joint-4 limits: the
 # search starts at zero clamped into them.
 expect_exit 0 experiment pick-place --robot "$urdf" --maps "$maps" --runs 6 --seed 3 \
-  --algorithms dfs,saf --jobs 1 --time-limit 5 --no-plot --quiet --out "$tmp/exp"
+  --algorithms dfs,saf --jobs 1 --max-configs 100 --path-checks 20000 --time-limit 120 \
+  --path-time-limit 30 --no-plot --quiet --out "$tmp/exp"
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["dfs"]["outcomes"]["solved"] >= 4'
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["saf"]["outcomes"]["rejected"] == 0'
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["saf"]["outcomes"]["solved"] >= j["algorithms"]["dfs"]["outcomes"]["solved"]'

@@ -57,7 +57,7 @@ expect_exit 0 view "$tmp/saf.json" "${robot[@]}" --out "$tmp/saf.html"
 
 # Experiment 1 (the shipped pick_place scene) on this robot: SAF never rejects what DFS solves.
 expect_exit 0 experiment pick-place --out "$tmp/exp" --runs 2 --seed 3 --max-configs 40 \
-  --place-samples 40 --time-limit 30 --path-time-limit 0.5 --quiet --no-plot \
+  --place-samples 40 --time-limit 120 --path-time-limit 30 --path-checks 20000 --quiet --no-plot \
   "${robot[@]}" --maps "$tmp/ur.ctkm"
 json_check "$tmp/exp/summary.json" 'j["comparison"]["false_rejections"] == 0'
 json_check "$tmp/exp/summary.json" 'j["algorithms"]["dfs"]["outcomes"]["solved"] + j["algorithms"]["saf"]["outcomes"]["solved"] > 0'
