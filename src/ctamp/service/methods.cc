@@ -130,8 +130,9 @@ const std::vector<std::string>& PlanInputNames() {
 const std::vector<std::string>& PlanOptionNames() {
   static const std::vector<std::string> kNames = {
       "max_length",      "algorithm",       "no_prefix_filter", "no_reduction",
-      "time_limit",      "plan_time_limit", "max_configs",      "seed",
-      "path_time_limit", "pick_samples",    "place_samples",    "regrasp_samples"};
+      "time_limit",      "plan_time_limit", "plan_budget",      "max_configs",
+      "seed",            "path_time_limit", "pick_samples",     "place_samples",
+      "regrasp_samples"};
   return kNames;
 }
 
@@ -173,6 +174,7 @@ task::LoopOptions PlanOptionsFromParams(const Json& params) {
   plan.partial_order_reduction = !BoolParam(params, "no_reduction", !plan.partial_order_reduction);
   plan.time_limit_s = NumberParam(params, "time_limit", plan.time_limit_s);
   plan.plan_time_limit_s = NumberParam(params, "plan_time_limit", plan.plan_time_limit_s);
+  plan.plan_budget_s = NumberParam(params, "plan_budget", plan.plan_budget_s);
   plan.Validate();
   return options;
 }

@@ -178,6 +178,7 @@ TEST(PlanOptionsFromParamsTest, ReadsPlansCommandLineNamesWithItsDefaults) {
                                                          {"no_reduction", true},
                                                          {"time_limit", 30},
                                                          {"plan_time_limit", 3},
+                                                         {"plan_budget", 0},
                                                          {"max_configs", 200},
                                                          {"seed", 4},
                                                          {"path_time_limit", 0.5},
@@ -191,6 +192,7 @@ TEST(PlanOptionsFromParamsTest, ReadsPlansCommandLineNamesWithItsDefaults) {
   EXPECT_EQ(o.plan.time_limit_s, 30);
   EXPECT_EQ(o.solve.search.time_limit_s, SearchOptions{}.time_limit_s);
   EXPECT_EQ(o.plan.plan_time_limit_s, 3);
+  EXPECT_EQ(o.plan.plan_budget_s, 0);
   EXPECT_EQ(o.solve.search.algorithm, Algorithm::kDfs);
   EXPECT_EQ(o.solve.search.max_configs, 200);
   EXPECT_EQ(o.solve.search.seed, 4u);
