@@ -29,14 +29,18 @@ cases = [
      ["plan", "--domain", os.path.join(pddl, "blocksworld_domain.pddl"), "--problem",
       os.path.join(pddl, "blocksworld_sussman.pddl")]),
 ]
+# No time budgets per search (plan_budget 0, --plan-budget 0): which plan comes first then
+# does not depend on the machine's speed (the sanitizer build is 10x slower).
+cases = [({**p, "plan_budget": 0}, args + ["--plan-budget", "0"]) for p, args in cases]
 lines = [json.dumps({"jsonrpc": "2.0", "id": i, "method": "plan", "params": p})
          for i, (p, _) in enumerate(cases)]
 with open("data/problems/regrasp_reachable.yaml", encoding="utf-8") as f:
     problem_yaml = f.read()
 lines.append(json.dumps({"jsonrpc": "2.0", "id": "inline", "method": "plan",
-                         "params": {"scene_yaml": problem_yaml}}))
+                         "params": {"scene_yaml": problem_yaml, "plan_budget": 0}}))
 lines.append(json.dumps({"jsonrpc": "2.0", "id": "solution", "method": "plan",
-                         "params": {"scene": "regrasp_reachable", "solution": True}}))
+                         "params": {"scene": "regrasp_reachable", "solution": True,
+                                    "plan_budget": 0}}))
 lines.append(json.dumps({"jsonrpc": "2.0", "id": "goal", "method": "plan", "params": {
     "scene": "regrasp", "goal_yaml": "goal:\n  - {object: cup1, on: tray}\n  - {object: cup7, "
     "on: tray}\n"}}))

@@ -129,10 +129,9 @@ const std::vector<std::string>& PlanInputNames() {
 
 const std::vector<std::string>& PlanOptionNames() {
   static const std::vector<std::string> kNames = {
-      "max_length",      "algorithm",       "no_prefix_filter", "no_reduction",
-      "time_limit",      "plan_time_limit", "plan_budget",      "max_configs",
-      "seed",            "path_time_limit", "pick_samples",     "place_samples",
-      "regrasp_samples"};
+      "max_length",      "algorithm",     "no_prefix_filter", "no_reduction", "time_limit",
+      "plan_time_limit", "plan_budget",   "max_configs",      "seed",         "path_time_limit",
+      "pick_samples",    "place_samples", "regrasp_samples"};
   return kNames;
 }
 
