@@ -23,7 +23,7 @@ def plan(*args, **kwargs):
 
 def cli_plan(cli, *args):
     """`ctamp plan ARGS --plan-budget 0`."""
-    return cli_plan(cli, *args, "--plan-budget", "0")
+    return cli("plan", *args, "--plan-budget", "0")
 
 
 def test_a_shipped_problem_is_planned_as_the_command_plans_it(robot, cli):

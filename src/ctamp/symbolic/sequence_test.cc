@@ -30,11 +30,9 @@ const Scene& ShippedScene(const std::string& name) {
 }
 
 TEST(SequenceTest, EveryShippedSequenceParsesAgainstItsScene) {
-  const std::map<std::string, std::string> scene_of = {{"pick_place", "pick_place"},
-                                                       {"stacking", "stacking"},
-                                                       {"fill_glass", "fill_glass"},
-                                                       {"regrasp_fig3", "regrasp"},
-                                                       {"ur_bimanual", "ur_bimanual"}};
+  const std::map<std::string, std::string> scene_of = {
+      {"pick_place", "pick_place"}, {"stacking", "stacking"},       {"fill_glass", "fill_glass"},
+      {"regrasp_fig3", "regrasp"},  {"ur_bimanual", "ur_bimanual"}, {"panda_sort", "panda_sort"}};
   int files = 0;
   for (const auto& entry : fs::directory_iterator(kData / "sequences")) {
     if (entry.path().extension() != ".txt") continue;
@@ -45,7 +43,7 @@ TEST(SequenceTest, EveryShippedSequenceParsesAgainstItsScene) {
         << stem;
     ++files;
   }
-  EXPECT_EQ(files, 5);
+  EXPECT_EQ(files, 6);
 }
 
 TEST(SequenceTest, FillGlassHasTheSixActionsOfSectionVIIC2) {
