@@ -45,6 +45,7 @@ json_check 'j["collision_free"] is True'
 expect_exit 0 kinmap build "${robot[@]}" --resolution 0.1 --angle-step 0.2 --out "$tmp/ur.ctkm"
 # Against the exact IK: no reachable pose at a cell centre is marked unreachable.
 expect_exit 0 kinmap check "$tmp/ur.ctkm" "${robot[@]}" --samples 400 --seed 2 --json
+json_check 'j["exact_ik"] and j["reference_ik"] == {"left": "analytic_ur", "right": "analytic_ur"}'
 json_check 'j["feasible"] > 40 and j["violations_cells"] == 0 and j["violations_linear"] == 0'
 for algorithm in dfs saf; do
   expect_exit 0 solve --scene ur_bimanual --sequence ur_bimanual "${robot[@]}" \

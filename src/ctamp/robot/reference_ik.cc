@@ -6,6 +6,7 @@
 #include "ctamp/robot/numeric_ik.h"
 #include "ctamp/robot/semi_analytic_ik.h"
 #include "ctamp/robot/srs_ik.h"
+#include "ctamp/robot/ur_ik.h"
 
 namespace ctamp {
 namespace {
@@ -59,6 +60,9 @@ std::unique_ptr<IkSolver> MakeReferenceIk(const RobotModel& robot, Arm a,
   options.Validate();
   if (const std::optional<SrsGeometry> g = DetectSrsGeometry(robot, a)) {
     return std::make_unique<AnalyticSrsIk>(robot, a, *g);
+  }
+  if (const std::optional<UrGeometry> g = DetectUrGeometry(robot, a)) {
+    return std::make_unique<AnalyticUrIk>(robot, a, *g);
   }
   return std::make_unique<ReferenceIk>(robot, a, options);
 }

@@ -1,9 +1,9 @@
 #pragma once
 
-// A slow reference IK to measure the others against (`ctamp kinmap check`): for SRS arms the
-// exact analytic IK; for the others a union of two searches, each of which answers "reachable"
-// only with a solution verified by forward kinematics: the numeric IK with many restarts
-// (independent of the semi-analytic solver's closed forms) and, where the chain has the
+// A slow reference IK to measure the others against (`ctamp kinmap check`): for SRS and UR-like
+// arms the exact analytic IK; for the others a union of two searches, each of which answers
+// "reachable" only with a solution verified by forward kinematics: the numeric IK with many
+// restarts (independent of the semi-analytic solver's closed forms) and, where the chain has the
 // structure, the semi-analytic IK with a dense joint-7 sweep. Its "no solution" is not a proof.
 
 #include <memory>
