@@ -25,7 +25,10 @@ each circumscribing the shape it stands for (conservative). Mesh vertices are in
 import math
 import os
 import shutil
-import struct
+
+from stl import write_stl
+
+STL_HEADER = b"panda_dual (ctamp)"
 
 # The arm bases: BASE_X forward, 2 * HALF_WIDTH apart, on a bench BENCH_Z high: the shoulders
 # (0.333 above the bases) then sit at the default robot's shoulder positions in x and y, so the
@@ -99,15 +102,6 @@ def merge(*parts):
     return v, t
 
 
-def write_stl(path, v, t):
-    with open(path, "wb") as out:
-        out.write(b"panda_dual (ctamp)".ljust(80, b" "))
-        out.write(struct.pack("<I", len(t)))
-        for tri in t:
-            out.write(struct.pack("<3f", 0, 0, 0))
-            for k in tri:
-                out.write(struct.pack("<3f", *v[k]))
-            out.write(b"\0\0")
 
 
 # Each link's meshes in its own frame (the URDF link frame), as (name, mesh) pairs; one mesh
@@ -140,7 +134,7 @@ def arm(side, sign, mesh_dir):
         for part, mesh in LINK_MESHES.get(key, []):
             file = f"{key}_{part}.stl"
             if sign > 0:  # one file per part, shared by both arms (the shapes are symmetric)
-                write_stl(os.path.join(mesh_dir, file), *mesh)
+                write_stl(os.path.join(mesh_dir, file), *mesh, STL_HEADER)
             body += (f'    <collision>\n      <origin xyz="0 0 0" rpy="0 0 0"/>\n'
                      f'      <geometry><mesh filename="meshes/{file}"/></geometry>\n'
                      f'    </collision>\n')
@@ -191,7 +185,7 @@ def main():
     v = [(x, y, z) for z in (0.0, BENCH_Z) for y in (-0.45, 0.45) for x in (0.13, 0.43)]
     t = [(0, 2, 1), (1, 2, 3), (4, 5, 6), (5, 7, 6), (0, 1, 4), (1, 5, 4), (2, 6, 3), (3, 6, 7),
          (0, 4, 2), (2, 4, 6), (1, 3, 5), (3, 7, 5)]
-    write_stl(os.path.join(mesh_dir, "bench.stl"), v, t)
+    write_stl(os.path.join(mesh_dir, "bench.stl"), v, t, STL_HEADER)
     s.append('    <collision>\n      <origin xyz="0 0 0" rpy="0 0 0"/>\n'
              '      <geometry><mesh filename="meshes/bench.stl"/></geometry>\n    </collision>\n'
              '  </link>\n')
