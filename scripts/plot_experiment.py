@@ -5,7 +5,7 @@ Usage: plot_experiment.py DIR
 
 DIR/runs.csv (an experiment of section VIII-B) gives DIR/experiment.png: two panels, the
 configurations explored and the search time per run, runs sorted by the configurations DFS
-explored (ties by DFS time), both algorithms, log scales; and DIR/configs.png, DIR/time.png
+explored (ties by DFS time), every algorithm run, log scales; and DIR/configs.png, DIR/time.png
 with one panel each. DIR/filter_scaling.csv (section VIII-A) gives DIR/filter_scaling.png:
 filtering time per domain against the number of variables, one curve per task.
 """
@@ -20,6 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STYLE = {"dfs": dict(color="tab:red", marker="o", label="DFS"),
+         "saf-paper": dict(color="tab:green", marker="s", label="SAF-paper"),
          "saf": dict(color="tab:blue", marker="^", label="SAF")}
 
 
