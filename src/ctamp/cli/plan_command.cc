@@ -49,6 +49,7 @@ struct PlanArgs {
   std::string trace;
   bool json = false;
   bool no_prefix_filter = false;
+  bool eager_prefix_filter = false;
   bool no_reduction = false;
   bool quiet = false;
   task::PlanOptions plan;
@@ -179,6 +180,7 @@ int RunPlan(PlanArgs& args) {
   InstallInterruptHandler();
   if (!args.candidates.empty()) return RunCandidates(args);
   args.plan.prefix_filter = !args.no_prefix_filter;
+  args.plan.adaptive_prefix_filter = !args.eager_prefix_filter;
   args.plan.partial_order_reduction = !args.no_reduction;
   args.plan.interrupt = &InterruptFlag();
   args.plan.Validate();
@@ -283,6 +285,9 @@ void AddPlanCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--no-prefix-filter", args->no_prefix_filter,
                 "saf: filter complete plans only, not their prefixes");
+  sub->add_flag("--eager-prefix-filter", args->eager_prefix_filter,
+                "saf: filter every prefix as soon as it is built, not only once a candidate "
+                "plan below it is met");
   sub->add_flag("--no-reduction", args->no_reduction,
                 "try every order of independent actions (no partial-order reduction)");
   sub->add_option("--time-limit", args->plan.time_limit_s, "seconds for the whole loop (0: none)")

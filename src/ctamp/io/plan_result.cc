@@ -38,6 +38,7 @@ nlohmann::json PlanResultToJson(const task::PlanSummary& s, const std::vector<st
           {"task_time_s", s.task_time_s},
           {"filter_time_s", s.filter_time_s},
           {"search_time_s", s.search_time_s},
+          {"cpu_time_s", s.cpu_time_s},
           {"layers", layers}};
 }
 

@@ -149,6 +149,14 @@ PrefixVerdict ReasonerChecker::CheckPrefix(std::span<const int> prefix, bool* fi
   return consistent ? PrefixVerdict::kConsistent : PrefixVerdict::kInconsistent;
 }
 
+std::optional<PrefixVerdict> ReasonerChecker::KnownPrefix(std::span<const int> prefix) {
+  const std::string text = ComponentText(prefix);
+  if (text.empty()) return PrefixVerdict::kConsistent;
+  const auto it = component_verdicts_.find(text);
+  if (it == component_verdicts_.end()) return std::nullopt;
+  return it->second ? PrefixVerdict::kConsistent : PrefixVerdict::kInconsistent;
+}
+
 PlanVerdict ReasonerChecker::CheckPlan(std::span<const int> plan, double time_limit_s) {
   const std::string text = SequenceText(plan);
   Sequence sequence = ParseSequence(text, "plan.txt", scene_);

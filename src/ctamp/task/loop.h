@@ -39,6 +39,9 @@ class ReasonerChecker : public GeometricChecker {
 
   bool IsGeometric(int action) const override;
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override;
+  /// The remembered verdict of the prefix's component; consistent when the last action touches
+  /// no object.
+  std::optional<PrefixVerdict> KnownPrefix(std::span<const int> prefix) override;
   /// The time limit is for the search proper: the longest set-up so far is added to it.
   PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) override;
   /// False for a move_away and a geometric action of the other arm: a move_away's only purpose

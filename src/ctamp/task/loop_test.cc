@@ -146,8 +146,33 @@ TEST(LoopTest, ProvesAnUnreachableGoalInfeasibleByPrefixFilteringAlone) {
   EXPECT_EQ(r.plan.summary.searched_length, 6);
   EXPECT_EQ(r.plan.summary.plans_searched, 0);
   EXPECT_GT(r.plan.summary.prefixes_pruned, 0);
+  EXPECT_GT(r.plan.summary.cpu_time_s, 0);
   // Every pick of cup1 was filtered once; the later layers answer from memory.
   EXPECT_LE(r.plan.summary.prefixes_filtered, 6);
+}
+
+TEST(LoopTest, KnownPrefixAnswersFromWhatCheckPrefixFiltered) {
+  const Problem p = LoadProblem("unreachable");
+  const SolveOptions options;
+  ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options);
+  const auto find = [&](const std::string& text) {
+    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
+      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no action " << text;
+    return 0;
+  };
+  const std::vector<int> pick = {find("(pick left_hand top oz1 cup1 counter)")};
+  const std::vector<int> away = {find("(move_away right_hand)")};
+  EXPECT_EQ(checker.KnownPrefix(pick), std::nullopt);
+  EXPECT_EQ(checker.KnownPrefix(away), PrefixVerdict::kConsistent);  // nothing to filter
+  bool filtered = false;
+  EXPECT_EQ(checker.CheckPrefix(pick, &filtered), PrefixVerdict::kInconsistent);
+  EXPECT_TRUE(filtered);
+  EXPECT_EQ(checker.KnownPrefix(pick), PrefixVerdict::kInconsistent);
+  // The same component after another arm's action: the same verdict, from memory.
+  const std::vector<int> after_away = {away[0], pick[0]};
+  EXPECT_EQ(checker.KnownPrefix(after_away), PrefixVerdict::kInconsistent);
 }
 
 TEST(LoopTest, ComponentTextKeepsOnlyTheLastActionsObjects) {

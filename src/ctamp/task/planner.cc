@@ -11,6 +11,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "ctamp/common/cpu_time.h"
 #include "ctamp/common/error.h"
 #include "ctamp/common/interrupt.h"
 
@@ -65,6 +66,9 @@ struct Visit {
   bool stop = false;        ///< time limit or interrupt: unwind
   bool goal_seen = false;   ///< some goal state lies in the subtree (symbolically)
   bool geo_pruned = false;  ///< part of the subtree was cut by the geometry
+  /// Adaptive prefix filtering: the prefix path_[0..cut + 1) was found inconsistent below
+  /// its last action, so the nodes under it unwind up to it; -1 for none.
+  int cut = -1;
 };
 
 class Searcher {
@@ -97,6 +101,7 @@ class Searcher {
 
   PlanResult Run() {
     start_ = Clock::now();
+    start_cpu_s_ = ThreadCpuSeconds();
     PlanSummary& s = result_.summary;
     s.bound = options_.max_length;
     State init(words_, 0);
@@ -121,6 +126,7 @@ class Searcher {
       layer_ = length;
       path_.clear();
       projection_.clear();
+      checked_.clear();
       Visit v = Dfs(init, 0, length, -1);
       // The plans deferred so far, with doubled budgets, for as long as the layer took (the
       // deeper layers, and the deferred plans, each get about half of the time), and after
@@ -282,10 +288,11 @@ class Searcher {
                                    .plans_searched = s.plans_searched});
   }
 
-  void Trace(const char* what, const std::string& verdict, bool filtered, double time_s) {
+  void Trace(const char* what, std::span<const int> actions, const std::string& verdict,
+             bool filtered, double time_s) {
     if (options_.trace) {
       options_.trace(PlanTraceEvent{.what = what,
-                                    .actions = path_,
+                                    .actions = {actions.begin(), actions.end()},
                                     .verdict = verdict,
                                     .filtered = filtered,
                                     .time_s = time_s});
@@ -417,6 +424,19 @@ class Searcher {
       v.geo_pruned = true;
       return v;
     }
+    if (options_.prefix_filter && options_.adaptive_prefix_filter) {
+      // On demand: the prefixes of this plan not filtered yet, shortest first (the first
+      // inconsistent one prunes the most).
+      for (std::size_t i = 0; i < path_.size(); ++i) {
+        if (checked_[i]) continue;
+        checked_[i] = true;
+        if (FilterCuts(i + 1)) {
+          v.geo_pruned = true;
+          v.cut = static_cast<int>(i);
+          return v;
+        }
+      }
+    }
     ++s.plans_searched;
     const Visit searched = SearchPlan(path_, projection_, options_.plan_budget_s);
     v.found = searched.found;
@@ -425,8 +445,10 @@ class Searcher {
     return v;
   }
 
-  /// Whether the geometry cuts the prefix path_ (whose last action is geometric): a refuted
-  /// plan is a prefix of it, or its filtering is inconsistent.
+  /// Whether the geometry cuts the prefix path_ (whose last action is geometric) as soon as
+  /// it is built: a refuted plan is a prefix of it, or its filtering is inconsistent. With
+  /// adaptive prefix filtering only the checker's memory is asked; a prefix it does not know
+  /// is left unchecked (checked_.back() false) until a candidate below it is met.
   bool GeometryCuts() {
     PlanSummary& s = result_.summary;
     if (const auto it = plan_verdicts_.find(projection_);
@@ -435,16 +457,36 @@ class Searcher {
       return true;
     }
     if (!options_.prefix_filter) return false;
+    if (options_.adaptive_prefix_filter) {
+      const std::optional<PrefixVerdict> known = checker_->KnownPrefix(path_);
+      if (!known) {
+        checked_.back() = false;
+        return false;
+      }
+      ++s.prefixes_checked;
+      const bool cut = *known == PrefixVerdict::kInconsistent;
+      if (cut) ++s.prefixes_pruned;
+      Trace("prefix", path_, cut ? "inconsistent" : "consistent", false, 0);
+      return cut;
+    }
+    return FilterCuts(path_.size());
+  }
+
+  /// Asks the checker about the prefix of path_ of `length` actions (its last one geometric);
+  /// true when it is inconsistent.
+  bool FilterCuts(std::size_t length) {
+    PlanSummary& s = result_.summary;
+    const std::span<const int> prefix(path_.data(), length);
     const Clock::time_point t = Clock::now();
     bool filtered = false;
     ++s.prefixes_checked;
-    const PrefixVerdict verdict = checker_->CheckPrefix(path_, &filtered);
+    const PrefixVerdict verdict = checker_->CheckPrefix(prefix, &filtered);
     const double dt = Seconds(t);
     s.filter_time_s += dt;
     if (filtered) ++s.prefixes_filtered;
     const bool cut = verdict == PrefixVerdict::kInconsistent;
     if (cut) ++s.prefixes_pruned;
-    Trace("prefix", cut ? "inconsistent" : "consistent", filtered, dt);
+    Trace("prefix", prefix, cut ? "inconsistent" : "consistent", filtered, dt);
     if (filtered) Report();
     return cut;
   }
@@ -490,6 +532,7 @@ class Searcher {
         }
       }
       path_.push_back(a);
+      checked_.push_back(true);  // a symbolic action has nothing to filter
       bool cut = false;
       if (geometric_[i]) {
         projection_.push_back(a);
@@ -502,8 +545,15 @@ class Searcher {
         child = Dfs(next, depth + 1, bound, a);
       }
       path_.pop_back();
+      checked_.pop_back();
       if (geometric_[i]) projection_.pop_back();
       if (child.found || child.stop) return child;
+      if (child.cut >= 0 && child.cut < depth) {
+        // An inconsistent prefix above this node: unwind to it.
+        v.geo_pruned = true;
+        v.cut = child.cut;
+        return v;
+      }
       v.goal_seen = v.goal_seen || child.goal_seen;
       v.geo_pruned = v.geo_pruned || child.geo_pruned;
     }
@@ -520,6 +570,7 @@ class Searcher {
     PlanSummary& s = result_.summary;
     s.time_s = Seconds(start_);
     s.task_time_s = std::max(0.0, s.time_s - s.filter_time_s - s.search_time_s);
+    s.cpu_time_s = ThreadCpuSeconds() - start_cpu_s_;
     return std::move(result_);
   }
 
@@ -545,10 +596,14 @@ class Searcher {
   double charged_extra_s_ = 0;  // see Charged()
   std::vector<int> path_;
   std::vector<int> projection_;  // the geometric actions of path_
+  /// Parallel to path_: false for a geometric action whose prefix has not been asked about
+  /// yet (adaptive prefix filtering).
+  std::vector<bool> checked_;
   int layer_ = 0;
   bool undecided_ = false;
   PlanStatus stop_status_ = PlanStatus::kTimeout;
   Clock::time_point start_;
+  double start_cpu_s_ = 0;
   PlanResult result_;
 };
 
@@ -597,8 +652,9 @@ std::string PlanSummary::BriefReport() const {
       prefixes_checked, prefixes_filtered, prefixes_pruned, candidates, plans_searched,
       plans_rejected, plans_undecided, plans_known, plans_deferred, plan_retries,
       100 * RejectedWithoutSearch());
-  out += fmt::format("  time: {:.3f} s (task {:.3f} s, filtering {:.3f} s, search {:.3f} s)\n",
-                     time_s, task_time_s, filter_time_s, search_time_s);
+  out += fmt::format(
+      "  time: {:.3f} s (task {:.3f} s, filtering {:.3f} s, search {:.3f} s; CPU {:.3f} s)\n",
+      time_s, task_time_s, filter_time_s, search_time_s, cpu_time_s);
   for (const LayerStats& l : layers) {
     out += fmt::format("  length {}: {} nodes, {} candidates, {:.3f} s\n", l.length,
                        l.nodes_expanded, l.candidates, l.time_s);

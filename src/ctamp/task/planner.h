@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ class GeometricChecker {
   /// Filters the prefix, whose last action is geometric. `*filtered` is set to whether a
   /// filtering ran (false: the answer came from memory).
   virtual PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) = 0;
+  /// What CheckPrefix would answer from memory, without filtering; nullopt when it would have
+  /// to filter. The default remembers nothing.
+  virtual std::optional<PrefixVerdict> KnownPrefix(std::span<const int> /*prefix*/) {
+    return std::nullopt;
+  }
   /// Searches the complete plan, within `time_limit_s` seconds (0: no limit).
   virtual PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) = 0;
   /// Whether two symbolically independent actions may be swapped without changing what the
@@ -84,6 +90,15 @@ struct PlanOptions {
   int max_length = 8;
   /// Ask the checker about every prefix that ends in a geometric action.
   bool prefix_filter = true;
+  /// With prefix_filter, ours: filter a prefix only once a candidate plan below it is met
+  /// (on demand), its unchecked prefixes shortest first just before the plan is searched; the
+  /// first inconsistent one cuts the whole subtree below it at once. Every prefix is still
+  /// looked up in the checker's memory as soon as it is built (KnownPrefix), so a known
+  /// inconsistent one is cut there. A prefix with no candidate below it is never filtered:
+  /// its subtree is only enumerated symbolically, which the planner does anyway without the
+  /// filter. Sound and complete (it prunes only inconsistent prefixes; docs/planning.md).
+  /// False: every prefix is filtered as soon as it is built (eager).
+  bool adaptive_prefix_filter = true;
   /// Visit only one order of adjacent independent actions (docs/planning.md).
   bool partial_order_reduction = true;
   /// Prune a node whose depth plus h^max exceeds the layer's bound (admissible).
@@ -147,6 +162,9 @@ struct PlanSummary {
   double task_time_s = 0;    ///< in the symbolic search itself
   double filter_time_s = 0;  ///< in CheckPrefix
   double search_time_s = 0;  ///< in CheckPlan
+  /// CPU seconds of the planner's thread over time_s (ThreadCpuSeconds): on a shared machine
+  /// it leaves out the time the thread waited for a core.
+  double cpu_time_s = 0;
 
   /// Share of the geometric refutations that needed no geometric search:
   /// prefixes_pruned / (prefixes_pruned + plans_rejected + plans_undecided), where a plan

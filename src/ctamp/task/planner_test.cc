@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -158,6 +159,9 @@ class ScriptedChecker : public GeometricChecker {
   std::vector<std::vector<std::string>> prefixes_seen;
   std::vector<std::vector<std::string>> plans_seen;
   std::vector<double> limits_seen;
+  /// Remember every verdict and answer KnownPrefix from that memory.
+  bool remember = false;
+  std::map<std::vector<std::string>, PrefixVerdict> memory;
 
   bool IsGeometric(int action) const override {
     return !symbolic.contains(task_.actions[action].name);
@@ -165,10 +169,17 @@ class ScriptedChecker : public GeometricChecker {
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override {
     *filtered = true;
     prefixes_seen.push_back(Names(prefix));
+    PrefixVerdict verdict = PrefixVerdict::kConsistent;
     for (int a : prefix) {
-      if (bad.contains(task_.actions[a].name)) return PrefixVerdict::kInconsistent;
+      if (bad.contains(task_.actions[a].name)) verdict = PrefixVerdict::kInconsistent;
     }
-    return PrefixVerdict::kConsistent;
+    if (remember) memory[Names(prefix)] = verdict;
+    return verdict;
+  }
+  std::optional<PrefixVerdict> KnownPrefix(std::span<const int> prefix) override {
+    const auto it = memory.find(Names(prefix));
+    if (it == memory.end()) return std::nullopt;
+    return it->second;
   }
   PlanVerdict CheckPlan(std::span<const int> plan, double limit) override {
     plans_seen.push_back(Names(plan));
@@ -276,6 +287,74 @@ TEST(PlannerTest, NeverExtendsAnInconsistentPrefix) {
     const auto it = std::find(p.begin(), p.end(), "bad");
     EXPECT_TRUE(it == p.end() || it + 1 == p.end()) << "a prefix extends bad";
   }
+  for (const auto& p : checker.plans_seen) {
+    EXPECT_EQ(std::find(p.begin(), p.end(), "bad"), p.end()) << "a plan with bad was searched";
+  }
+}
+
+// `dead` leads to a state where the goal looks one action away (h^max ignores the negative
+// precondition of `stuck`) but is not: no candidate below it. `bad`, inconsistent, has three
+// candidates below it; `good1`, `good2` is the executable plan.
+pddl::GroundTask DeadBadGood() {
+  TaskBuilder b;
+  b.Action("dead", {"start"}, {"d1", "x"}, {"start"});
+  b.Action("stuck", {"d1"}, {"goal"}, {}, {"x"});
+  b.Action("bad", {"start"}, {"half"}, {"start"});
+  for (const std::string f : {"f1", "f2", "f3"}) b.Action(f, {"half"}, {"goal"}, {"half"});
+  b.Action("good1", {"start"}, {"g1"}, {"start"});
+  b.Action("good2", {"g1"}, {"goal"}, {"g1"});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  return b.task();
+}
+
+TEST(PlannerTest, AdaptivePrefixFilterFiltersOnlyThePrefixesOfCandidates) {
+  const pddl::GroundTask task = DeadBadGood();
+  using Names = std::vector<std::vector<std::string>>;
+  ScriptedChecker adaptive(task);
+  adaptive.bad = {"bad"};
+  adaptive.feasible = {{"good1", "good2"}};
+  const PlanResult r = Plan(task, &adaptive, {.max_length = 2});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  // Not `dead` (no candidate below it); `bad` once, at its first candidate, whose subtree is
+  // then left: (bad, f2) and (bad, f3) are never met.
+  EXPECT_EQ(adaptive.prefixes_seen, (Names{{"bad"}, {"good1"}, {"good1", "good2"}}));
+  EXPECT_EQ(adaptive.plans_seen, (Names{{"good1", "good2"}}));
+  EXPECT_EQ(r.summary.candidates, 2);
+  EXPECT_EQ(r.summary.prefixes_pruned, 1);
+
+  ScriptedChecker eager(task);
+  eager.bad = {"bad"};
+  eager.feasible = {{"good1", "good2"}};
+  const PlanResult e = Plan(task, &eager, {.max_length = 2, .adaptive_prefix_filter = false});
+  ASSERT_EQ(e.summary.status, PlanStatus::kSolved);
+  EXPECT_EQ(eager.prefixes_seen, (Names{{"dead"}, {"bad"}, {"good1"}, {"good1", "good2"}}));
+  EXPECT_EQ(e.summary.candidates, 1);
+}
+
+TEST(PlannerTest, AdaptivePrefixFilterCutsAPrefixKnownInconsistentWhenItIsBuilt) {
+  // As DeadBadGood, with the executable plan one action longer and a geometric `tick` after
+  // the goal, so that the layer of three actions has candidates below `bad` again.
+  TaskBuilder b;
+  b.Action("bad", {"start"}, {"half"}, {"start"});
+  b.Action("f1", {"half"}, {"goal"}, {"half"});
+  b.Action("tick", {"goal"}, {"ticked"}, {});
+  b.Action("good1", {"start"}, {"g1"}, {"start"});
+  b.Action("good2", {"g1"}, {"g2"}, {"g1"});
+  b.Action("good3", {"g2"}, {"goal"}, {"g2"});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  ScriptedChecker checker(b.task());
+  checker.bad = {"bad"};
+  checker.remember = true;
+  checker.feasible = {{"good1", "good2", "good3"}};
+  const PlanResult r = Plan(b.task(), &checker, {.max_length = 3});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  // Filtered in the layer of two actions only; in the next one the memory cuts it.
+  EXPECT_EQ(std::count(checker.prefixes_seen.begin(), checker.prefixes_seen.end(),
+                       std::vector<std::string>{"bad"}),
+            1);
+  EXPECT_EQ(r.summary.prefixes_pruned, 2);
   for (const auto& p : checker.plans_seen) {
     EXPECT_EQ(std::find(p.begin(), p.end(), "bad"), p.end()) << "a plan with bad was searched";
   }
