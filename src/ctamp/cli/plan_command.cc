@@ -50,6 +50,7 @@ struct PlanArgs {
   bool json = false;
   bool no_prefix_filter = false;
   bool eager_prefix_filter = false;
+  bool prefix_filter_by_search = false;
   bool no_reduction = false;
   bool quiet = false;
   task::PlanOptions plan;
@@ -181,6 +182,7 @@ int RunPlan(PlanArgs& args) {
   if (!args.candidates.empty()) return RunCandidates(args);
   args.plan.prefix_filter = !args.no_prefix_filter;
   args.plan.adaptive_prefix_filter = !args.eager_prefix_filter;
+  args.plan.prefix_filter_by_search = args.prefix_filter_by_search;
   args.plan.partial_order_reduction = !args.no_reduction;
   args.plan.interrupt = &InterruptFlag();
   args.plan.Validate();
@@ -288,6 +290,9 @@ void AddPlanCommand(CLI::App& app) {
   sub->add_flag("--eager-prefix-filter", args->eager_prefix_filter,
                 "saf: filter every prefix as soon as it is built, not only once a candidate "
                 "plan below it is met");
+  sub->add_flag("--prefix-filter-by-search", args->prefix_filter_by_search,
+                "saf: let the search's filtering of a candidate's whole network, and its "
+                "culprit, stand for the filtering of the candidate's prefixes");
   sub->add_flag("--no-reduction", args->no_reduction,
                 "try every order of independent actions (no partial-order reduction)");
   sub->add_option("--time-limit", args->plan.time_limit_s, "seconds for the whole loop (0: none)")

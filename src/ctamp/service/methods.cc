@@ -128,11 +128,21 @@ const std::vector<std::string>& PlanInputNames() {
 }
 
 const std::vector<std::string>& PlanOptionNames() {
-  static const std::vector<std::string> kNames = {
-      "max_length",    "algorithm",      "no_prefix_filter", "eager_prefix_filter",
-      "no_reduction",  "time_limit",     "plan_time_limit",  "plan_budget",
-      "max_configs",   "seed",           "path_time_limit",  "pick_samples",
-      "place_samples", "regrasp_samples"};
+  static const std::vector<std::string> kNames = {"max_length",
+                                                  "algorithm",
+                                                  "no_prefix_filter",
+                                                  "eager_prefix_filter",
+                                                  "prefix_filter_by_search",
+                                                  "no_reduction",
+                                                  "time_limit",
+                                                  "plan_time_limit",
+                                                  "plan_budget",
+                                                  "max_configs",
+                                                  "seed",
+                                                  "path_time_limit",
+                                                  "pick_samples",
+                                                  "place_samples",
+                                                  "regrasp_samples"};
   return kNames;
 }
 
@@ -173,6 +183,8 @@ task::LoopOptions PlanOptionsFromParams(const Json& params) {
   plan.prefix_filter = !BoolParam(params, "no_prefix_filter", !plan.prefix_filter);
   plan.adaptive_prefix_filter =
       !BoolParam(params, "eager_prefix_filter", !plan.adaptive_prefix_filter);
+  plan.prefix_filter_by_search =
+      BoolParam(params, "prefix_filter_by_search", plan.prefix_filter_by_search);
   plan.partial_order_reduction = !BoolParam(params, "no_reduction", !plan.partial_order_reduction);
   plan.time_limit_s = NumberParam(params, "time_limit", plan.time_limit_s);
   plan.plan_time_limit_s = NumberParam(params, "plan_time_limit", plan.plan_time_limit_s);

@@ -70,9 +70,9 @@ task::PlanProblemSpec PlanSpecFromParams(const Json& params, const AllowedRoots*
 const std::vector<std::string>& PlanInputNames();
 
 /// The loop options of `params` (plan's command-line options without dashes, `-` as `_`:
-/// max_length, algorithm, no_prefix_filter, eager_prefix_filter, no_reduction, time_limit (the
-/// whole loop's), plan_time_limit, max_configs, seed, path_time_limit, pick_samples, place_samples,
-/// regrasp_samples), defaults as the command line's.
+/// max_length, algorithm, no_prefix_filter, eager_prefix_filter, prefix_filter_by_search,
+/// no_reduction, time_limit (the whole loop's), plan_time_limit, max_configs, seed,
+/// path_time_limit, pick_samples, place_samples, regrasp_samples), defaults as the command line's.
 /// @throws RpcError(kInvalidParams) naming a mistyped param; InputError as
 ///         PlanOptions::Validate and SearchOptions::Validate.
 task::LoopOptions PlanOptionsFromParams(const Json& params);

@@ -67,8 +67,13 @@ bool Consistent(const Scene& scene, const Sequence& sequence, const RobotSetup& 
 
 ReasonerChecker::ReasonerChecker(const pddl::GroundTask& task, const Scene& scene,
                                  const RobotSetup& setup, const SolveOptions& options,
-                                 const TraceSink& search_trace)
-    : task_(task), scene_(scene), setup_(setup), options_(options), search_trace_(search_trace) {
+                                 const TraceSink& search_trace, bool explain_rejections)
+    : task_(task),
+      scene_(scene),
+      setup_(setup),
+      options_(options),
+      search_trace_(search_trace),
+      explain_rejections_(explain_rejections) {
   info_.resize(task.actions.size());
   for (std::size_t i = 0; i < task.actions.size(); ++i) {
     const pddl::GroundAction& a = task.actions[i];
@@ -164,7 +169,8 @@ PlanVerdict ReasonerChecker::CheckPlan(std::span<const int> plan, double time_li
   // The limit is for the search proper: the set-up (the network and its initial filtering,
   // which grow with the plan) is added, estimated by the longest one so far.
   options.search.time_limit_s = time_limit_s > 0 ? time_limit_s + setup_estimate_s_ : 0;
-  options.explain_rejection = false;
+  options.explain_rejection = explain_rejections_;
+  rejected_prefix_ = 0;
   SolveReport report;
   if (sequence.actions.empty()) {
     // Nothing geometric to do: the plan is executable as it stands.
@@ -175,6 +181,20 @@ PlanVerdict ReasonerChecker::CheckPlan(std::span<const int> plan, double time_li
     setup_estimate_s_ = std::max(setup_estimate_s_, report.result.summary.overhead_s);
   }
   const PlanVerdict verdict = VerdictOf(report.result.summary.outcome);
+  if (const int culprit = report.result.summary.culprit_action;
+      verdict == PlanVerdict::kRejected && culprit > 0) {
+    // The culprit-th geometric action of the plan ends its shortest inconsistent prefix; its
+    // component is inconsistent (the prefix before it is consistent, so are its components).
+    int seen = 0;
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      if (info_.at(plan[i]).geometric && ++seen == culprit) {
+        rejected_prefix_ = static_cast<int>(i) + 1;
+        break;
+      }
+    }
+    const std::string component = ComponentText(plan.first(rejected_prefix_));
+    if (!component.empty()) component_verdicts_[component] = false;
+  }
   if (verdict == PlanVerdict::kSolved) {
     solved_sequence_ = std::move(sequence);
     solved_report_ = std::move(report);
@@ -186,7 +206,11 @@ LoopResult RunPlanningLoop(const pddl::GroundTask& task, const Scene& scene,
                            const RobotSetup& setup, const LoopOptions& options,
                            const TraceSink& search_trace) {
   options.solve.search.Validate();
-  ReasonerChecker checker(task, scene, setup, options.solve, search_trace);
+  const PlanOptions& plan = options.plan;
+  ReasonerChecker checker(task, scene, setup, options.solve, search_trace,
+                          plan.prefix_filter && plan.adaptive_prefix_filter &&
+                              plan.prefix_filter_by_search &&
+                              UsesNetwork(options.solve.search.algorithm));
   LoopResult result;
   result.plan = Plan(task, &checker, options.plan);
   for (int a : result.plan.plan) result.plan_text.push_back(pddl::PlanText(task.actions[a]));

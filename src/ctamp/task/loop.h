@@ -34,8 +34,12 @@ struct LoopOptions {
 class ReasonerChecker : public GeometricChecker {
  public:
   /// All references are borrowed and must outlive the checker.
+  /// With `explain_rejections`, a plan the search rejects in its initial filtering gets its
+  /// culprit (SolveOptions::explain_rejection), reported by RejectedPrefix and remembered as
+  /// an inconsistent component.
   ReasonerChecker(const pddl::GroundTask& task, const Scene& scene, const RobotSetup& setup,
-                  const SolveOptions& options, const TraceSink& search_trace = {});
+                  const SolveOptions& options, const TraceSink& search_trace = {},
+                  bool explain_rejections = false);
 
   bool IsGeometric(int action) const override;
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override;
@@ -44,6 +48,7 @@ class ReasonerChecker : public GeometricChecker {
   std::optional<PrefixVerdict> KnownPrefix(std::span<const int> prefix) override;
   /// The time limit is for the search proper: the longest set-up so far is added to it.
   PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) override;
+  int RejectedPrefix() const override { return rejected_prefix_; }
   /// False for a move_away and a geometric action of the other arm: a move_away's only purpose
   /// is to clear the way for what the other arm does next, so its order matters.
   bool Commute(int a, int b) const override;
@@ -74,6 +79,8 @@ class ReasonerChecker : public GeometricChecker {
   const RobotSetup& setup_;
   const SolveOptions& options_;
   const TraceSink& search_trace_;
+  bool explain_rejections_;
+  int rejected_prefix_ = 0;
   std::vector<ActionInfo> info_;
   std::map<std::string, bool> component_verdicts_;  // component text -> consistent
   double setup_estimate_s_ = 0;                     // the longest search set-up (overhead_s) so far

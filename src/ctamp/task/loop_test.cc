@@ -175,6 +175,25 @@ TEST(LoopTest, KnownPrefixAnswersFromWhatCheckPrefixFiltered) {
   EXPECT_EQ(checker.KnownPrefix(after_away), PrefixVerdict::kInconsistent);
 }
 
+TEST(LoopTest, APlanRejectedByItsFilteringReportsItsCulpritPrefix) {
+  const Problem p = LoadProblem("unreachable");
+  const SolveOptions options;
+  ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options, {},
+                          /*explain_rejections=*/true);
+  const auto find = [&](const std::string& text) {
+    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
+      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no action " << text;
+    return 0;
+  };
+  const int pick = find("(pick left_hand top oz1 cup1 counter)");
+  const std::vector<int> plan = {pick, find("(place left_hand top tray oz1 cup1)")};
+  EXPECT_EQ(checker.CheckPlan(plan, 0), PlanVerdict::kRejected);
+  EXPECT_EQ(checker.RejectedPrefix(), 1);  // the pick
+  EXPECT_EQ(checker.KnownPrefix(std::vector<int>{pick}), PrefixVerdict::kInconsistent);
+}
+
 TEST(LoopTest, ComponentTextKeepsOnlyTheLastActionsObjects) {
   const Problem p = LoadProblem("stack_three");
   const ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), SolveOptions{});

@@ -346,9 +346,18 @@ class Searcher {
         result_.plan = plan;
         break;
       case PlanVerdict::kRejected:
+        plan_verdicts_[projection] = verdict;
+        if (const int culprit = checker_->RejectedPrefix();
+            options_.prefix_filter && options_.adaptive_prefix_filter &&
+            options_.prefix_filter_by_search && culprit > 0) {
+          // The plan's filtering was inconsistent: a prefix refutation, found by the search.
+          trace("inconsistent");
+          ++s.prefixes_pruned;
+          v.cut = culprit - 1;
+          break;
+        }
         trace("rejected");
         ++s.plans_rejected;
-        plan_verdicts_[projection] = verdict;
         break;
       case PlanVerdict::kOutOfTime:
         if (budget_binds) {
@@ -424,7 +433,8 @@ class Searcher {
       v.geo_pruned = true;
       return v;
     }
-    if (options_.prefix_filter && options_.adaptive_prefix_filter) {
+    if (options_.prefix_filter && options_.adaptive_prefix_filter &&
+        !options_.prefix_filter_by_search) {
       // On demand: the prefixes of this plan not filtered yet, shortest first (the first
       // inconsistent one prunes the most).
       for (std::size_t i = 0; i < path_.size(); ++i) {
@@ -441,6 +451,7 @@ class Searcher {
     const Visit searched = SearchPlan(path_, projection_, options_.plan_budget_s);
     v.found = searched.found;
     v.stop = searched.stop;
+    v.cut = searched.cut;
     v.geo_pruned = !v.found && !v.stop;
     return v;
   }

@@ -52,6 +52,11 @@ class GeometricChecker {
   }
   /// Searches the complete plan, within `time_limit_s` seconds (0: no limit).
   virtual PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) = 0;
+  /// When the last CheckPlan was rejected by the filtering of the plan's whole network
+  /// (before any sample) and the checker found its culprit: the length of the plan's shortest
+  /// inconsistent prefix (its last action the culprit), so that the planner can cut every
+  /// plan below that prefix; 0 otherwise. The default never knows.
+  virtual int RejectedPrefix() const { return 0; }
   /// Whether two symbolically independent actions may be swapped without changing what the
   /// geometry says (the canonical order visits only one order of a pair that commutes).
   virtual bool Commute(int /*a*/, int /*b*/) const { return true; }
@@ -99,6 +104,12 @@ struct PlanOptions {
   /// filter. Sound and complete (it prunes only inconsistent prefixes; docs/planning.md).
   /// False: every prefix is filtered as soon as it is built (eager).
   bool adaptive_prefix_filter = true;
+  /// With adaptive_prefix_filter, ours: the prefixes of a candidate are not filtered before
+  /// its search; the search's own filtering of the plan's whole network (SAF's set-up) decides,
+  /// and when it is inconsistent the checker's culprit (RejectedPrefix) cuts the subtree below
+  /// the shortest inconsistent prefix, as an inconsistent prefix would. Saves the filterings of
+  /// the prefixes of consistent candidates, which the search filters again anyway.
+  bool prefix_filter_by_search = false;
   /// Visit only one order of adjacent independent actions (docs/planning.md).
   bool partial_order_reduction = true;
   /// Prune a node whose depth plus h^max exceeds the layer's bound (admissible).

@@ -159,6 +159,7 @@ class ScriptedChecker : public GeometricChecker {
   std::vector<std::vector<std::string>> prefixes_seen;
   std::vector<std::vector<std::string>> plans_seen;
   std::vector<double> limits_seen;
+  int rejected_prefix = 0;  ///< RejectedPrefix of the last plan
   /// Remember every verdict and answer KnownPrefix from that memory.
   bool remember = false;
   std::map<std::vector<std::string>, PrefixVerdict> memory;
@@ -176,6 +177,7 @@ class ScriptedChecker : public GeometricChecker {
     if (remember) memory[Names(prefix)] = verdict;
     return verdict;
   }
+  int RejectedPrefix() const override { return rejected_prefix; }
   std::optional<PrefixVerdict> KnownPrefix(std::span<const int> prefix) override {
     const auto it = memory.find(Names(prefix));
     if (it == memory.end()) return std::nullopt;
@@ -183,6 +185,14 @@ class ScriptedChecker : public GeometricChecker {
   }
   PlanVerdict CheckPlan(std::span<const int> plan, double limit) override {
     plans_seen.push_back(Names(plan));
+    // As a search whose initial filtering finds the culprit: the first bad action.
+    rejected_prefix = 0;
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      if (bad.contains(task_.actions[plan[i]].name)) {
+        rejected_prefix = static_cast<int>(i) + 1;
+        return PlanVerdict::kRejected;
+      }
+    }
     limits_seen.push_back(limit);
     if (interrupt_on_plan != nullptr) *interrupt_on_plan = true;
     std::vector<std::string> geometric;
@@ -330,6 +340,23 @@ TEST(PlannerTest, AdaptivePrefixFilterFiltersOnlyThePrefixesOfCandidates) {
   ASSERT_EQ(e.summary.status, PlanStatus::kSolved);
   EXPECT_EQ(eager.prefixes_seen, (Names{{"dead"}, {"bad"}, {"good1"}, {"good1", "good2"}}));
   EXPECT_EQ(e.summary.candidates, 1);
+}
+
+TEST(PlannerTest, PrefixFilterBySearchCutsBelowTheCulpritOfARejectedPlan) {
+  const pddl::GroundTask task = DeadBadGood();
+  using Names = std::vector<std::vector<std::string>>;
+  ScriptedChecker checker(task);
+  checker.bad = {"bad"};
+  checker.feasible = {{"good1", "good2"}};
+  const PlanResult r = Plan(task, &checker, {.max_length = 2, .prefix_filter_by_search = true});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  // No prefix filtered apart from the search: (bad, f1) is refuted by its culprit `bad`, and
+  // (bad, f2), (bad, f3) are never met.
+  EXPECT_TRUE(checker.prefixes_seen.empty());
+  EXPECT_EQ(checker.plans_seen, (Names{{"bad", "f1"}, {"good1", "good2"}}));
+  EXPECT_EQ(r.summary.candidates, 2);
+  EXPECT_EQ(r.summary.prefixes_pruned, 1);
+  EXPECT_EQ(r.summary.plans_rejected, 0);
 }
 
 TEST(PlannerTest, AdaptivePrefixFilterCutsAPrefixKnownInconsistentWhenItIsBuilt) {
