@@ -169,12 +169,16 @@ TEST(PlanOptionsFromParamsTest, ReadsPlansCommandLineNamesWithItsDefaults) {
   EXPECT_EQ(defaults.plan.max_length, task::PlanOptions{}.max_length);
   EXPECT_TRUE(defaults.plan.prefix_filter);
   EXPECT_TRUE(defaults.plan.partial_order_reduction);
+  EXPECT_TRUE(defaults.plan.adaptive_prefix_filter);
+  EXPECT_FALSE(defaults.plan.prefix_filter_by_search);
   EXPECT_EQ(defaults.plan.time_limit_s, 0);
   EXPECT_EQ(defaults.solve.search.algorithm, Algorithm::kSaf);
   EXPECT_EQ(defaults.solve.search.time_limit_s, SearchOptions{}.time_limit_s);
   const task::LoopOptions o = PlanOptionsFromParams(Json{{"max_length", 5},
                                                          {"algorithm", "dfs"},
                                                          {"no_prefix_filter", true},
+                                                         {"eager_prefix_filter", true},
+                                                         {"prefix_filter_by_search", true},
                                                          {"no_reduction", true},
                                                          {"time_limit", 30},
                                                          {"plan_time_limit", 3},
@@ -187,6 +191,8 @@ TEST(PlanOptionsFromParamsTest, ReadsPlansCommandLineNamesWithItsDefaults) {
                                                          {"regrasp_samples", 8}});
   EXPECT_EQ(o.plan.max_length, 5);
   EXPECT_FALSE(o.plan.prefix_filter);
+  EXPECT_FALSE(o.plan.adaptive_prefix_filter);
+  EXPECT_TRUE(o.plan.prefix_filter_by_search);
   EXPECT_FALSE(o.plan.partial_order_reduction);
   // time_limit bounds the whole loop, as `ctamp plan --time-limit`, not one search.
   EXPECT_EQ(o.plan.time_limit_s, 30);

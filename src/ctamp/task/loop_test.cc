@@ -100,7 +100,10 @@ TEST(LoopTest, StacksThreeCupsInTheStackArea) {
   ASSERT_EQ(r.plan_text.size(), 6u);
   EXPECT_TRUE(r.plan_text.back().starts_with("(stack ")) << r.plan_text.back();
   EXPECT_NE(r.plan_text.back().find(" cup2 oz1 cup3)"), std::string::npos) << r.plan_text.back();
-  EXPECT_GT(r.plan.summary.prefixes_pruned, 0);
+  // Adaptive prefix filtering: only prefixes of the candidates met are filtered, at most six
+  // each (filtering every prefix as it is built filters 1,308, with 15 candidates).
+  EXPECT_GT(r.plan.summary.prefixes_filtered, 0);
+  EXPECT_LE(r.plan.summary.prefixes_filtered, 6 * r.plan.summary.candidates);
 }
 
 // Five actions, not the six of data/sequences/fill_glass.txt: one arm carries the glass or the
