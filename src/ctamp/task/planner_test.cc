@@ -359,6 +359,36 @@ TEST(PlannerTest, PrefixFilterBySearchCutsBelowTheCulpritOfARejectedPlan) {
   EXPECT_EQ(r.summary.plans_rejected, 0);
 }
 
+TEST(PlannerTest, EveryPrefixFilteringFindsTheSamePlansOnRandomTasks) {
+  // Any plan without a0 or a1 is executable: eager, adaptive and by-search filtering prune
+  // only plans with them, so they find the same first plan (or prove the same infeasibility).
+  std::mt19937 rng(11);
+  const std::vector<PlanOptions> variants = {
+      {.max_length = 6, .adaptive_prefix_filter = false},
+      {.max_length = 6},
+      {.max_length = 6, .prefix_filter_by_search = true},
+      {.max_length = 6, .prefix_filter = false},
+  };
+  int pruned = 0;
+  for (int t = 0; t < 60; ++t) {
+    const pddl::GroundTask task = RandomTask(rng, 7, 9);
+    std::vector<PlanResult> results;
+    for (const PlanOptions& options : variants) {
+      ScriptedChecker checker(task);
+      checker.bad = {"a0", "a1"};
+      checker.otherwise = PlanVerdict::kSolved;
+      checker.remember = true;
+      results.push_back(Plan(task, &checker, options));
+    }
+    for (std::size_t v = 1; v < results.size(); ++v) {
+      EXPECT_EQ(results[v].summary.status, results[0].summary.status) << "task " << t;
+      EXPECT_EQ(results[v].plan, results[0].plan) << "task " << t << ", variant " << v;
+    }
+    pruned += results[1].summary.prefixes_pruned;
+  }
+  EXPECT_GT(pruned, 0);  // the property was exercised
+}
+
 TEST(PlannerTest, AdaptivePrefixFilterCutsAPrefixKnownInconsistentWhenItIsBuilt) {
   // As DeadBadGood, with the executable plan one action longer and a geometric `tick` after
   // the goal, so that the layer of three actions has candidates below `bad` again.
