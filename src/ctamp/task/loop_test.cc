@@ -100,7 +100,10 @@ TEST(LoopTest, StacksThreeCupsInTheStackArea) {
   ASSERT_EQ(r.plan_text.size(), 6u);
   EXPECT_TRUE(r.plan_text.back().starts_with("(stack ")) << r.plan_text.back();
   EXPECT_NE(r.plan_text.back().find(" cup2 oz1 cup3)"), std::string::npos) << r.plan_text.back();
-  EXPECT_GT(r.plan.summary.prefixes_pruned, 0);
+  // Adaptive prefix filtering: only prefixes of the candidates met are filtered, at most six
+  // each (filtering every prefix as it is built filters 1,308, with 15 candidates).
+  EXPECT_GT(r.plan.summary.prefixes_filtered, 0);
+  EXPECT_LE(r.plan.summary.prefixes_filtered, 6 * r.plan.summary.candidates);
 }
 
 // Five actions, not the six of data/sequences/fill_glass.txt: one arm carries the glass or the
@@ -146,8 +149,52 @@ TEST(LoopTest, ProvesAnUnreachableGoalInfeasibleByPrefixFilteringAlone) {
   EXPECT_EQ(r.plan.summary.searched_length, 6);
   EXPECT_EQ(r.plan.summary.plans_searched, 0);
   EXPECT_GT(r.plan.summary.prefixes_pruned, 0);
+  EXPECT_GT(r.plan.summary.cpu_time_s, 0);
   // Every pick of cup1 was filtered once; the later layers answer from memory.
   EXPECT_LE(r.plan.summary.prefixes_filtered, 6);
+}
+
+TEST(LoopTest, KnownPrefixAnswersFromWhatCheckPrefixFiltered) {
+  const Problem p = LoadProblem("unreachable");
+  const SolveOptions options;
+  ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options);
+  const auto find = [&](const std::string& text) {
+    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
+      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no action " << text;
+    return 0;
+  };
+  const std::vector<int> pick = {find("(pick left_hand top oz1 cup1 counter)")};
+  const std::vector<int> away = {find("(move_away right_hand)")};
+  EXPECT_EQ(checker.KnownPrefix(pick), std::nullopt);
+  EXPECT_EQ(checker.KnownPrefix(away), PrefixVerdict::kConsistent);  // nothing to filter
+  bool filtered = false;
+  EXPECT_EQ(checker.CheckPrefix(pick, &filtered), PrefixVerdict::kInconsistent);
+  EXPECT_TRUE(filtered);
+  EXPECT_EQ(checker.KnownPrefix(pick), PrefixVerdict::kInconsistent);
+  // The same component after another arm's action: the same verdict, from memory.
+  const std::vector<int> after_away = {away[0], pick[0]};
+  EXPECT_EQ(checker.KnownPrefix(after_away), PrefixVerdict::kInconsistent);
+}
+
+TEST(LoopTest, APlanRejectedByItsFilteringReportsItsCulpritPrefix) {
+  const Problem p = LoadProblem("unreachable");
+  const SolveOptions options;
+  ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options, {},
+                          /*explain_rejections=*/true);
+  const auto find = [&](const std::string& text) {
+    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
+      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no action " << text;
+    return 0;
+  };
+  const int pick = find("(pick left_hand top oz1 cup1 counter)");
+  const std::vector<int> plan = {pick, find("(place left_hand top tray oz1 cup1)")};
+  EXPECT_EQ(checker.CheckPlan(plan, 0), PlanVerdict::kRejected);
+  EXPECT_EQ(checker.RejectedPrefix(), 1);  // the pick
+  EXPECT_EQ(checker.KnownPrefix(std::vector<int>{pick}), PrefixVerdict::kInconsistent);
 }
 
 TEST(LoopTest, ComponentTextKeepsOnlyTheLastActionsObjects) {

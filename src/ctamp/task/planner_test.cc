@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -158,6 +159,10 @@ class ScriptedChecker : public GeometricChecker {
   std::vector<std::vector<std::string>> prefixes_seen;
   std::vector<std::vector<std::string>> plans_seen;
   std::vector<double> limits_seen;
+  int rejected_prefix = 0;  ///< RejectedPrefix of the last plan
+  /// Remember every verdict and answer KnownPrefix from that memory.
+  bool remember = false;
+  std::map<std::vector<std::string>, PrefixVerdict> memory;
 
   bool IsGeometric(int action) const override {
     return !symbolic.contains(task_.actions[action].name);
@@ -165,13 +170,29 @@ class ScriptedChecker : public GeometricChecker {
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override {
     *filtered = true;
     prefixes_seen.push_back(Names(prefix));
+    PrefixVerdict verdict = PrefixVerdict::kConsistent;
     for (int a : prefix) {
-      if (bad.contains(task_.actions[a].name)) return PrefixVerdict::kInconsistent;
+      if (bad.contains(task_.actions[a].name)) verdict = PrefixVerdict::kInconsistent;
     }
-    return PrefixVerdict::kConsistent;
+    if (remember) memory[Names(prefix)] = verdict;
+    return verdict;
+  }
+  int RejectedPrefix() const override { return rejected_prefix; }
+  std::optional<PrefixVerdict> KnownPrefix(std::span<const int> prefix) override {
+    const auto it = memory.find(Names(prefix));
+    if (it == memory.end()) return std::nullopt;
+    return it->second;
   }
   PlanVerdict CheckPlan(std::span<const int> plan, double limit) override {
     plans_seen.push_back(Names(plan));
+    // As a search whose initial filtering finds the culprit: the first bad action.
+    rejected_prefix = 0;
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      if (bad.contains(task_.actions[plan[i]].name)) {
+        rejected_prefix = static_cast<int>(i) + 1;
+        return PlanVerdict::kRejected;
+      }
+    }
     limits_seen.push_back(limit);
     if (interrupt_on_plan != nullptr) *interrupt_on_plan = true;
     std::vector<std::string> geometric;
@@ -276,6 +297,121 @@ TEST(PlannerTest, NeverExtendsAnInconsistentPrefix) {
     const auto it = std::find(p.begin(), p.end(), "bad");
     EXPECT_TRUE(it == p.end() || it + 1 == p.end()) << "a prefix extends bad";
   }
+  for (const auto& p : checker.plans_seen) {
+    EXPECT_EQ(std::find(p.begin(), p.end(), "bad"), p.end()) << "a plan with bad was searched";
+  }
+}
+
+// `dead` leads to a state where the goal looks one action away (h^max ignores the negative
+// precondition of `stuck`) but is not: no candidate below it. `bad`, inconsistent, has three
+// candidates below it; `good1`, `good2` is the executable plan.
+pddl::GroundTask DeadBadGood() {
+  TaskBuilder b;
+  b.Action("dead", {"start"}, {"d1", "x"}, {"start"});
+  b.Action("stuck", {"d1"}, {"goal"}, {}, {"x"});
+  b.Action("bad", {"start"}, {"half"}, {"start"});
+  for (const std::string f : {"f1", "f2", "f3"}) b.Action(f, {"half"}, {"goal"}, {"half"});
+  b.Action("good1", {"start"}, {"g1"}, {"start"});
+  b.Action("good2", {"g1"}, {"goal"}, {"g1"});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  return b.task();
+}
+
+TEST(PlannerTest, AdaptivePrefixFilterFiltersOnlyThePrefixesOfCandidates) {
+  const pddl::GroundTask task = DeadBadGood();
+  using Names = std::vector<std::vector<std::string>>;
+  ScriptedChecker adaptive(task);
+  adaptive.bad = {"bad"};
+  adaptive.feasible = {{"good1", "good2"}};
+  const PlanResult r = Plan(task, &adaptive, {.max_length = 2});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  // Not `dead` (no candidate below it); `bad` once, at its first candidate, whose subtree is
+  // then left: (bad, f2) and (bad, f3) are never met.
+  EXPECT_EQ(adaptive.prefixes_seen, (Names{{"bad"}, {"good1"}, {"good1", "good2"}}));
+  EXPECT_EQ(adaptive.plans_seen, (Names{{"good1", "good2"}}));
+  EXPECT_EQ(r.summary.candidates, 2);
+  EXPECT_EQ(r.summary.prefixes_pruned, 1);
+
+  ScriptedChecker eager(task);
+  eager.bad = {"bad"};
+  eager.feasible = {{"good1", "good2"}};
+  const PlanResult e = Plan(task, &eager, {.max_length = 2, .adaptive_prefix_filter = false});
+  ASSERT_EQ(e.summary.status, PlanStatus::kSolved);
+  EXPECT_EQ(eager.prefixes_seen, (Names{{"dead"}, {"bad"}, {"good1"}, {"good1", "good2"}}));
+  EXPECT_EQ(e.summary.candidates, 1);
+}
+
+TEST(PlannerTest, PrefixFilterBySearchCutsBelowTheCulpritOfARejectedPlan) {
+  const pddl::GroundTask task = DeadBadGood();
+  using Names = std::vector<std::vector<std::string>>;
+  ScriptedChecker checker(task);
+  checker.bad = {"bad"};
+  checker.feasible = {{"good1", "good2"}};
+  const PlanResult r = Plan(task, &checker, {.max_length = 2, .prefix_filter_by_search = true});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  // No prefix filtered apart from the search: (bad, f1) is refuted by its culprit `bad`, and
+  // (bad, f2), (bad, f3) are never met.
+  EXPECT_TRUE(checker.prefixes_seen.empty());
+  EXPECT_EQ(checker.plans_seen, (Names{{"bad", "f1"}, {"good1", "good2"}}));
+  EXPECT_EQ(r.summary.candidates, 2);
+  EXPECT_EQ(r.summary.prefixes_pruned, 1);
+  EXPECT_EQ(r.summary.plans_rejected, 0);
+}
+
+TEST(PlannerTest, EveryPrefixFilteringFindsTheSamePlansOnRandomTasks) {
+  // Any plan without a0 or a1 is executable: eager, adaptive and by-search filtering prune
+  // only plans with them, so they find the same first plan (or prove the same infeasibility).
+  std::mt19937 rng(11);
+  const std::vector<PlanOptions> variants = {
+      {.max_length = 6, .adaptive_prefix_filter = false},
+      {.max_length = 6},
+      {.max_length = 6, .prefix_filter_by_search = true},
+      {.max_length = 6, .prefix_filter = false},
+  };
+  int pruned = 0;
+  for (int t = 0; t < 60; ++t) {
+    const pddl::GroundTask task = RandomTask(rng, 7, 9);
+    std::vector<PlanResult> results;
+    for (const PlanOptions& options : variants) {
+      ScriptedChecker checker(task);
+      checker.bad = {"a0", "a1"};
+      checker.otherwise = PlanVerdict::kSolved;
+      checker.remember = true;
+      results.push_back(Plan(task, &checker, options));
+    }
+    for (std::size_t v = 1; v < results.size(); ++v) {
+      EXPECT_EQ(results[v].summary.status, results[0].summary.status) << "task " << t;
+      EXPECT_EQ(results[v].plan, results[0].plan) << "task " << t << ", variant " << v;
+    }
+    pruned += results[1].summary.prefixes_pruned;
+  }
+  EXPECT_GT(pruned, 0);  // the property was exercised
+}
+
+TEST(PlannerTest, AdaptivePrefixFilterCutsAPrefixKnownInconsistentWhenItIsBuilt) {
+  // As DeadBadGood, with the executable plan one action longer and a geometric `tick` after
+  // the goal, so that the layer of three actions has candidates below `bad` again.
+  TaskBuilder b;
+  b.Action("bad", {"start"}, {"half"}, {"start"});
+  b.Action("f1", {"half"}, {"goal"}, {"half"});
+  b.Action("tick", {"goal"}, {"ticked"}, {});
+  b.Action("good1", {"start"}, {"g1"}, {"start"});
+  b.Action("good2", {"g1"}, {"g2"}, {"g1"});
+  b.Action("good3", {"g2"}, {"goal"}, {"g2"});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  ScriptedChecker checker(b.task());
+  checker.bad = {"bad"};
+  checker.remember = true;
+  checker.feasible = {{"good1", "good2", "good3"}};
+  const PlanResult r = Plan(b.task(), &checker, {.max_length = 3});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved);
+  // Filtered in the layer of two actions only; in the next one the memory cuts it.
+  EXPECT_EQ(std::count(checker.prefixes_seen.begin(), checker.prefixes_seen.end(),
+                       std::vector<std::string>{"bad"}),
+            1);
+  EXPECT_EQ(r.summary.prefixes_pruned, 2);
   for (const auto& p : checker.plans_seen) {
     EXPECT_EQ(std::find(p.begin(), p.end(), "bad"), p.end()) << "a plan with bad was searched";
   }
