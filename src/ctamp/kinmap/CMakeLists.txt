@@ -2,7 +2,7 @@ find_package(ZLIB REQUIRED)
 # xxHash (Debian libxxhash-dev), used header-only (XXH_INLINE_ALL): the map file's checksum.
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 ctamp_module(NAME kinmap
-  SOURCES map_pair.cc covering_arc.cc kinematic_maps.cc binary_io.cc map_file.cc build_maps.cc
+  SOURCES map_pair.cc covering_arc.cc kinematic_maps.cc binary_io.cc cell_chunks.cc map_file.cc build_maps.cc
           check_maps.cc robot_maps.cc map_shards.cc memoized_bounds.cc
   DEPS ctamp_common ctamp_geometry ctamp_robot Eigen3::Eigen fmt::fmt ZLIB::ZLIB Threads::Threads)
 target_include_directories(ctamp_kinmap PRIVATE ${XXHASH_INCLUDE_DIR})

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "ctamp/common/error.h"
+#include "ctamp/kinmap/cell_chunks.h"
 
 namespace ctamp {
 namespace {
@@ -119,7 +120,20 @@ int KinematicMaps::PairIndexOrThrow(std::string_view name) const {
 
 const KinematicMap& KinematicMaps::map(Arm a, int pair_index) const {
   CTAMP_DEMAND(pair_index >= 0 && pair_index < static_cast<int>(pairs_.size()));
-  return arms_[Index(a)].maps[pair_index];
+  const ArmMaps& am = arms_[Index(a)];
+  if (chunks_) {
+    chunks_->Require(Index(a) * pairs_.size() + pair_index, 0, am.grid.CellCount() - 1);
+  }
+  return am.maps[pair_index];
+}
+
+const ArmMaps& KinematicMaps::arm(Arm a) const {
+  for (int p = 0; p < static_cast<int>(pairs_.size()); ++p) map(a, p);
+  return arms_[Index(a)];
+}
+
+void KinematicMaps::VerifyAll() const {
+  if (chunks_) chunks_->RequireAll();
 }
 
 void KinematicMaps::set_linearize_options(const LinearizeOptions& options) {
@@ -133,6 +147,7 @@ bool KinematicMaps::MayBeFeasible(Arm a, std::string_view pair, const Eigen::Vec
   const ArmMaps& am = arms_[Index(a)];
   const std::optional<int> cell = am.grid.CellOf(p_WT);
   if (!cell) return false;
+  if (chunks_) chunks_->Require(Index(a) * pairs_.size() + index, *cell, *cell);
   const std::optional<Arc> arc = am.maps[index].CellArc(*cell);
   return arc && arc->ContainsModulo(gamma);
 }
@@ -163,6 +178,12 @@ LinearBounds KinematicMaps::Linearize(Arm arm, std::string_view pair, const Box3
   }
   const long cells = static_cast<long>(range[0].Count()) * range[1].Count() * range[2].Count();
   const int nx = grid.size.x(), ny = grid.size.y();
+  if (chunks_) {
+    // Every cell read below lies between these two in memory.
+    chunks_->Require(Index(arm) * pairs_.size() + index,
+                     grid.Index(range[0].first, range[1].first, range[2].first),
+                     grid.Index(range[0].last, range[1].last, range[2].last));
+  }
   const std::uint8_t* reachable = map.reachable.data();
   const float* gmin = map.gamma_min.data();
   const float* gmax = map.gamma_max.data();

@@ -25,9 +25,12 @@
 
 namespace ctamp {
 
-/// The format version Save writes. Load also reads version 2 (the same layout with a CRC-32
-/// instead of the XXH3-64 checksum); 2: the unwrapping cut behind the shoulders; 3: XXH3-64.
-inline constexpr std::uint32_t kKinmapFormatVersion = 3;
+/// The format version Save writes. Load also reads versions 2 and 3 (docs/formats/kinmap.md);
+/// 2: the unwrapping cut behind the shoulders; 3: XXH3-64 of the whole file, aligned arrays;
+/// 4: an XXH3-64 per chunk of cells, checked when the chunk is first read.
+inline constexpr std::uint32_t kKinmapFormatVersion = 4;
+
+class CellChunks;
 
 /// The cell grid of one arm: axis-aligned in the world, cell (i, j, k) centred at
 /// resolution * (origin + (i, j, k)) and spanning ± resolution / 2 about its centre, so that the
@@ -103,7 +106,14 @@ class KinematicMaps final : public KinematicBounds {
   const std::vector<MapPair>& pairs() const { return pairs_; }
   /// Index into pairs() of the pair named `name`, -1 when absent.
   int PairIndex(std::string_view name) const;
-  const ArmMaps& arm(Arm a) const { return arms_[Index(a)]; }
+  /// The grid of arm `a` (no cell is read).
+  const MapGrid& grid(Arm a) const { return arms_[Index(a)].grid; }
+  /// The maps of arm `a`, every cell of them checked first (maps loaded from a file of version
+  /// 4 are checked lazily: see Load).
+  /// @throws InputError when a cell of the file is corrupted.
+  const ArmMaps& arm(Arm a) const;
+  /// One map, every cell of it checked first (as arm()).
+  /// @throws InputError when a cell of the file is corrupted.
   const KinematicMap& map(Arm a, int pair_index) const;
   double build_time_s() const { return build_time_s_; }
   /// The format version of the file the maps were loaded from; kKinmapFormatVersion for maps
@@ -116,7 +126,7 @@ class KinematicMaps final : public KinematicBounds {
 
   /// True when the map says gamma (modulo 2π) may have an IK solution with the TCP in the cell
   /// containing p_WT: the cell is reachable and gamma + 2πk lies in its arc for some k.
-  /// @throws InputError when the pair is unknown.
+  /// @throws InputError when the pair is unknown or the cell's chunk of the file is corrupted.
   bool MayBeFeasible(Arm a, std::string_view pair, const Eigen::Vector3d& p_WT, double gamma) const;
 
   /// h_min and h_max of §V-E over the box of TCP positions. The cells used are every cell the
@@ -126,28 +136,40 @@ class KinematicMaps final : public KinematicBounds {
   /// r in the intersection of cell c with the box: conservative for the map read as constant
   /// over each cell. More than max_fit_cells cells, or too few for a plane: constant bounds.
   /// No reachable cell: feasible = false. An empty box (lo > hi on an axis) is infeasible.
-  /// @throws InputError for an unknown pair or a NaN bound.
+  /// @throws InputError for an unknown pair, a NaN bound, or a corrupted chunk of the file that
+  ///         holds the cells read (Load).
   LinearBounds Linearize(Arm arm, std::string_view pair, const Box3& box) const override;
 
   /// Writes the maps to `path` (docs/formats/kinmap.md, the current version) through
-  /// WriteFileAtomically, so that an interrupted write never leaves a loadable file.
-  /// @throws InputError when the file cannot be written.
+  /// WriteFileAtomically, so that an interrupted write never leaves a loadable file. Checks
+  /// every cell first (VerifyAll), so that corrupted cells are never saved with new checksums.
+  /// @throws InputError when the file cannot be written or VerifyAll throws.
   void Save(const std::filesystem::path& path) const;
 
-  /// Reads maps written by Save (format version 2 or 3), memory-mapping the file: the arrays are
-  /// copied out whole, never parsed cell by cell. With a non-empty `expected_identity`, also
-  /// demands that they were built for that robot.
+  /// Reads maps written by Save (format version 2, 3 or 4), memory-mapping the file; the cell
+  /// arrays of versions 3 and 4 are used where they lie in the mapping. Versions 2 and 3 are
+  /// checked whole here (checksum and every cell). Version 4 checks its header here (size,
+  /// checksum, every field, the robot identity) and each chunk of cells the first time a call
+  /// reads it (Linearize, MayBeFeasible, map, arm, VerifyAll), which then throws for a
+  /// corrupted chunk; so a process reading a few maps hashes only those. With a non-empty
+  /// `expected_identity`, also demands that they were built for that robot.
   /// @throws InputError naming the file and what is wrong: missing, not a map file (magic),
   ///         version V not supported, truncated at byte N, checksum mismatch, built for robot
   ///         hash H but the robot is H', or an inconsistent header.
   static KinematicMaps Load(const std::filesystem::path& path,
                             std::string_view expected_identity = {});
 
-  /// Reads maps from the bytes of a map file, as Load does after reading it; `path` is used in
-  /// messages only.
-  /// @throws InputError as Load.
+  /// Reads maps from the bytes of a map file, as Load does after reading it, but copies the
+  /// arrays and checks every cell at once; `path` is used in messages only.
+  /// @throws InputError as Load and VerifyAll.
   static KinematicMaps Parse(std::string_view data, const std::filesystem::path& path,
                              std::string_view expected_identity = {});
+
+  /// Checks every cell not checked yet of maps loaded from a version-4 file (the chunks'
+  /// checksums and cells, the reachable counts, the padding): afterwards no read throws. Does
+  /// nothing for other maps (checked when loaded or built).
+  /// @throws InputError naming the file and the first corrupted chunk.
+  void VerifyAll() const;
 
  private:
   // Parse, with views of `data` instead of copies when `keeper` (which owns data) is given.
@@ -164,6 +186,8 @@ class KinematicMaps final : public KinematicBounds {
   std::array<ArmMaps, 2> arms_;
   double build_time_s_;
   std::uint32_t format_version_ = kKinmapFormatVersion;
+  // The lazy check of a mapped version-4 file; null when every cell was checked.
+  std::shared_ptr<const CellChunks> chunks_;
   LinearizeOptions linearize_options_;
 };
 

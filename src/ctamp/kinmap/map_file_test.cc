@@ -1,11 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
+#include <thread>
+#include <vector>
 
 #define XXH_INLINE_ALL
 #include <xxhash.h>
@@ -53,15 +58,23 @@ class MapFileTest : public ::testing::Test {
         .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     return p;
   }
-  // The message of the InputError Load throws, or "" when it loads.
+  // The message of the InputError Load or then VerifyAll throws, or "" when it loads.
   static std::string LoadError(const fs::path& p, std::string_view identity = {}) {
     try {
-      KinematicMaps::Load(p, identity);
+      KinematicMaps::Load(p, identity).VerifyAll();
     } catch (const InputError& e) {
       return e.what();
     }
     return "";
   }
+  // Where the version-4 file `bytes_` keeps what the tests change.
+  std::uint64_t HeaderSize() const {
+    std::uint64_t header;
+    std::memcpy(&header, bytes_.data() + 20, 8);
+    return header;
+  }
+  // The first byte of the cell arrays: after the header and its checksum, at a multiple of 64.
+  std::size_t DataStart() const { return (HeaderSize() + 8 + 63) / 64 * 64; }
 
   fs::path dir_;
   fs::path path_;
@@ -172,15 +185,72 @@ TEST_F(MapFileTest, RefusesATruncatedFileAtAnyLength) {
 }
 
 TEST_F(MapFileTest, RefusesAnyFlippedByte) {
-  // Every byte of the header region and a spread of data bytes.
-  for (std::size_t i = 0; i < bytes_.size(); i += (i < 400 ? 1 : 997)) {
+  // Every byte of the header region and a spread of data bytes; the cells' chunks by VerifyAll.
+  for (std::size_t i = 0; i < bytes_.size(); i += (i < 1200 ? 1 : 997)) {
     std::string bad = bytes_;
     bad[i] = static_cast<char>(bad[i] ^ 0x10);
     const std::string error = LoadError(Write("flip.ctkm", bad));
     ASSERT_NE(error, "") << "byte " << i;
-    if (i >= 20)
-      EXPECT_NE(error.find("checksum mismatch"), std::string::npos) << i << ": " << error;
+    EXPECT_NE(error.find("flip.ctkm"), std::string::npos) << error;
+    if (i >= 28) {
+      EXPECT_TRUE(error.find("checksum mismatch") != std::string::npos ||
+                  error.find("padding byte") != std::string::npos)
+          << i << ": " << error;
+    }
   }
+}
+
+TEST_F(MapFileTest, ACorruptedChunkFailsWhereItIsReadAndNowhereElse) {
+  // A byte of the right arm's `pour` map (the last map): its gamma_max array ends the file.
+  std::string bad = bytes_;
+  bad[bytes_.size() - 5] = static_cast<char>(bad[bytes_.size() - 5] ^ 0x01);
+  const fs::path file = Write("chunk.ctkm", bad);
+  const KinematicMaps maps = KinematicMaps::Load(file, "0123456789abcdef");  // the header is fine
+  const Box3 box{Eigen::Vector3d(0.3, 0.2, 1.1), Eigen::Vector3d(0.36, 0.27, 1.18)};
+  const LinearBounds good = Maps().Linearize(Arm::kLeft, "top/Oz1", box);
+  const LinearBounds read = maps.Linearize(Arm::kLeft, "top/Oz1", box);
+  EXPECT_EQ(read.feasible, good.feasible);
+  EXPECT_EQ(read.m_lo, good.m_lo);
+  EXPECT_EQ(read.m_hi, good.m_hi);
+  EXPECT_EQ(maps.map(Arm::kRight, 0).gamma_max, Maps().map(Arm::kRight, 0).gamma_max);
+  // Every read of the corrupted chunk throws, the first and the later ones.
+  const Box3 everywhere{Eigen::Vector3d::Constant(-10), Eigen::Vector3d::Constant(10)};
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      maps.Linearize(Arm::kRight, "pour", everywhere);
+      ADD_FAILURE() << "read a corrupted chunk";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), file.string());
+      EXPECT_EQ(e.field(), "checksum");
+      EXPECT_NE(std::string(e.what()).find("checksum mismatch in chunk "), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("of map right pour"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(maps.map(Arm::kRight, 1), InputError);
+  EXPECT_THROW(maps.arm(Arm::kRight), InputError);
+  EXPECT_THROW(maps.VerifyAll(), InputError);
+  EXPECT_THROW(maps.Save(dir_ / "resaved.ctkm"), InputError);
+  EXPECT_FALSE(fs::exists(dir_ / "resaved.ctkm"));
+  // Parse checks everything at once.
+  EXPECT_THROW(KinematicMaps::Parse(bad, "in_memory.ctkm"), InputError);
+}
+
+TEST_F(MapFileTest, ThreadsReadingAFreshLoadAgree) {
+  const KinematicMaps maps = KinematicMaps::Load(path_);
+  const Box3 box{Eigen::Vector3d(0.2, -0.3, 0.9), Eigen::Vector3d(0.5, 0.3, 1.3)};
+  const LinearBounds expected = Maps().Linearize(Arm::kRight, "pour", box);
+  std::vector<std::thread> threads;
+  std::atomic<int> agree{0};
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&] {
+      const LinearBounds b = maps.Linearize(Arm::kRight, "pour", box);
+      if (b.feasible == expected.feasible && b.m_lo == expected.m_lo && b.m_hi == expected.m_hi)
+        ++agree;
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(agree.load(), 4);
 }
 
 TEST_F(MapFileTest, RefusesAnotherVersion) {
@@ -214,20 +284,30 @@ TEST_F(MapFileTest, RefusesTrailingBytes) {
   EXPECT_NE(error.find("header declares"), std::string::npos) << error;
 }
 
-// `bytes` with its XXH3-64 recomputed, so that a change reaches the checks after the checksum.
-std::string WithChecksum(std::string bytes) {
-  const std::uint64_t h = XXH3_64bits(bytes.data(), bytes.size() - 8);
-  std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
-  return bytes;
-}
-
-TEST_F(MapFileTest, WritesVersion3WithAnXxh3Checksum) {
+TEST_F(MapFileTest, WritesVersion4WithAHeaderChecksumAndOnePerChunk) {
   std::uint32_t version;
   std::memcpy(&version, bytes_.data() + 8, 4);
-  EXPECT_EQ(version, 3u);
+  EXPECT_EQ(version, 4u);
+  const std::uint64_t header = HeaderSize();
   std::uint64_t stored;
-  std::memcpy(&stored, bytes_.data() + bytes_.size() - 8, 8);
-  EXPECT_EQ(stored, XXH3_64bits(bytes_.data(), bytes_.size() - 8));
+  std::memcpy(&stored, bytes_.data() + header, 8);
+  EXPECT_EQ(stored, XXH3_64bits(bytes_.data(), header));
+  // The last u64 of the header is the last chunk's checksum: the right arm's `pour` map's, whose
+  // gamma_max array ends the file.
+  const auto n = static_cast<std::size_t>(Maps().arm(Arm::kRight).grid.CellCount());
+  ASSERT_LE(n, 4096u);  // one chunk per map
+  const std::size_t gamma_max = bytes_.size() - 4 * n;
+  const std::size_t gamma_min = (gamma_max - 4 * n) / 8 * 8;
+  const std::size_t flags = (gamma_min - n) / 8 * 8;
+  XXH3_state_t state;
+  XXH3_INITSTATE(&state);
+  XXH3_64bits_reset(&state);
+  XXH3_64bits_update(&state, bytes_.data() + flags, n);
+  XXH3_64bits_update(&state, bytes_.data() + gamma_min, 4 * n);
+  XXH3_64bits_update(&state, bytes_.data() + gamma_max, 4 * n);
+  std::memcpy(&stored, bytes_.data() + header - 8, 8);
+  EXPECT_EQ(stored, XXH3_64bits_digest(&state));
+  EXPECT_EQ(DataStart() % 64, 0u);
 }
 
 // A small map file written by the format-version-2 writer (5 KB, top/Oz1 at 40 cm).
@@ -236,20 +316,20 @@ const fs::path kVersion2 = fs::path(CTAMP_TEST_DATA_DIR) / "kinmap" / "v2_top_oz
 TEST_F(MapFileTest, ReadsVersion2FilesWithTheirCrc32) {
   const KinematicMaps v2 = KinematicMaps::Load(kVersion2);
   EXPECT_EQ(v2.format_version(), 2u);
-  EXPECT_EQ(KinematicMaps::Load(path_).format_version(), 3u);
+  EXPECT_EQ(KinematicMaps::Load(path_).format_version(), 4u);
   ASSERT_EQ(v2.pairs().size(), 1u);
   EXPECT_FALSE(v2.map(Arm::kLeft, 0).gamma_min.is_view());  // unaligned: copied
   EXPECT_GT(v2.map(Arm::kLeft, 0).ReachableCount(), 0);
-  // Saved again: version 3, the same maps.
-  v2.Save(dir_ / "v3.ctkm");
-  const KinematicMaps v3 = KinematicMaps::Load(dir_ / "v3.ctkm");
-  EXPECT_EQ(v3.format_version(), 3u);
-  EXPECT_EQ(v3.robot_identity(), v2.robot_identity());
+  // Saved again: version 4, the same maps.
+  v2.Save(dir_ / "v4.ctkm");
+  const KinematicMaps v4 = KinematicMaps::Load(dir_ / "v4.ctkm");
+  EXPECT_EQ(v4.format_version(), 4u);
+  EXPECT_EQ(v4.robot_identity(), v2.robot_identity());
   for (Arm a : kBothArms) {
-    EXPECT_EQ(v3.arm(a).grid.size, v2.arm(a).grid.size);
-    EXPECT_EQ(v3.map(a, 0).reachable, v2.map(a, 0).reachable);
-    EXPECT_EQ(v3.map(a, 0).gamma_min, v2.map(a, 0).gamma_min);
-    EXPECT_EQ(v3.map(a, 0).gamma_max, v2.map(a, 0).gamma_max);
+    EXPECT_EQ(v4.arm(a).grid.size, v2.arm(a).grid.size);
+    EXPECT_EQ(v4.map(a, 0).reachable, v2.map(a, 0).reachable);
+    EXPECT_EQ(v4.map(a, 0).gamma_min, v2.map(a, 0).gamma_min);
+    EXPECT_EQ(v4.map(a, 0).gamma_max, v2.map(a, 0).gamma_max);
   }
   // Its CRC-32 still guards it.
   std::ifstream in(kVersion2, std::ios::binary);
@@ -261,31 +341,97 @@ TEST_F(MapFileTest, ReadsVersion2FilesWithTheirCrc32) {
             std::string::npos);
 }
 
+// The same maps as the v2 file, written by the format-version-3 writer (whole-file XXH3-64).
+const fs::path kVersion3 = fs::path(CTAMP_TEST_DATA_DIR) / "kinmap" / "v3_top_oz1_r0.4.ctkm";
+
+TEST_F(MapFileTest, ReadsVersion3FilesCheckedWhole) {
+  const KinematicMaps v3 = KinematicMaps::Load(kVersion3);
+  EXPECT_EQ(v3.format_version(), 3u);
+  EXPECT_TRUE(v3.map(Arm::kLeft, 0).gamma_min.is_view());
+  const KinematicMaps v2 = KinematicMaps::Load(kVersion2);
+  for (Arm a : kBothArms) {
+    EXPECT_EQ(v3.map(a, 0).reachable, v2.map(a, 0).reachable);
+    EXPECT_EQ(v3.map(a, 0).gamma_max, v2.map(a, 0).gamma_max);
+  }
+  std::ifstream in(kVersion3, std::ios::binary);
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  bytes[bytes.size() - 100] = static_cast<char>(bytes[bytes.size() - 100] ^ 1);
+  // Refused at once, without reading a cell.
+  try {
+    KinematicMaps::Load(Write("v3bad.ctkm", bytes));
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum mismatch"), std::string::npos) << e.what();
+  }
+}
+
+// Maps like Maps() with one cell of the left arm's first map changed by `change`: what a
+// broken writer would save, with valid checksums.
+KinematicMaps WithBadCell(const std::function<void(KinematicMap*)>& change) {
+  const KinematicMaps& good = Maps();
+  std::array<ArmMaps, 2> arms = {good.arm(Arm::kLeft), good.arm(Arm::kRight)};
+  change(&arms[0].maps[0]);
+  return KinematicMaps(good.robot_name(), good.robot_identity(), good.resolution(),
+                       good.angle_step(), good.pairs(), arms, good.build_time_s());
+}
+
 TEST_F(MapFileTest, RefusesAnInvalidCellEvenWithAValidChecksum) {
-  // The last map block ends the file: N flags, N gamma_min, N gamma_max, each starting at a
-  // multiple of 8 bytes, then the checksum.
-  const std::size_t n = static_cast<std::size_t>(Maps().arm(Arm::kRight).grid.CellCount());
-  const std::size_t gamma_max = bytes_.size() - 8 - 4 * n;
-  const std::size_t gamma_min = (gamma_max - 4 * n) / 8 * 8;
-  const std::size_t flags = (gamma_min - n) / 8 * 8;
-  ASSERT_EQ(gamma_max % 8, 0u);
+  const auto first_reachable = [](const KinematicMap& m) {
+    return static_cast<std::size_t>(std::find(m.reachable.begin(), m.reachable.end(), 1) -
+                                    m.reachable.begin());
+  };
+  const std::size_t c = first_reachable(Maps().map(Arm::kLeft, 0));
+  ASSERT_LT(c, Maps().map(Arm::kLeft, 0).reachable.size());
+  const Box3 everywhere{Eigen::Vector3d::Constant(-10), Eigen::Vector3d::Constant(10)};
+  const auto error = [&](const KinematicMaps& broken, const std::string& name) {
+    broken.Save(dir_ / name);
+    const KinematicMaps loaded = KinematicMaps::Load(dir_ / name);
+    // The other maps read fine; the broken one throws where it is read.
+    EXPECT_NO_THROW(loaded.Linearize(Arm::kLeft, "pour", everywhere));
+    std::string linearize;
+    try {
+      loaded.Linearize(Arm::kLeft, "top/Oz1", everywhere);
+    } catch (const InputError& e) {
+      linearize = e.what();
+    }
+    EXPECT_NE(linearize, "");
+    return linearize;
+  };
   const float nan = std::nanf("");
-  const float lower = -1, upper = -2;
+  EXPECT_NE(error(WithBadCell([&](KinematicMap* m) { m->gamma_max[c] = nan; }), "nan.ctkm")
+                .find("cells: "),
+            std::string::npos);
+  EXPECT_NE(error(WithBadCell([&](KinematicMap* m) {
+                    m->gamma_min[c] = -1;
+                    m->gamma_max[c] = -2;
+                  }),
+                  "order.ctkm")
+                .find("arc is invalid"),
+            std::string::npos);
+  EXPECT_NE(error(WithBadCell([&](KinematicMap* m) { m->reachable[c] = 2; }), "flag.ctkm")
+                .find("cells: "),
+            std::string::npos);
+  // A reachable count that does not match its cells: the header's count with the header's
+  // checksum fixed up, found by VerifyAll.
   std::string bad = bytes_;
-  std::memcpy(bad.data() + gamma_max + 4 * 7, &nan, 4);
-  EXPECT_NE(LoadError(Write("nan.ctkm", WithChecksum(bad))).find("cells: "), std::string::npos);
-  bad = bytes_;
-  std::memcpy(bad.data() + gamma_min + 4 * 3, &lower, 4);
-  std::memcpy(bad.data() + gamma_max + 4 * 3, &upper, 4);
-  EXPECT_NE(LoadError(Write("order.ctkm", WithChecksum(bad))).find("arc is invalid"),
-            std::string::npos);
-  bad = bytes_;
-  bad[flags + 5] = 2;
-  EXPECT_NE(LoadError(Write("flag.ctkm", WithChecksum(bad))).find("cells: "), std::string::npos);
-  bad = bytes_;
-  bad[flags + 5] = static_cast<char>(bad[flags + 5] ^ 1);
-  EXPECT_NE(LoadError(Write("count.ctkm", WithChecksum(bad))).find("reachable_count"),
-            std::string::npos);
+  const auto count = static_cast<std::uint32_t>(Maps().map(Arm::kLeft, 0).ReachableCount());
+  // Its offset: the fixed header, the names, four numbers, the pairs, the left arm's grid,
+  // shoulder and reach.
+  std::size_t at =
+      28 + 4 + Maps().robot_name().size() + 4 + Maps().robot_identity().size() + 8 + 8 + 4 + 8 + 4;
+  for (const MapPair& p : Maps().pairs()) at += 4 + p.name.size() + 12 * 8;
+  at += 12 + 12 + 24 + 8;
+  std::uint32_t stated;
+  std::memcpy(&stated, bytes_.data() + at, 4);
+  ASSERT_EQ(stated, count);
+  ASSERT_LT(at, HeaderSize());
+  const std::uint32_t wrong = count + 1;
+  std::memcpy(bad.data() + at, &wrong, 4);
+  const std::uint64_t h = XXH3_64bits(bad.data(), HeaderSize());
+  std::memcpy(bad.data() + HeaderSize(), &h, 8);
+  const fs::path file = Write("count.ctkm", bad);
+  EXPECT_NO_THROW(KinematicMaps::Load(file).Linearize(Arm::kLeft, "top/Oz1", everywhere));
+  EXPECT_NE(LoadError(file).find("reachable_count"), std::string::npos) << LoadError(file);
 }
 
 // Inputs the fuzzer (fuzz/kinmap_fuzzer.cc) crashed on, with their size and checksum fixed

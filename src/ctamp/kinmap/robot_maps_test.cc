@@ -12,19 +12,24 @@ namespace fs = std::filesystem;
 
 // A small map file written by the format-version-2 writer (5 KB, top/Oz1 at 40 cm).
 const fs::path kVersion2 = fs::path(CTAMP_TEST_DATA_DIR) / "kinmap" / "v2_top_oz1_r0.4.ctkm";
+const fs::path kVersion3 = fs::path(CTAMP_TEST_DATA_DIR) / "kinmap" / "v3_top_oz1_r0.4.ctkm";
 
-TEST(LoadCachedMapsTest, RewritesAnOlderFormatVersionInTheCurrentOne) {
+class LoadCachedMapsTest : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(LoadCachedMapsTest, RewritesAnOlderFormatVersionInTheCurrentOne) {
   const fs::path dir = fs::temp_directory_path() /
                        ("ctamp_robot_maps_test_" +
-                        std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+                        std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                        GetParam().stem().string());
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path cached = dir / "maps.ctkm";
-  fs::copy_file(kVersion2, cached);
-  ASSERT_EQ(KinematicMaps::Load(cached).format_version(), 2u);
+  fs::copy_file(GetParam(), cached);
+  const std::uint32_t old_version = KinematicMaps::Load(cached).format_version();
+  ASSERT_LT(old_version, kKinmapFormatVersion);
 
   const KinematicMaps first = LoadCachedMaps(cached, "");
-  EXPECT_EQ(first.format_version(), 2u);  // this load read the old file
+  EXPECT_EQ(first.format_version(), old_version);  // this load read the old file
   const KinematicMaps again = KinematicMaps::Load(cached);
   EXPECT_EQ(again.format_version(), kKinmapFormatVersion);
   EXPECT_EQ(again.robot_identity(), first.robot_identity());
@@ -39,6 +44,9 @@ TEST(LoadCachedMapsTest, RewritesAnOlderFormatVersionInTheCurrentOne) {
   EXPECT_EQ(fs::last_write_time(cached), written);
   fs::remove_all(dir);
 }
+
+INSTANTIATE_TEST_SUITE_P(Versions2And3, LoadCachedMapsTest,
+                         ::testing::Values(kVersion2, kVersion3));
 
 }  // namespace
 }  // namespace ctamp
