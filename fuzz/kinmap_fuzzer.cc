@@ -4,8 +4,10 @@
 //
 // A mutated file almost never keeps its declared size and checksum right, so the body parser
 // behind them would hardly be reached: each input is also read a second time with the size
-// field and the checksum (version 2: CRC-32, otherwise XXH3-64) rewritten to match
-// (docs/formats/kinmap.md).
+// field and the checksum (version 2: CRC-32 at the end; 3: XXH3-64 at the end; 4: XXH3-64 of
+// the header, after it) rewritten to match (docs/formats/kinmap.md). Version 4's checksums of
+// the cells' chunks are left as they are: Parse checks them all, and a mutated chunk is refused
+// there.
 
 #include <zlib.h>
 
@@ -22,8 +24,9 @@
 
 namespace {
 
-constexpr std::size_t kVersionOffset = 8;  // after the magic
-constexpr std::size_t kSizeOffset = 12;    // after the magic (8) and the version (4)
+constexpr std::size_t kVersionOffset = 8;      // after the magic
+constexpr std::size_t kSizeOffset = 12;        // after the magic (8) and the version (4)
+constexpr std::size_t kHeaderSizeOffset = 20;  // version 4: after the file size
 
 void ParseOrInputError(const std::string& bytes) {
   try {
@@ -43,7 +46,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (bytes.size() < kSizeOffset + sizeof(std::uint64_t) + checksum_bytes) return 0;
   const std::uint64_t total = bytes.size();
   std::memcpy(bytes.data() + kSizeOffset, &total, sizeof(total));
-  const std::size_t body = bytes.size() - checksum_bytes;
+  std::size_t body = bytes.size() - checksum_bytes;
+  if (version == 4) {
+    std::uint64_t header = 0;
+    if (bytes.size() >= kHeaderSizeOffset + 8) {
+      std::memcpy(&header, bytes.data() + kHeaderSizeOffset, sizeof(header));
+    }
+    if (header < kHeaderSizeOffset + 8 || header > bytes.size() - 8) return 0;
+    body = header;
+  }
   if (version == 2) {
     const auto crc = static_cast<std::uint32_t>(
         crc32_z(crc32_z(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), body));

@@ -110,4 +110,57 @@ expect_exit 2 filter --scene pick_place
 printf 'not a map file' >"$tmp/bad.ctkm"
 expect_exit 2 filter --scene pick_place --sequence pick_place --maps "$tmp/bad.ctkm"
 
+# A map file of version 4 is checked chunk by chunk as the filter reads it: a corrupted map it
+# never reads (the right arm's pour) leaves the answer alone, one it reads (the left arm's
+# top/Oz1, all of pick_place's) is refused, naming the map. One byte flipped per chunk.
+corrupt_map() {  # corrupt_map IN OUT ARM PAIR (docs/formats/kinmap.md, version 4)
+  /usr/bin/env python3 - "$@" <<'PY'
+import struct, sys
+src, dst, arm, pair = sys.argv[1:]
+b = bytearray(open(src, 'rb').read())
+assert struct.unpack_from('<I', b, 8)[0] == 4
+header = struct.unpack_from('<Q', b, 20)[0]
+pos = 28
+def take(fmt):
+    global pos
+    v = struct.unpack_from(fmt, b, pos); pos += struct.calcsize(fmt)
+    return v
+def string():
+    global pos
+    n, = take('<I'); pos += n
+    return bytes(b[pos - n:pos]).decode()
+string(); string(); take('<ddId')
+pairs = []
+for _ in range(take('<I')[0]):
+    pairs.append(string()); take('<12d')
+cells = []
+for a in range(2):
+    _, size = take('<3i'), take('<3i')
+    take('<4d'); take('<%dI' % len(pairs))
+    cells.append(size[0] * size[1] * size[2])
+pos = (header + 8 + 63) // 64 * 64
+align = lambda p: (p + 7) // 8 * 8
+for a in range(2):
+    for name in pairs:
+        n = cells[a]
+        flags = align(pos); gmin = align(flags + n); gmax = align(gmin + 4 * n); pos = gmax + 4 * n
+        if ['left', 'right'][a] == arm and name == pair:
+            for first in range(0, n, 4096):
+                b[gmax + 4 * first] ^= 0x40
+open(dst, 'wb').write(b)
+PY
+}
+corrupt_map "$tmp/maps.ctkm" "$tmp/pour_bad.ctkm" right pour || fail "corrupt_map"
+corrupt_map "$tmp/maps.ctkm" "$tmp/top_bad.ctkm" left top/Oz1 || fail "corrupt_map"
+expect_exit 0 filter --scene pick_place --sequence pick_place "${maps[@]}" --json
+grep -v '_time_s\|"time_s"' "$tmp/out" >"$tmp/good.json"
+expect_exit 0 filter --scene pick_place --sequence pick_place --maps "$tmp/pour_bad.ctkm" --json
+grep -v '_time_s\|"time_s"' "$tmp/out" | cmp -s - "$tmp/good.json" ||
+  fail "a corrupted map the filter does not read changed its answer"
+expect_exit 2 filter --scene pick_place --sequence pick_place --maps "$tmp/top_bad.ctkm"
+expect_err "checksum mismatch in chunk"
+expect_err "of map left top/Oz1"
+expect_exit 2 kinmap info "$tmp/pour_bad.ctkm"
+expect_err "of map right pour"
+
 finish filter_test

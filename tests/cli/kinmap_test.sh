@@ -28,7 +28,7 @@ expect 0 "wrote $maps" -- "$ctamp" kinmap build --resolution 0.1 --angle-step 0.
 ls "$tmp" | grep -q '\.tmp' && fail "temporary file left behind"
 
 expect 0 "justin_torso" -- "$ctamp" kinmap info "$maps"
-expect 0 "format:      version 3" -- "$ctamp" kinmap info "$maps"
+expect 0 "format:      version 4" -- "$ctamp" kinmap info "$maps"
 expect 0 "side/Oz1" -- "$ctamp" kinmap info "$maps"
 "$ctamp" kinmap info "$maps" --json >"$tmp/info.json" || fail "info --json"
 [[ $(json_get "$tmp/info.json" "len(d['pairs'])") == 3 ]] || fail "info --json: pairs"
@@ -108,10 +108,10 @@ PY
 expect 2 "built for robot hash" -- "$ctamp" kinmap check "$tmp/other.ctkm" --samples 10
 # A version-2 file still loads.
 expect 0 "format:      version 2" -- "$ctamp" kinmap info "$v2"
-[[ $(head -c 12 "$maps" | tail -c 4 | od -A n -t u4 | tr -d ' ') == 3 ]] || fail "kinmap build did not write version 3"
+[[ $(head -c 12 "$maps" | tail -c 4 | od -A n -t u4 | tr -d ' ') == 4 ]] || fail "kinmap build did not write version 4"
 
 # A sharded build (docs/cluster.md): three shards of the same build merge into the same maps
-# as the unsharded build (the bytes but for the build time and the checksum).
+# as the unsharded build (the bytes but for the build time and the header's checksum).
 coarse=(--resolution 0.1 --angle-step 0.2 --pair top/Oz1 --pair side/Oz1 --pair pour --quiet)
 for k in 0 1 2; do
   expect 0 "built shard $k/3" -- "$ctamp" kinmap build "${coarse[@]}" --shard $k/3 --out "$tmp/part$k.ctkmshard"
@@ -122,10 +122,11 @@ expect 0 "merged 3 shards" -- "$ctamp" kinmap merge "$tmp/part2.ctkmshard" "$tmp
 import struct, sys
 def body(path):
     d = open(path, "rb").read()
-    n = struct.unpack_from("<I", d, 20)[0]
-    i = 24 + n
+    header = struct.unpack_from("<Q", d, 20)[0]
+    n = struct.unpack_from("<I", d, 28)[0]
+    i = 32 + n
     t = i + 4 + struct.unpack_from("<I", d, i)[0] + 8 + 8 + 4  # then the build time
-    return d[:t] + d[t + 8:-8]
+    return d[:t] + d[t + 8:header] + d[header + 8:]
 a, b = body(sys.argv[1]), body(sys.argv[2])
 sys.exit(0 if a == b and len(a) > 1000 else 1)
 PY

@@ -319,6 +319,8 @@ void PrintInfo(const KinematicMaps& maps, const fs::path& file) {
 int RunInfo(const MapFileArgs& args) {
   fs::path path;
   const KinematicMaps maps = LoadMaps(args, nullptr, &path);
+  // Every byte, also of the chunks no command has read yet.
+  maps.VerifyAll();
   if (args.json) {
     PrintJson(KinmapInfoToJson(maps, path));
   } else {
