@@ -41,7 +41,7 @@ expect 0 "side/Oz1" -- "$ctamp" kinmap info "$maps"
 expect 2 "kinmap build" -- "$ctamp" kinmap info
 expect 2 "no kinematic maps of robot justin_torso" -- "$ctamp" kinmap export --arm left --pair top/Oz1
 "$ctamp" robot info --json >"$tmp/robot.json" || fail "robot info --json"
-cached=$CTAMP_CACHE_DIR/kinmap-justin_torso-$(json_get "$tmp/robot.json" "d['identity']")-r0.0500-a0.1000.ctkm
+cached=$CTAMP_CACHE_DIR/kinmap-justin_torso-$(json_get "$tmp/robot.json" "d['identity']")-r0.0500-a0.1000-v4.ctkm
 mkdir -p "$CTAMP_CACHE_DIR" && cp "$maps" "$cached"
 expect 0 "file: *$cached" -- "$ctamp" kinmap info
 expect 0 "" -- "$ctamp" kinmap export --arm left --pair top/Oz1 --csv "$tmp/default.csv"

@@ -143,6 +143,12 @@ KinematicMaps BuildKinematicMaps(const RobotModel& robot, const KinmapOptions& o
 }
 
 std::filesystem::path MapCachePath(const RobotModel& robot, const KinmapOptions& options) {
+  return CacheDir() / fmt::format("kinmap-{}-{}-r{:.4f}-a{:.4f}-v{}.ctkm", robot.name(),
+                                  robot.identity(), options.resolution, options.angle_step,
+                                  kKinmapFormatVersion);
+}
+
+std::filesystem::path LegacyMapCachePath(const RobotModel& robot, const KinmapOptions& options) {
   return CacheDir() / fmt::format("kinmap-{}-{}-r{:.4f}-a{:.4f}.ctkm", robot.name(),
                                   robot.identity(), options.resolution, options.angle_step);
 }
@@ -164,10 +170,26 @@ KinematicMaps LoadOrBuildMaps(const RobotModel& robot, const KinmapOptions& opti
   if (!path_or_empty.empty()) return KinematicMaps::Load(path_or_empty, robot.identity());
   options.Validate();
   const std::filesystem::path path = MapCachePath(robot, options);
+  const std::filesystem::path legacy = LegacyMapCachePath(robot, options);
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     try {
       return LoadCachedMaps(path, robot.identity());
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "ctamp: cached kinematic maps are unusable (%s); rebuilding them\n",
+                   e.what());
+    }
+  } else if (std::filesystem::exists(legacy, ec)) {
+    // The file an older ctamp wrote (versions 2 and 3), which it still uses: copied into the
+    // current name and version, never replaced.
+    try {
+      KinematicMaps maps = KinematicMaps::Load(legacy, robot.identity());
+      try {
+        maps.Save(path);
+      } catch (const InputError&) {
+        // A cache that cannot be written: this and later processes load the old file.
+      }
+      return maps;
     } catch (const InputError& e) {
       std::fprintf(stderr, "ctamp: cached kinematic maps are unusable (%s); rebuilding them\n",
                    e.what());

@@ -37,8 +37,14 @@ KinematicMaps BuildKinematicMaps(const RobotModel& robot, const KinmapOptions& o
                                  KinmapSummary* summary = nullptr);
 
 /// The cache file of the full maps of `robot` at the options' resolution and angle step:
-/// CacheDir() / "kinmap-<robot name>-<identity>-r<resolution>-a<angle step>.ctkm".
+/// CacheDir() / "kinmap-<robot name>-<identity>-r<resolution>-a<angle step>-v<format>.ctkm",
+/// format = kKinmapFormatVersion, so that ctamp builds of other format versions sharing one
+/// cache each keep their own file.
 std::filesystem::path MapCachePath(const RobotModel& robot, const KinmapOptions& options);
+
+/// The name MapCachePath gave before format version 4, without "-v<format>" (files of version
+/// 2 or 3, which older ctamp builds read and write).
+std::filesystem::path LegacyMapCachePath(const RobotModel& robot, const KinmapOptions& options);
 
 /// Loads a cache file (KinematicMaps::Load with `identity`). A file of an older format version
 /// (it loads by copying its arrays) is saved again in the current one, atomically, so that the
@@ -48,8 +54,9 @@ KinematicMaps LoadCachedMaps(const std::filesystem::path& path, std::string_view
 
 /// The maps a command needs. With a non-empty `path_or_empty` (--maps FILE): loads that file,
 /// which must be for this robot. Otherwise loads MapCachePath(robot, options) (LoadCachedMaps,
-/// which upgrades a file of an older format version); when that file
-/// is missing or unusable (e.g. written by another format version), builds every pair (the
+/// which upgrades a file of an older format version); when that file is missing, loads
+/// LegacyMapCachePath's file and saves it under MapCachePath (the old file stays, for older
+/// ctamp builds); when neither is there or usable, builds every pair (the
 /// options' pair list is ignored), says so on stderr, and saves the maps to the cache.
 /// @throws InputError when the given file is bad or the options are invalid.
 KinematicMaps LoadOrBuildMaps(const RobotModel& robot, const KinmapOptions& options,

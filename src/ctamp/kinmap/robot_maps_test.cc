@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -47,6 +48,43 @@ TEST_P(LoadCachedMapsTest, RewritesAnOlderFormatVersionInTheCurrentOne) {
 
 INSTANTIATE_TEST_SUITE_P(Versions2And3, LoadCachedMapsTest,
                          ::testing::Values(kVersion2, kVersion3));
+
+TEST(LoadOrBuildMapsTest, CopiesTheFileOfTheOldCacheNameAndLeavesIt) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("ctamp_robot_maps_legacy_" +
+                        std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const char* old_env = std::getenv("CTAMP_CACHE_DIR");
+  const std::string saved_env = old_env != nullptr ? old_env : "";
+  ::setenv("CTAMP_CACHE_DIR", dir.c_str(), 1);
+  const RobotModel robot = RobotModel::LoadDefault();
+  const KinmapOptions options{
+      .resolution = 0.4, .angle_step = 0.5, .pairs = {"top/Oz1"}, .progress = false};
+  const KinematicMaps built = BuildKinematicMaps(robot, options);
+  const fs::path legacy = LegacyMapCachePath(robot, options);
+  EXPECT_EQ(legacy.parent_path(), dir);
+  EXPECT_NE(MapCachePath(robot, options), legacy);
+  built.Save(legacy);
+  const fs::file_time_type written = fs::last_write_time(legacy);
+
+  // Loaded, not built (a build would hold every pair), and saved under the current name.
+  const KinematicMaps loaded = LoadOrBuildMaps(robot, options, "");
+  EXPECT_EQ(loaded.pairs().size(), 1u);
+  EXPECT_EQ(loaded.build_time_s(), built.build_time_s());
+  ASSERT_TRUE(fs::exists(MapCachePath(robot, options)));
+  EXPECT_EQ(KinematicMaps::Load(MapCachePath(robot, options)).format_version(),
+            kKinmapFormatVersion);
+  EXPECT_EQ(fs::last_write_time(legacy), written);
+  EXPECT_EQ(LoadOrBuildMaps(robot, options, "").pairs().size(), 1u);
+
+  if (old_env != nullptr) {
+    ::setenv("CTAMP_CACHE_DIR", saved_env.c_str(), 1);
+  } else {
+    ::unsetenv("CTAMP_CACHE_DIR");
+  }
+  fs::remove_all(dir);
+}
 
 }  // namespace
 }  // namespace ctamp
