@@ -222,12 +222,14 @@ wait_jobs "$job" "$merge"
 python3 - "$tmp/whole.ctkm" "$tmp/maps/maps.ctkm" <<'PY' || fail "the merged maps differ from the unsharded build"
 import struct, sys
 def body(path):
-    d = open(path, "rb").read()
-    n = struct.unpack_from("<I", d, 20)[0]
-    i = 24 + n
+    d = open(path, "rb").read()  # format version 4 (docs/formats/kinmap.md)
+    header = struct.unpack_from("<Q", d, 20)[0]
+    n = struct.unpack_from("<I", d, 28)[0]
+    i = 32 + n
     m = struct.unpack_from("<I", d, i)[0]
     t = i + 4 + m + 8 + 8 + 4  # resolution, angle step, samples: then the build time
-    return d[:t] + d[t + 8:-8]  # without the build time and the checksum
+    # without the build time and the header's checksum
+    return d[:t] + d[t + 8:header] + d[header + 8:]
 a, b = body(sys.argv[1]), body(sys.argv[2])
 sys.exit(0 if a == b and len(a) > 1000 else 1)
 PY

@@ -74,9 +74,24 @@ const KinematicMaps& FakeMaps() {
   return maps;
 }
 
-// Linearize on random boxes of edge range(0) mm inside the fake arm's workspace.
+// The same maps saved and loaded again: cells read from the mapped file, each chunk checked
+// on first use (format version 4).
+const KinematicMaps& LoadedFakeMaps() {
+  static const KinematicMaps maps = [] {
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() / "ctamp_kinmap_benchmark.ctkm";
+    FakeMaps().Save(path);
+    KinematicMaps loaded = KinematicMaps::Load(path);
+    std::filesystem::remove(path);  // the mapping stays
+    return loaded;
+  }();
+  return maps;
+}
+
+// Linearize on random boxes of edge range(0) mm inside the fake arm's workspace; range(1) = 1:
+// on the loaded maps (the check of each call's chunks included).
 void BM_Linearize(benchmark::State& state) {
-  const KinematicMaps& maps = FakeMaps();
+  const KinematicMaps& maps = state.range(1) != 0 ? LoadedFakeMaps() : FakeMaps();
   const double edge = state.range(0) / 1000.0;
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -91,10 +106,11 @@ void BM_Linearize(benchmark::State& state) {
     benchmark::DoNotOptimize(maps.Linearize(Arm::kLeft, "top/Oz1", boxes[i++ & 1023]));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Linearize)->Arg(20)->Arg(100)->Arg(300)->Arg(1000);
+BENCHMARK(BM_Linearize)->ArgsProduct({{20, 100, 300, 1000}, {0, 1}});
 
 // KinematicMaps::Load of the default robot's cached map file (5 cm / 0.1 rad, 24 MB; built by
-// any command that needs it), from the page cache: checksum, identity check, arrays, cells.
+// any command that needs it), from the page cache: the header's checksum and fields, the
+// identity check, the arrays' views (version 4: no cell is read).
 void BM_LoadDefaultRobotMaps(benchmark::State& state) {
   const std::filesystem::path path = MapCachePath(Robot(), {});
   if (!std::filesystem::exists(path)) {
