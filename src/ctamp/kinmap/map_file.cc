@@ -132,6 +132,11 @@ KinematicMaps KinematicMaps::Load(const std::filesystem::path& path,
 
 KinematicMaps KinematicMaps::Parse(std::string_view data, const std::filesystem::path& path,
                                    std::string_view expected_identity) {
+  // The arrays are read in place while checked: from an 8-aligned copy when `data` is not.
+  if (reinterpret_cast<std::uintptr_t>(data.data()) % kArrayAlignment != 0) {
+    const std::string aligned(data);
+    return FromBytes(aligned, path, expected_identity, nullptr);
+  }
   return FromBytes(data, path, expected_identity, nullptr);
 }
 

@@ -152,6 +152,11 @@ TEST_F(MapFileTest, ParseOfTheFileBytesEqualsLoad) {
     EXPECT_EQ(parsed.arm(a).grid.size, maps.arm(a).grid.size);
     EXPECT_EQ(parsed.map(a, 1).gamma_max, maps.map(a, 1).gamma_max);
   }
+  // Bytes at any address (the sanitizer build catches a misaligned read).
+  const std::string shifted = " " + bytes_;
+  const KinematicMaps odd =
+      KinematicMaps::Parse(std::string_view(shifted).substr(1), "in_memory.ctkm");
+  EXPECT_EQ(odd.map(Arm::kRight, 1).gamma_min, maps.map(Arm::kRight, 1).gamma_min);
   try {
     KinematicMaps::Parse(bytes_.substr(0, 30), "in_memory.ctkm");
     ADD_FAILURE() << "a truncated file parsed";
