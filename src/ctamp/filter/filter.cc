@@ -44,21 +44,13 @@ bool SameInterval(double a_lo, double a_hi, double b_lo, double b_hi, double tol
   return same(a_lo, b_lo) && same(a_hi, b_hi);
 }
 
-// A row lo <= sum coef * v[var] <= hi over the network's variables.
+// A row lo <= sum coef * v[var] <= hi over the network's variables. Its label is made only
+// for a message (Filter::Label): formatting one per row and call cost more than the rows.
 struct Row {
   std::vector<LinearRow::Term> terms;
   double lo = -kInf;
   double hi = kInf;
-  std::string label;
 };
-
-bool SameRow(const Row& a, const Row& b) {
-  if (a.lo != b.lo || a.hi != b.hi || a.terms.size() != b.terms.size()) return false;
-  for (std::size_t i = 0; i < a.terms.size(); ++i) {
-    if (a.terms[i].var != b.terms[i].var || a.terms[i].coef != b.terms[i].coef) return false;
-  }
-  return true;
-}
 
 // v = alpha * v_root + [beta_lo, beta_hi]: how presolve expresses a variable.
 struct Affine {
@@ -143,23 +135,21 @@ class Filter {
     factory_ = options.make_lp_solver ? options.make_lp_solver : default_factory;
     rows_.reserve(network.rows.size() + 2 * network.kinematic.size());
     for (const LinearRow& r : network.rows) {
-      Row row{.terms = r.terms, .lo = r.lo, .hi = r.hi, .label = r.label};
-      for (const LinearRow::Term& t : row.terms) {
+      for (const LinearRow::Term& t : r.terms) {
         CTAMP_DEMAND_MSG(t.var >= 0 && t.var < n_, "row " + r.label + " has a bad variable");
       }
-      rows_.push_back(std::move(row));
+      rows_.push_back(Row{.terms = r.terms, .lo = r.lo, .hi = r.hi});
     }
     num_linear_rows_ = static_cast<int>(rows_.size());
     for (const KinematicConstraint& k : network.kinematic) {
       for (int v : k.vars) CTAMP_DEMAND(v >= 0 && v < n_);
-      rows_.push_back(Row{.terms = {},
-                          .lo = -kInf,
-                          .hi = kInf,
-                          .label = fmt::format("C_K({}) {} lower", k.action, k.pair)});
-      rows_.push_back(Row{.terms = {},
-                          .lo = -kInf,
-                          .hi = kInf,
-                          .label = fmt::format("C_K({}) {} upper", k.action, k.pair)});
+      // All four terms are kept, even zero ones, so the row's sparsity never changes.
+      for (int side = 0; side < 2; ++side) {
+        rows_.push_back(Row{.terms = {{k.vars[3], 1.0}, {k.vars[0], 0.0}, {k.vars[1], 0.0},
+                                      {k.vars[2], 0.0}},
+                            .lo = -kInf,
+                            .hi = kInf});
+      }
     }
     kin_boxes_.resize(network.kinematic.size());
     kin_valid_.assign(network.kinematic.size(), false);
@@ -203,6 +193,16 @@ class Filter {
  private:
   const std::string& Name(int var) const { return network_.variables[var].name; }
 
+  // The label of row r of rows_: the network's for a linear row, "C_K(action) pair lower"
+  // or "upper" for a kinematic constraint's.
+  std::string Label(int r) const {
+    if (r < num_linear_rows_) return network_.rows[r].label;
+    const int k = (r - num_linear_rows_) / 2;
+    const KinematicConstraint& kc = network_.kinematic[k];
+    return fmt::format("C_K({}) {} {}", kc.action, kc.pair,
+                       (r - num_linear_rows_) % 2 == 0 ? "lower" : "upper");
+  }
+
   // Alg. 1 line 5: re-linearise every kinematic constraint whose TCP box changed.
   bool UpdateKinematicConstraints(bool* changed) {
     for (std::size_t k = 0; k < network_.kinematic.size(); ++k) {
@@ -232,16 +232,22 @@ class Filter {
                        "Linearize returned a non-finite plane");
       // n_lo . r + m_lo <= gamma   <=>   gamma - n_lo . r >= m_lo  (and likewise for hi).
       // All four terms are kept, even zero ones, so the row's sparsity never changes.
+      // The rows were made with these four terms (the constructor); only their
+      // coefficients and range change, in place.
       const int base = num_linear_rows_ + 2 * static_cast<int>(k);
       for (int side = 0; side < 2; ++side) {
         const Eigen::Vector3d& n = side == 0 ? lb.n_lo : lb.n_hi;
-        Row row = rows_[base + side];
-        row.terms = {
-            {kc.vars[3], 1.0}, {kc.vars[0], -n.x()}, {kc.vars[1], -n.y()}, {kc.vars[2], -n.z()}};
-        row.lo = side == 0 ? lb.m_lo : -kInf;
-        row.hi = side == 0 ? kInf : lb.m_hi;
-        if (!SameRow(row, rows_[base + side])) {
-          rows_[base + side] = std::move(row);
+        const double lo = side == 0 ? lb.m_lo : -kInf;
+        const double hi = side == 0 ? kInf : lb.m_hi;
+        Row& row = rows_[base + side];
+        const bool was_set = row.lo != -kInf || row.hi != kInf;
+        const double coef[3] = {-n.x(), -n.y(), -n.z()};
+        bool same = was_set && row.lo == lo && row.hi == hi;
+        for (int a = 0; a < 3 && same; ++a) same = row.terms[1 + a].coef == coef[a];
+        if (!same) {
+          for (int a = 0; a < 3; ++a) row.terms[1 + a].coef = coef[a];
+          row.lo = lo;
+          row.hi = hi;
           row_changed_[base + side] = true;
           *changed = true;
         }
@@ -306,7 +312,7 @@ class Filter {
           const double min_gain = std::isfinite(width) ? 1e-9 + 1e-4 * width : 0.0;
           double new_lo = lo, new_hi = hi;
           if (!Tighten(t.var, v, &new_lo, &new_hi)) {
-            message_ = "propagation over " + row.label + ": " + message_;
+            message_ = "propagation over " + Label(static_cast<int>(&row - rows_.data())) + ": " + message_;
             return false;
           }
           if (new_lo > lo + min_gain || (std::isinf(lo) && std::isfinite(new_lo))) {
@@ -415,7 +421,7 @@ class Filter {
             if (s.lo > tol || s.hi < -tol) {
               message_ =
                   fmt::format("{} is violated by the fixed variables (range [{:.9g}, {:.9g}])",
-                              rows_[r].label, s.lo, s.hi);
+                              Label(r), s.lo, s.hi);
               return false;
             }
             changed = true;
@@ -424,7 +430,7 @@ class Filter {
           if (options_.substitute_equalities && s.terms.size() == 1) {
             const LinearRow::Term& t = s.terms[0];
             if (!TightenRoot(t.var, Scale({s.lo, s.hi}, 1.0 / t.coef))) {
-              message_ = rows_[r].label + ": " + message_;
+              message_ = Label(r) + ": " + message_;
               return false;
             }
             changed = true;
@@ -446,7 +452,7 @@ class Filter {
             beta_[b.var] = beta;
             ++summary_.eliminated_equalities;
             if (!TightenRoot(a.var, implied)) {
-              message_ = rows_[r].label + ": " + message_;
+              message_ = Label(r) + ": " + message_;
               return false;
             }
             changed = true;
@@ -692,7 +698,7 @@ class Filter {
         if (res.status == LpStatus::kInfeasible) {
           if (!options_.confirm_infeasible || ConfirmInfeasible(model)) {
             message_ = fmt::format("LP infeasible (component of {} with {} rows, e.g. {})",
-                                   Name(cols[0]), rows.size(), rows_[sources[0]].label);
+                                   Name(cols[0]), rows.size(), Label(sources[0]));
             return false;
           }
           ++summary_.lp_failures;  // numerical trouble: keep the bounds of this component

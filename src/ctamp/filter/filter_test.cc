@@ -158,6 +158,20 @@ TEST(FilterTest, PropagationAloneSolvesTheWorkedExample) {
   EXPECT_GT(plain.lp_solves, 0);
 }
 
+// The message names the kinematic row that propagation found violated: the TCP's gamma
+// is held above the upper plane of the §VI-A example (2.361 at the grasp).
+TEST(FilterTest, InconsistentKinematicRowIsNamedInTheMessage) {
+  PickExample e = MakePickExample();
+  e.net.variables[e.tcp[3]].lo = 3.0;
+  FakeMap map;
+  Domain d = InitialDomain(e.net);
+  const FilterSummary s = FilterDomain(e.net, map, {}, &d);
+  EXPECT_FALSE(s.consistent());
+  EXPECT_TRUE(d.IsEmpty());
+  EXPECT_NE(s.message.find("propagation over C_K(1) top/Oz1 upper"), std::string::npos)
+      << s.message;
+}
+
 TEST(FilterTest, UnreachableGraspIsInconsistentWithoutAnyLp) {
   const PickExample e = MakePickExample(/*cup_x=*/3.0);
   FakeMap map;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinPackedMatrix.hpp>
-#include <coin/CoinPackedVector.hpp>
 #include <limits>
 #include <vector>
 
@@ -186,20 +185,27 @@ class ClpLpSolver final : public LpSolver {
         simplex_->numberColumns() == n && simplex_->numberRows() == m) {
       status.assign(simplex_->statusArray(), simplex_->statusArray() + n + m);
     }
-    CoinPackedMatrix matrix(/*colordered=*/false, 0.0, 0.0);
-    matrix.setDimensions(0, n);
+    // The row-ordered matrix in one piece (the same elements in the same order as appending
+    // the rows one by one, without a CoinPackedVector and a resize per row).
+    std::vector<CoinBigIndex> start(m + 1, 0);
+    std::vector<int> length(m), index;
+    std::vector<double> element;
     std::vector<double> row_lo(m), row_hi(m);
     for (int r = 0; r < m; ++r) {
       const LpRow& row = model_.rows[r];
-      CoinPackedVector v;
       for (const LpRow::Term& t : row.terms) {
         CTAMP_DEMAND(t.col >= 0 && t.col < n);
-        v.insert(t.col, t.coef);
+        index.push_back(t.col);
+        element.push_back(t.coef);
       }
-      matrix.appendRow(v);
+      length[r] = static_cast<int>(row.terms.size());
+      start[r + 1] = static_cast<CoinBigIndex>(index.size());
       row_lo[r] = ToClp(row.lo);
       row_hi[r] = ToClp(row.hi);
     }
+    const CoinPackedMatrix matrix(/*colordered=*/false, /*minor=*/n, /*major=*/m,
+                                  static_cast<CoinBigIndex>(index.size()), element.data(),
+                                  index.data(), start.data(), length.data());
     std::vector<double> col_lo(n), col_hi(n), objective(n, 0.0);
     for (int c = 0; c < n; ++c) {
       col_lo[c] = ToClp(model_.col_lo[c]);
