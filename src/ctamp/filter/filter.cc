@@ -145,10 +145,10 @@ class Filter {
       for (int v : k.vars) CTAMP_DEMAND(v >= 0 && v < n_);
       // All four terms are kept, even zero ones, so the row's sparsity never changes.
       for (int side = 0; side < 2; ++side) {
-        rows_.push_back(Row{.terms = {{k.vars[3], 1.0}, {k.vars[0], 0.0}, {k.vars[1], 0.0},
-                                      {k.vars[2], 0.0}},
-                            .lo = -kInf,
-                            .hi = kInf});
+        rows_.push_back(
+            Row{.terms = {{k.vars[3], 1.0}, {k.vars[0], 0.0}, {k.vars[1], 0.0}, {k.vars[2], 0.0}},
+                .lo = -kInf,
+                .hi = kInf});
       }
     }
     kin_boxes_.resize(network.kinematic.size());
@@ -312,7 +312,8 @@ class Filter {
           const double min_gain = std::isfinite(width) ? 1e-9 + 1e-4 * width : 0.0;
           double new_lo = lo, new_hi = hi;
           if (!Tighten(t.var, v, &new_lo, &new_hi)) {
-            message_ = "propagation over " + Label(static_cast<int>(&row - rows_.data())) + ": " + message_;
+            message_ = "propagation over " + Label(static_cast<int>(&row - rows_.data())) + ": " +
+                       message_;
             return false;
           }
           if (new_lo > lo + min_gain || (std::isinf(lo) && std::isfinite(new_lo))) {

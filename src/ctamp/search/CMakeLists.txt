@@ -5,3 +5,4 @@ ctamp_module(NAME search
 ctamp_test(sampling_test DEPS ctamp_search)
 ctamp_test(instances_test DEPS ctamp_search)
 ctamp_test(search_test DEPS ctamp_search)
+ctamp_test(depth_set_test DEPS ctamp_search)

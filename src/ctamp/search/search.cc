@@ -14,6 +14,7 @@
 #include "ctamp/common/interrupt.h"
 #include "ctamp/geometry/hybrid_pose.h"
 #include "ctamp/kinmap/memoized_bounds.h"
+#include "ctamp/search/depth_set.h"
 #include "ctamp/search/instances.h"
 
 namespace ctamp {
@@ -40,35 +41,6 @@ class ScopedTimer {
  private:
   double* total_;
   Clock::time_point start_;
-};
-
-// A set of actions (by index in the sequence): a conflict set of backjumping, or the actions
-// whose choices determine one part of the world (docs/search.md).
-class DepthSet {
- public:
-  void Insert(int d) {
-    if (d >= static_cast<int>(bits_.size())) bits_.resize(static_cast<std::size_t>(d) + 1);
-    bits_[static_cast<std::size_t>(d)] = true;
-  }
-  void Merge(const DepthSet& other) {
-    if (other.bits_.size() > bits_.size()) bits_.resize(other.bits_.size());
-    for (std::size_t i = 0; i < other.bits_.size(); ++i) bits_[i] = bits_[i] || other.bits_[i];
-  }
-  void Erase(int d) {
-    if (d < static_cast<int>(bits_.size())) bits_[static_cast<std::size_t>(d)] = false;
-  }
-  bool Contains(int d) const {
-    return d >= 0 && d < static_cast<int>(bits_.size()) && bits_[static_cast<std::size_t>(d)];
-  }
-  // Every action before `d`.
-  static DepthSet Below(int d) {
-    DepthSet s;
-    s.bits_.assign(static_cast<std::size_t>(std::max(d, 0)), true);
-    return s;
-  }
-
- private:
-  std::vector<bool> bits_;
 };
 
 // The search state after some prefix of the actions.
@@ -227,12 +199,11 @@ class SearchRun {
   // `domains`, lifted by the turns that fit, with the instance's values assigned. Returns
   // whether the instance lies in at least one domain.
   bool InsideDomains(const SymbolicGeometricState& state, const Instance& instance,
-                     const ActionVariables& vars, const DomainList& domains,
-                     DomainList* inside) const {
+                     const ActionVariables& vars, const DomainList& domains, DomainList* inside) {
     bool any = false;
+    std::vector<std::pair<int, double>>& values = values_;  // reused: no allocation per test
     for (const Domain& domain : domains) {
       for (int turns = -kMaxTurns; turns <= kMaxTurns; ++turns) {
-        std::vector<std::pair<int, double>> values;
         if (!AssignedValues(state, instance, vars, domain, turns, &values)) continue;
         const bool fits = std::all_of(values.begin(), values.end(), [&](const auto& value) {
           return value.second >= domain.lo[value.first] - options_.domain_tolerance &&
@@ -249,23 +220,36 @@ class SearchRun {
     return any;
   }
 
-  // Line 6 of Algorithm 2: the domain check of the instance's values; `next` receives the
-  // domains that hold them, with the values assigned. Returns false when the instance is
-  // pruned.
+  // Line 6 of Algorithm 2: the domain check of the instance's values; `next` (when given)
+  // receives the domains that hold them, with the values assigned. Returns false when the
+  // instance is pruned. Without `next` only the check is made: SAF with filter_after_checks
+  // makes the assigned domains (AssignedDomains) once the instance has passed IK and
+  // collision, so the many instances those tests reject copy no domain.
   bool DomainCheck(int depth, const Node& node, const Instance& instance, DomainList* next) {
     const ActionVariables& vars = problem_.network->actions[depth];
     if (!HasAssignedVariables(vars)) {  // move_away: nothing to check or propagate
-      *next = node.domains;
+      if (next != nullptr) *next = node.domains;
       return true;
     }
-    next->clear();
-    InsideDomains(node.state, instance, vars, node.domains, next);
-    if (next->empty()) {
+    if (next != nullptr) next->clear();
+    if (!InsideDomains(node.state, instance, vars, node.domains, next)) {
       ++summary_.rejected_domain;
       Trace(depth, instance, "domain", "a sampled value lies outside every domain");
       return false;
     }
     return true;
+  }
+
+  // The domains of `node` that hold the values of `instance`, which passed DomainCheck,
+  // with the values assigned: what DomainCheck with `next` gives.
+  void AssignedDomains(int depth, const Node& node, const Instance& instance, DomainList* next) {
+    const ActionVariables& vars = problem_.network->actions[depth];
+    if (!HasAssignedVariables(vars)) {
+      *next = node.domains;
+      return;
+    }
+    next->clear();
+    InsideDomains(node.state, instance, vars, node.domains, next);
   }
 
   // Line 9 of Algorithm 2: FilterDomainList after the assignment, unless adaptive filtering
@@ -347,7 +331,7 @@ class SearchRun {
   // instances are a finite set fixed by the state (Table I's resolution), so when none lies
   // inside, line 6 of Algorithm 2 would reject every one of them there: the branch is dead
   // whatever IK, collisions or paths say, and pruning it now saves its configuration and path.
-  bool HasInstanceInside(int depth, const Node& node) const {
+  bool HasInstanceInside(int depth, const Node& node) {
     if (depth == static_cast<int>(problem_.sequence->actions.size())) return true;
     const ActionVariables& vars = problem_.network->actions[depth];
     if (!HasAssignedVariables(vars)) return true;
@@ -488,7 +472,7 @@ class SearchRun {
       Node child;
       child.filtered = node.filtered;  // move_away keeps its parent's domains
       if (saf_) {
-        if (!DomainCheck(depth, node, *instance, &child.domains) ||
+        if (!DomainCheck(depth, node, *instance, filter_late_ ? nullptr : &child.domains) ||
             (!filter_late_ && !Filter(depth, *instance, &child))) {
           blame_everything();
           continue;
@@ -574,9 +558,12 @@ class SearchRun {
         continue;
       }
 
-      if (saf_ && filter_late_ && !Filter(depth, *instance, &child)) {
-        blame_everything();
-        continue;
+      if (saf_ && filter_late_) {
+        AssignedDomains(depth, node, *instance, &child.domains);
+        if (!Filter(depth, *instance, &child)) {
+          blame_everything();
+          continue;
+        }
       }
 
       child.state = std::move(transition.after);
@@ -708,6 +695,7 @@ class SearchRun {
   std::vector<PlanStep> steps_;
   std::vector<WorldState> during_;
   FilterCache filter_cache_;
+  std::vector<std::pair<int, double>> values_;  // InsideDomains' buffer
 };
 
 }  // namespace
