@@ -85,5 +85,7 @@ expect_exit 2 solve --scene regrasp --plan "$tmp/bad.plan" --maps "$maps"
 expect_err "bad.plan:2: object: cup1 is held by the left_hand"
 expect_exit 2 solve --scene regrasp --maps "$maps"
 expect_err "exactly one of --sequence and --plan"
+expect_exit 2 plan --scene regrasp_tray --eager-prefix-filter --prefix-filter-by-search --maps "$maps"
+expect_err "prefix_filter_by_search: needs the adaptive prefix filter"
 
 finish plan_test

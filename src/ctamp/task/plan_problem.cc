@@ -117,7 +117,10 @@ PlanProblem LoadPlanProblem(const PlanProblemSpec& spec) {
 LoopResult RunPlanProblem(const PlanProblem& problem, const RobotSetup* setup, LoopOptions options,
                           const TraceSink& search_trace) {
   // The baseline loop is the loop without constraints: DFS never filters.
-  if (options.solve.search.algorithm == Algorithm::kDfs) options.plan.prefix_filter = false;
+  if (options.solve.search.algorithm == Algorithm::kDfs) {
+    options.plan.prefix_filter = false;
+    options.plan.prefix_filter_by_search = false;
+  }
   if (options.solve.search.interrupt == nullptr) {
     options.solve.search.interrupt = options.plan.interrupt;
   }

@@ -643,6 +643,11 @@ void PlanOptions::Validate() const {
     throw InputError("PlanOptions", 0, "plan_time_limit_s", "must be >= 0");
   }
   if (!(plan_budget_s >= 0)) throw InputError("PlanOptions", 0, "plan_budget_s", "must be >= 0");
+  if (prefix_filter_by_search && !(prefix_filter && adaptive_prefix_filter)) {
+    throw InputError("PlanOptions", 0, "prefix_filter_by_search",
+                     "needs the adaptive prefix filter: not with no_prefix_filter or "
+                     "eager_prefix_filter");
+  }
 }
 
 double PlanSummary::RejectedWithoutSearch() const {

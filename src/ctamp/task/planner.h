@@ -108,7 +108,8 @@ struct PlanOptions {
   /// its search; the search's own filtering of the plan's whole network (SAF's set-up) decides,
   /// and when it is inconsistent the checker's culprit (RejectedPrefix) cuts the subtree below
   /// the shortest inconsistent prefix, as an inconsistent prefix would. Saves the filterings of
-  /// the prefixes of consistent candidates, which the search filters again anyway.
+  /// the prefixes of consistent candidates, which the search filters again anyway. Validate
+  /// refuses it without prefix_filter and adaptive_prefix_filter.
   bool prefix_filter_by_search = false;
   /// Visit only one order of adjacent independent actions (docs/planning.md).
   bool partial_order_reduction = true;

@@ -607,6 +607,14 @@ TEST(PlannerTest, ValidateRefusesImpossibleOptions) {
   EXPECT_THROW(PlanOptions{.max_length = -1}.Validate(), InputError);
   EXPECT_THROW(PlanOptions{.time_limit_s = -1}.Validate(), InputError);
   EXPECT_THROW(PlanOptions{.plan_budget_s = -1}.Validate(), InputError);
+  PlanOptions eager_by_search;
+  eager_by_search.adaptive_prefix_filter = false;
+  eager_by_search.prefix_filter_by_search = true;
+  EXPECT_THROW(eager_by_search.Validate(), InputError);
+  PlanOptions unfiltered_by_search;
+  unfiltered_by_search.prefix_filter = false;
+  unfiltered_by_search.prefix_filter_by_search = true;
+  EXPECT_THROW(unfiltered_by_search.Validate(), InputError);
   EXPECT_NO_THROW(PlanOptions{}.Validate());
 }
 
