@@ -178,7 +178,6 @@ TEST(PlanOptionsFromParamsTest, ReadsPlansCommandLineNamesWithItsDefaults) {
                                                          {"algorithm", "dfs"},
                                                          {"no_prefix_filter", true},
                                                          {"eager_prefix_filter", true},
-                                                         {"prefix_filter_by_search", true},
                                                          {"no_reduction", true},
                                                          {"time_limit", 30},
                                                          {"plan_time_limit", 3},
@@ -192,7 +191,7 @@ TEST(PlanOptionsFromParamsTest, ReadsPlansCommandLineNamesWithItsDefaults) {
   EXPECT_EQ(o.plan.max_length, 5);
   EXPECT_FALSE(o.plan.prefix_filter);
   EXPECT_FALSE(o.plan.adaptive_prefix_filter);
-  EXPECT_TRUE(o.plan.prefix_filter_by_search);
+  EXPECT_FALSE(o.plan.prefix_filter_by_search);
   EXPECT_FALSE(o.plan.partial_order_reduction);
   // time_limit bounds the whole loop, as `ctamp plan --time-limit`, not one search.
   EXPECT_EQ(o.plan.time_limit_s, 30);
@@ -212,6 +211,12 @@ TEST(PlanOptionsFromParamsTest, ReadsPlansCommandLineNamesWithItsDefaults) {
             "max_length");
   EXPECT_EQ(RefusedField([] { PlanOptionsFromParams(Json{{"algorithm", "bfs"}}); }), "algorithm");
   EXPECT_THROW(PlanOptionsFromParams(Json{{"plan_time_limit", -1}}), InputError);
+  EXPECT_TRUE(
+      PlanOptionsFromParams(Json{{"prefix_filter_by_search", true}}).plan.prefix_filter_by_search);
+  // By-search filtering needs the adaptive prefix filter (PlanOptions::Validate).
+  EXPECT_THROW(
+      PlanOptionsFromParams(Json{{"eager_prefix_filter", true}, {"prefix_filter_by_search", true}}),
+      InputError);
 }
 
 TEST(PlanSpecFromParamsTest, NamedFilesMustLieUnderTheRoots) {
