@@ -115,11 +115,8 @@ class Step:
         return f"Step({self.action}: {self.text!r}, {len(self.path)} path points)"
 
 
-class SolveResult(_Document):
-    """The result of ``solve`` (format "ctamp-solve-result"): ``outcome`` ("solved",
-    "rejected", "cutoff", "timeout", "interrupted"), counts, the culprit, ``*_time_s``;
-    ``solution`` is the solution document (docs/formats/solution.md) and ``steps`` its
-    steps with numpy arrays (empty unless solved)."""
+class _SolvedDocument(_Document):
+    """A result document with a solution document and its steps (``solve``, ``plan``)."""
 
     def __init__(self, document, solution):
         super().__init__(document)
@@ -128,27 +125,25 @@ class SolveResult(_Document):
 
     @property
     def solved(self):
-        """True when every action was instantiated."""
+        """True when the outcome is "solved": every action instantiated (for ``plan``, a plan
+        found and, with a scene, instantiated)."""
         return self._document["outcome"] == "solved"
 
 
-class PlanResult(_Document):
+class SolveResult(_SolvedDocument):
+    """The result of ``solve`` (format "ctamp-solve-result"): ``outcome`` ("solved",
+    "rejected", "cutoff", "timeout", "interrupted"), counts, the culprit, ``*_time_s``;
+    ``solution`` is the solution document (docs/formats/solution.md) and ``steps`` its
+    steps with numpy arrays (empty unless solved)."""
+
+
+class PlanResult(_SolvedDocument):
     """The result of ``plan`` (format "ctamp-plan-result"): ``outcome`` ("solved",
     "infeasible", "undecided", "timeout", "interrupted"), ``message``, ``plan`` (the actions in
     plan-file form, "(pick left_hand top oz1 cup1 table)"), ``length``, ``bound``,
     ``searched_length``, the planner's counts, ``*_time_s`` and ``layers``; ``solution`` is the
     solution document of the plan's geometric actions (docs/formats/solution.md) and ``steps``
     its steps with numpy arrays (empty unless solved with a scene)."""
-
-    def __init__(self, document, solution):
-        super().__init__(document)
-        self.__dict__["solution"] = solution
-        self.__dict__["steps"] = [Step(s) for s in solution.get("steps", [])]
-
-    @property
-    def solved(self):
-        """True when a plan was found (and, with a scene, instantiated)."""
-        return self._document["outcome"] == "solved"
 
 
 def filter(robot, scene, sequence):  # noqa: A001 (the command's name)

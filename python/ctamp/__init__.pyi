@@ -50,7 +50,17 @@ class Step:
     path: numpy.ndarray
     def to_dict(self) -> Dict[str, Any]: ...
 
-class SolveResult:
+class _SolvedDocument:
+    """A result document as attributes, with the solution and its steps."""
+
+    solution: Dict[str, Any]
+    steps: List[Step]
+    @property
+    def solved(self) -> bool: ...
+    def __getattr__(self, name: str) -> Any: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class SolveResult(_SolvedDocument):
     """``ctamp solve --json``'s document as attributes, with the solution and its steps."""
 
     format: str
@@ -63,14 +73,8 @@ class SolveResult:
     samples: int
     culprit_action: Optional[int]
     time_s: float
-    solution: Dict[str, Any]
-    steps: List[Step]
-    @property
-    def solved(self) -> bool: ...
-    def __getattr__(self, name: str) -> Any: ...
-    def to_dict(self) -> Dict[str, Any]: ...
 
-class PlanResult:
+class PlanResult(_SolvedDocument):
     """``ctamp plan --json``'s document as attributes, with the solution and its steps."""
 
     format: str
@@ -90,14 +94,10 @@ class PlanResult:
     plans_searched: int
     plans_rejected: int
     plans_undecided: int
+    plans_deferred: int
     time_s: float
+    cpu_time_s: float
     layers: List[Dict[str, Any]]
-    solution: Dict[str, Any]
-    steps: List[Step]
-    @property
-    def solved(self) -> bool: ...
-    def __getattr__(self, name: str) -> Any: ...
-    def to_dict(self) -> Dict[str, Any]: ...
 
 def filter(robot: Robot, scene: Scene, sequence: Sequence) -> FilterResult: ...
 def solve(

@@ -121,7 +121,6 @@ std::pair<std::string, std::string> Plan(const PyRobot& robot, const PyScene* sc
     params["object"] = scene->objects;
   }
   const task::PlanProblemSpec spec = service::PlanSpecFromParams(params, nullptr);
-  const std::vector<std::string> objects = spec.objects;
   task::LoopOptions options = service::PlanOptionsFromParams(params);
   if (stop != nullptr) {
     options.plan.interrupt = &stop->flag;
@@ -130,16 +129,10 @@ std::pair<std::string, std::string> Plan(const PyRobot& robot, const PyScene* sc
   const py::gil_scoped_release release;
   const task::PlanProblem problem = task::LoadPlanProblem(spec);
   const task::LoopResult result = task::RunPlanProblem(problem, robot.setup.get(), options);
-  std::string solution = "{}";
-  if (result.sequence && result.solve) {
-    const SolutionContext context{.robot = &robot.setup->robot,
-                                  .scene = &*problem.scene,
-                                  .sequence = &*result.sequence,
-                                  .options = &options.solve.search,
-                                  .overrides = &objects};
-    solution = SolutionToJson(context, result.solve->result).dump();
-  }
-  return {PlanResultToJson(result.plan.summary, result.plan_text).dump(), solution};
+  const std::optional<nlohmann::json> solution =
+      PlanSolutionToJson(result, problem, robot.setup->robot, options.solve.search, spec.objects);
+  return {PlanResultToJson(result.plan.summary, result.plan_text).dump(),
+          solution ? solution->dump() : "{}"};
 }
 
 }  // namespace

@@ -229,13 +229,8 @@ int RunPlan(PlanArgs& args) {
           fmt::format("# A plan found by `ctamp plan` for {}.\n", scene_file.filename().string());
       for (const Action& a : result.sequence->actions) text += a.text + '\n';
       WriteTextFile(fs::path(args.out) / "plan.txt", text);
-      const SolutionContext context{.robot = &setup->robot,
-                                    .scene = &*scene,
-                                    .sequence = &*result.sequence,
-                                    .options = &solve.search,
-                                    .overrides = &args.objects};
       WriteJsonFile(fs::path(args.out) / "solution.json",
-                    SolutionToJson(context, result.solve->result));
+                    *PlanSolutionToJson(result, problem, setup->robot, solve.search, args.objects));
     }
   }
   if (args.json) {

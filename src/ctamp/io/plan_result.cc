@@ -1,5 +1,7 @@
 #include "ctamp/io/plan_result.h"
 
+#include "ctamp/io/solution.h"
+
 namespace ctamp {
 
 nlohmann::json PlanResultToJson(const task::PlanSummary& s, const std::vector<std::string>& plan) {
@@ -40,6 +42,20 @@ nlohmann::json PlanResultToJson(const task::PlanSummary& s, const std::vector<st
           {"search_time_s", s.search_time_s},
           {"cpu_time_s", s.cpu_time_s},
           {"layers", layers}};
+}
+
+std::optional<nlohmann::json> PlanSolutionToJson(const task::LoopResult& result,
+                                                 const task::PlanProblem& problem,
+                                                 const RobotModel& robot,
+                                                 const SearchOptions& search,
+                                                 const std::vector<std::string>& overrides) {
+  if (!result.sequence || !result.solve || !problem.scene) return std::nullopt;
+  const SolutionContext context{.robot = &robot,
+                                .scene = &*problem.scene,
+                                .sequence = &*result.sequence,
+                                .options = &search,
+                                .overrides = &overrides};
+  return SolutionToJson(context, result.solve->result);
 }
 
 nlohmann::json CandidatesResultToJson(const task::CandidatesResult& result) {

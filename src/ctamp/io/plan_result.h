@@ -5,10 +5,14 @@
 // entry per candidate plan. The one serialiser of task::PlanSummary, used by every caller.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "ctamp/robot/robot_model.h"
+#include "ctamp/search/search.h"
 #include "ctamp/task/loop.h"
+#include "ctamp/task/plan_problem.h"
 #include "ctamp/task/planner.h"
 
 namespace ctamp {
@@ -18,6 +22,16 @@ namespace ctamp {
 /// per-phase times, "layers": [{"length", "nodes_expanded", "candidates", "time_s"}]}.
 nlohmann::json PlanResultToJson(const task::PlanSummary& summary,
                                 const std::vector<std::string>& plan);
+
+/// The solution document (SolutionToJson, docs/formats/solution.md) of the plan's geometric
+/// actions when the loop solved it with a scene (`result.sequence` and `result.solve` set);
+/// nullopt otherwise. `search` are the options the loop searched with, `overrides` the
+/// initial-pose overrides applied to the scene (ProblemSpec::objects).
+std::optional<nlohmann::json> PlanSolutionToJson(const task::LoopResult& result,
+                                                 const task::PlanProblem& problem,
+                                                 const RobotModel& robot,
+                                                 const SearchOptions& search,
+                                                 const std::vector<std::string>& overrides);
 
 /// {"format": "ctamp-candidates-result", "version": 1, "outcome" ("solved", "infeasible" or
 /// "undecided"), "solved_index", "filtered", "time_s", "candidates": [{"file", "verdict",

@@ -90,16 +90,9 @@ Json PlanMethod(const ServiceSetup& s, const Json& params, const RequestContext&
   const task::LoopResult result = task::RunPlanProblem(problem, s.setup, options);
   Json answer = PlanResultToJson(result.plan.summary, result.plan_text);
   if (with_solution) {
-    const std::vector<std::string> objects = StringListParam(params, "object");
-    answer["solution"] = nullptr;
-    if (result.sequence && result.solve) {
-      const SolutionContext solution_context{.robot = &s.setup->robot,
-                                             .scene = &*problem.scene,
-                                             .sequence = &*result.sequence,
-                                             .options = &options.solve.search,
-                                             .overrides = &objects};
-      answer["solution"] = SolutionToJson(solution_context, result.solve->result);
-    }
+    const std::optional<Json> solution = PlanSolutionToJson(
+        result, problem, s.setup->robot, options.solve.search, StringListParam(params, "object"));
+    answer["solution"] = solution ? *solution : Json(nullptr);
   }
   return answer;
 }

@@ -206,11 +206,10 @@ LoopResult RunPlanningLoop(const pddl::GroundTask& task, const Scene& scene,
                            const RobotSetup& setup, const LoopOptions& options,
                            const TraceSink& search_trace) {
   options.solve.search.Validate();
-  const PlanOptions& plan = options.plan;
-  ReasonerChecker checker(task, scene, setup, options.solve, search_trace,
-                          plan.prefix_filter && plan.adaptive_prefix_filter &&
-                              plan.prefix_filter_by_search &&
-                              UsesNetwork(options.solve.search.algorithm));
+  options.plan.Validate();
+  ReasonerChecker checker(
+      task, scene, setup, options.solve, search_trace,
+      options.plan.prefix_filter_by_search && UsesNetwork(options.solve.search.algorithm));
   LoopResult result;
   result.plan = Plan(task, &checker, options.plan);
   for (int a : result.plan.plan) result.plan_text.push_back(pddl::PlanText(task.actions[a]));

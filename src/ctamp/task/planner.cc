@@ -347,8 +347,8 @@ class Searcher {
         break;
       case PlanVerdict::kRejected:
         plan_verdicts_[projection] = verdict;
+        // (Validate: by-search filtering implies the adaptive prefix filter.)
         if (const int culprit = checker_->RejectedPrefix();
-            options_.prefix_filter && options_.adaptive_prefix_filter &&
             options_.prefix_filter_by_search && culprit > 0) {
           // The plan's filtering was inconsistent: a prefix refutation, found by the search.
           trace("inconsistent");
