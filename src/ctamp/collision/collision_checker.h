@@ -27,6 +27,17 @@ struct CollisionMovers {
   std::vector<int> objects;
 };
 
+/// What a movable object alone meets where a state puts it (CollisionChecker::ObjectCollides).
+struct ObjectCollision {
+  /// False when the implementation cannot tell: then nothing is claimed.
+  bool known = false;
+  /// The object overlaps a fixed body or another movable object that it may not touch.
+  bool collides = false;
+  /// With `collides`: the other movable object of the colliding pair found, -1 for a fixed
+  /// body (fixed bodies are tested first).
+  int other = -1;
+};
+
 /// Decides whether a world state is in collision.
 class CollisionChecker {
  public:
@@ -49,6 +60,16 @@ class CollisionChecker {
   /// when the implementation cannot tell. Slower than InCollision.
   virtual std::string DescribeCollisions(const WorldState& state) const {
     (void)state;
+    return {};
+  }
+
+  /// For the search's early test of a placement: movable object `object` where `state` puts
+  /// it, against the fixed bodies and the other movable objects only (never the robot), with
+  /// the rules of InCollision. A colliding pair it finds is one InCollision finds too. The
+  /// default cannot tell (`known` false).
+  virtual ObjectCollision ObjectCollides(const WorldState& state, int object) const {
+    (void)state;
+    (void)object;
     return {};
   }
 

@@ -577,6 +577,34 @@ bool FclCollisionWorld::ArmInCollision(const WorldState& state, Arm arm) const {
   return false;
 }
 
+ObjectCollision FclCollisionWorld::ObjectCollides(const WorldState& state, int object) const {
+  CTAMP_DEMAND(object >= 0 && object < static_cast<int>(scene_.objects.size()));
+  Lease s(*this);
+  PlaceAll(robot_, scene_, *model_, state, {false, false}, &*s);
+  const Model& m = *model_;
+  ObjectCollision result{.known = true, .collides = false, .other = -1};
+  Query query;
+  TreeQuery tq{&query, &m.elements, &scene_};
+  m.fixed_tree.collide(s->resting[object].get(), &tq, TreeCallback);
+  if (query.collided) {
+    result.collides = true;
+    return result;
+  }
+  // Every two objects are a candidate pair (no state-independent rule removes one).
+  const int i = m.object_elements[static_cast<std::size_t>(object)];
+  for (std::size_t o = 0; o < m.object_elements.size(); ++o) {
+    const int j = m.object_elements[o];
+    if (j == i || !s->placed[i]->getAABB().overlap(s->placed[j]->getAABB())) continue;
+    if (AllowedByState(m.elements, m.gripper_group, state, i, j)) continue;
+    if (Collide(*s->placed[i], *s->placed[j])) {
+      result.collides = true;
+      result.other = static_cast<int>(o);
+      return result;
+    }
+  }
+  return result;
+}
+
 std::string FclCollisionWorld::DescribeCollisions(const WorldState& state) const {
   std::string out;
   for (const auto& [a, b] : CollidingPairs(state)) {

@@ -110,6 +110,9 @@ class FclCollisionWorld : public CollisionChecker {
       const WorldState& state) const;
   /// The colliding pairs as "a / b, c / d".
   std::string DescribeCollisions(const WorldState& state) const override;
+  /// The object against the fixed bodies, then against the other movable objects (always
+  /// `known`).
+  ObjectCollision ObjectCollides(const WorldState& state, int object) const override;
   /// The arms and movable objects in the pairs CollidingPairs lists (always `known`).
   CollisionMovers CollidingMovers(const WorldState& state) const override;
 

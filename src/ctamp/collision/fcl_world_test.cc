@@ -284,6 +284,38 @@ TEST(FclWorldTest, StackedObjectsMayNest) {
   EXPECT_FALSE(world.InCollision(state));
 }
 
+TEST(FclWorldTest, ObjectCollidesSeesFixedBodiesAndStandingObjectsButNotTheRobot) {
+  Scene scene;
+  // A board whose underside is at 0.95, and two cups far from the robot.
+  scene.bodies.push_back(Box("board", {0.0, 1.5, 0.96}, {0.3, 0.3, 0.02}));
+  scene.objects.push_back(Cup("cup1", {0.0, 1.5, 0.80}));
+  scene.objects.push_back(Cup("cup2", {0.3, 1.5, 0.80}));
+  const FclCollisionWorld world(Robot(), scene);
+  WorldState state = InitialWorldState(scene);
+  ObjectCollision hit = world.ObjectCollides(state, 0);
+  EXPECT_TRUE(hit.known);
+  EXPECT_FALSE(hit.collides);
+  // cup1 raised 9 cm: its top (0.98) is in the board.
+  state.X_WO[0].translation().z() = 0.89;
+  hit = world.ObjectCollides(state, 0);
+  EXPECT_TRUE(hit.collides);
+  EXPECT_EQ(hit.other, -1);
+  EXPECT_TRUE(world.InCollision(state));
+  // cup2 moved onto cup1's spot: the other object, unless it stands on it.
+  state.X_WO[0].translation().z() = 0.80;
+  state.X_WO[1].translation() = Eigen::Vector3d(0.0, 1.5, 0.83);
+  hit = world.ObjectCollides(state, 1);
+  EXPECT_TRUE(hit.collides);
+  EXPECT_EQ(hit.other, 0);
+  state.stands_on = {-1, 0};
+  EXPECT_FALSE(world.ObjectCollides(state, 1).collides);
+  // A cup inside the robot's torso is the full check's business only.
+  WorldState in_robot = InitialWorldState(scene);
+  in_robot.X_WO[0].translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
+  EXPECT_TRUE(world.InCollision(in_robot));
+  EXPECT_FALSE(world.ObjectCollides(in_robot, 0).collides);
+}
+
 TEST(FclWorldTest, ShapePosesFollowTheRobotsForwardKinematics) {
   const Scene& scene = PickPlace();
   const FclCollisionWorld world(Robot(), scene);

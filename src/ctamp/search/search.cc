@@ -395,6 +395,48 @@ class SearchRun {
     return d;
   }
 
+  // Where action `depth`'s instance puts its object (place, stack): from its sampled values
+  // and, for a stack, the pose of the object below.
+  DepthSet PlacementDeps(int depth, const Node& node) const {
+    const Action& action = problem_.sequence->actions[depth];
+    if (action.kind != ActionKind::kStack) return {};
+    return ObjectDeps(node, problem_.scene->FindObjectIndex(action.below));
+  }
+
+  static bool PlacesObject(ActionKind kind) {
+    return kind == ActionKind::kPlace || kind == ActionKind::kStack;
+  }
+
+  // The early test of a place or stack (backjumping): when the object where the instance puts
+  // it meets a fixed body or another object (ObjectCollides), the choices that failure depends
+  // on; nullopt when it meets neither or the checker cannot tell. The full collision test
+  // would reject the instance too: only the stage and the blame differ.
+  std::optional<DepthSet> PlacementConflict(int depth, const Node& node, const Instance& instance) {
+    const Action& action = problem_.sequence->actions[depth];
+    const int a = Index(action.arm);
+    ObjectCollision hit;
+    {
+      ScopedTimer timer(&summary_.collision_time_s);
+      ++summary_.collision_checks;
+      // The placed object's pose does not depend on the arm's configuration.
+      const Transition placed =
+          Apply(*problem_.scene, node.state, action, instance, node.state.world.q[a]);
+      hit = problem_.collision->ObjectCollides(placed.at_goal, instance.object);
+    }
+    if (!hit.known || !hit.collides) return std::nullopt;
+    ++summary_.rejected_collision;
+    if (trace_) {
+      Trace(
+          depth, instance, "collision",
+          "the placed object meets " +
+              (hit.other < 0 ? std::string("a fixed body")
+                             : problem_.scene->objects[static_cast<std::size_t>(hit.other)].name));
+    }
+    DepthSet d = PlacementDeps(depth, node);
+    if (hit.other >= 0) d.Merge(ObjectDeps(node, hit.other));
+    return d;
+  }
+
   // Every choice the world of `node` depends on: both arms, both grasps, every object.
   DepthSet WorldDeps(const Node& node) const {
     DepthSet d;
@@ -468,6 +510,17 @@ class SearchRun {
         continue;
       }
       ++summary_.samples;
+
+      // Backjumping: a placed object that meets a fixed body or a standing object fails
+      // whatever the arm does; tested first, such a failure blames only what put the bodies
+      // there (PlacementDeps), not the grasp, the arm's configuration or the domains.
+      if (backjump_ && PlacesObject(action.kind)) {
+        const std::optional<DepthSet> placed = PlacementConflict(depth, node, *instance);
+        if (placed) {
+          blame(*placed);
+          continue;
+        }
+      }
 
       Node child;
       child.filtered = node.filtered;  // move_away keeps its parent's domains

@@ -61,17 +61,23 @@ class FakeCollision final : public CollisionChecker {
  public:
   using Rule = std::function<bool(const WorldState&)>;
   using MoversRule = std::function<CollisionMovers(const WorldState&)>;
+  using ObjectRule = std::function<ObjectCollision(const WorldState&, int)>;
   explicit FakeCollision(
-      Rule rule = [](const WorldState&) { return false; }, MoversRule movers = {})
-      : rule_(std::move(rule)), movers_(std::move(movers)) {}
+      Rule rule = [](const WorldState&) { return false; }, MoversRule movers = {},
+      ObjectRule object = {})
+      : rule_(std::move(rule)), movers_(std::move(movers)), object_(std::move(object)) {}
   bool InCollision(const WorldState& state) const override { return rule_(state); }
   CollisionMovers CollidingMovers(const WorldState& state) const override {
     return movers_ ? movers_(state) : CollisionMovers{};
+  }
+  ObjectCollision ObjectCollides(const WorldState& state, int object) const override {
+    return object_ ? object_(state, object) : ObjectCollision{};
   }
 
  private:
   Rule rule_;
   MoversRule movers_;
+  ObjectRule object_;
 };
 
 // Accepts every TCP box with constant bounds, or rejects boxes by a rule.
@@ -659,6 +665,42 @@ TEST(SearchTest, BackjumpsOverChoicesTheFailureDoesNotDependOn) {
   EXPECT_EQ(chronological.saf.summary.backjumped_actions, 0);
   EXPECT_EQ(jumping.saf.summary.configs, 3);  // one pick, one place, one move_away
   EXPECT_EQ(jumping.saf.summary.backjumped_actions, 3);
+}
+
+TEST(SearchTest, APlacedObjectInAFixedBodyBlamesOnlyWhatPlacedTheBodies) {
+  // cup1 never moves and a board above it leaves no room for cup2 on it: every stack fails
+  // whatever cup2's earlier pick, place and grasp were.
+  Fixture f(
+      "pick left_hand top Oz1 cup2\n"
+      "place left_hand top table Oz1 cup2\n"
+      "pick left_hand top Oz1 cup2\n"
+      "stack left_hand top cup1 Oz1 cup2\n");
+  const auto above_board = [](const WorldState& w, int o) {
+    return w.held[0] != o && w.held[1] != o &&
+           w.X_WO[static_cast<std::size_t>(o)].translation().z() > 0.81;
+  };
+  const FakeCollision board(
+      [above_board](const WorldState& w) { return above_board(w, 1); },
+      [](const WorldState&) {
+        return CollisionMovers{.known = true, .arms = {false, false}, .objects = {1}};
+      },
+      [above_board](const WorldState& w, int o) {
+        return ObjectCollision{.known = true, .collides = above_board(w, o), .other = -1};
+      });
+  f.problem.collision = &board;
+  SearchOptions options = DfsOptions(3, 4);
+  options.backjump = false;
+  const auto chronological = SearchBoth(&f, FakeBounds(), options, Algorithm::kSaf);
+  const auto jumping = SearchBoth(&f, FakeBounds(), DfsOptions(3, 4), Algorithm::kSaf);
+  for (const SearchResult* r : {&chronological.dfs, &chronological.saf, &jumping.saf}) {
+    EXPECT_EQ(r->summary.outcome, SearchOutcome::kRejected);
+  }
+  EXPECT_EQ(chronological.dfs.summary.configs, 3 + 3 * 4 + 3 * 4 * 3);
+  EXPECT_EQ(chronological.saf.summary.configs, chronological.dfs.summary.configs);
+  // The first stack tried fails on the board alone: back to the start, and done.
+  EXPECT_EQ(jumping.saf.summary.configs, 3);
+  EXPECT_EQ(jumping.saf.summary.backjumped_actions, 3);
+  EXPECT_EQ(jumping.saf.summary.rejected_collision, 1);
 }
 
 // SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <set>
 #include <sstream>
 
 #include "ctamp/common/error.h"
 #include "ctamp/constraints/build_network.h"
 #include "ctamp/filter/filter.h"
+#include "ctamp/search/placements.h"
 #include "ctamp/task/domain.h"
 
 namespace ctamp::task {
@@ -82,8 +84,38 @@ ReasonerChecker::ReasonerChecker(const pddl::GroundTask& task, const Scene& scen
     info_[i].geometric = true;
     info_[i].line = *line;
     info_[i].objects = TouchedObjects(Tokens(*line));
-    info_[i].move_away = Tokens(*line).front() == "move_away";
+    const std::string kind = Tokens(*line).front();
+    info_[i].move_away = kind == "move_away";
+    info_[i].placement = kind == "place" || kind == "stack";
   }
+}
+
+ReasonerChecker::~ReasonerChecker() = default;
+
+bool ReasonerChecker::BlockedLast(std::span<const int> prefix) {
+  CTAMP_DEMAND(!prefix.empty());
+  const ActionInfo& last = info_.at(prefix.back());
+  if (!last.placement) return false;
+  // What BlockedPlacement reads: the action, its position among the geometric actions (the
+  // instances' shift) and which objects the actions before it moved.
+  std::set<std::string> moved;
+  int position = 0;
+  for (int a : prefix.first(prefix.size() - 1)) {
+    const ActionInfo& info = info_.at(a);
+    if (!info.geometric) continue;
+    ++position;
+    if (!info.objects.empty()) moved.insert(info.objects.front());
+  }
+  std::string key = std::to_string(position) + '|' + last.line;
+  for (const std::string& o : moved) key += '|' + o;
+  if (const auto it = blocked_.find(key); it != blocked_.end()) return it->second;
+  if (!collision_) {
+    collision_ = std::make_unique<FclCollisionWorld>(setup_.robot, scene_, options_.collision);
+  }
+  const Sequence sequence = ParseSequence(SequenceText(prefix), "<plan prefix>", scene_);
+  const bool blocked = BlockedPlacement(scene_, sequence, position, options_.search, *collision_);
+  blocked_[key] = blocked;
+  return blocked;
 }
 
 bool ReasonerChecker::Commute(int a, int b) const {
@@ -142,6 +174,7 @@ std::string ReasonerChecker::ComponentText(std::span<const int> prefix) const {
 // checked before extending it.
 PrefixVerdict ReasonerChecker::CheckPrefix(std::span<const int> prefix, bool* filtered) {
   *filtered = false;
+  if (BlockedLast(prefix)) return PrefixVerdict::kInconsistent;
   const std::string text = ComponentText(prefix);
   if (text.empty()) return PrefixVerdict::kConsistent;
   if (const auto it = component_verdicts_.find(text); it != component_verdicts_.end()) {
@@ -155,6 +188,7 @@ PrefixVerdict ReasonerChecker::CheckPrefix(std::span<const int> prefix, bool* fi
 }
 
 std::optional<PrefixVerdict> ReasonerChecker::KnownPrefix(std::span<const int> prefix) {
+  if (BlockedLast(prefix)) return PrefixVerdict::kInconsistent;
   const std::string text = ComponentText(prefix);
   if (text.empty()) return PrefixVerdict::kConsistent;
   const auto it = component_verdicts_.find(text);
@@ -237,6 +271,8 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
   for (const Candidate& c : candidates)
     sequences.push_back(SequenceFromPlan(c.steps, scene, c.file));
   const bool saf = options.search.algorithm == Algorithm::kSaf;
+  std::unique_ptr<FclCollisionWorld> collision;
+  if (saf) collision = std::make_unique<FclCollisionWorld>(setup.robot, scene, options.collision);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Clock::time_point t = Clock::now();
     CandidateReport report;
@@ -255,6 +291,14 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
           report.verdict = "rejected-by-no-good";
           report.culprit = k;
         }
+      }
+    }
+    if (report.verdict.empty() && saf && n > 0) {
+      if (const int blocked = FirstBlockedPlacement(scene, sequence, options.search, *collision);
+          blocked > 0) {
+        report.verdict = "rejected-by-filter";
+        report.culprit = blocked;
+        no_goods.push_back(lines_of(sequence, blocked));
       }
     }
     if (report.verdict.empty() && saf && n > 0) {

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,10 +42,14 @@ class ReasonerChecker : public GeometricChecker {
                   const SolveOptions& options, const TraceSink& search_trace = {},
                   bool explain_rejections = false);
 
+  ~ReasonerChecker() override;
+
   bool IsGeometric(int action) const override;
+  /// Inconsistent when the last action is a blocked placement (search/placements.h), else the
+  /// filtering of the prefix's component.
   PrefixVerdict CheckPrefix(std::span<const int> prefix, bool* filtered) override;
-  /// The remembered verdict of the prefix's component; consistent when the last action touches
-  /// no object.
+  /// Inconsistent when the last action is a blocked placement, else the remembered verdict of
+  /// the prefix's component; consistent when the last action touches no object.
   std::optional<PrefixVerdict> KnownPrefix(std::span<const int> prefix) override;
   /// The time limit is for the search proper: the longest set-up so far is added to it.
   PlanVerdict CheckPlan(std::span<const int> plan, double time_limit_s) override;
@@ -70,9 +75,16 @@ class ReasonerChecker : public GeometricChecker {
   struct ActionInfo {
     bool geometric = false;
     bool move_away = false;
+    bool placement = false;  ///< place or stack
     std::string line;
-    std::vector<std::string> objects;  ///< the objects whose rows the action touches
+    std::vector<std::string> objects;  ///< the objects whose rows the action touches, the
+                                       ///< manipulated one first
   };
+
+  /// Whether the last action of the prefix is a blocked placement (BlockedPlacement), from
+  /// memory when the same action at the same position after moves of the same objects was
+  /// tested before.
+  bool BlockedLast(std::span<const int> prefix);
 
   const pddl::GroundTask& task_;
   const Scene& scene_;
@@ -83,6 +95,8 @@ class ReasonerChecker : public GeometricChecker {
   int rejected_prefix_ = 0;
   std::vector<ActionInfo> info_;
   std::map<std::string, bool> component_verdicts_;  // component text -> consistent
+  std::map<std::string, bool> blocked_;             // BlockedLast's memory
+  std::unique_ptr<FclCollisionWorld> collision_;    // built when first needed
   double setup_estimate_s_ = 0;                     // the longest search set-up (overhead_s) so far
   std::optional<Sequence> solved_sequence_;
   std::optional<SolveReport> solved_report_;

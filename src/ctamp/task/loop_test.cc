@@ -90,7 +90,10 @@ TEST(LoopTest, TakesTheCupOutFromUnderTheShelfBeforeStacking) {
   EXPECT_TRUE(r.plan_text.back().starts_with("(stack ") &&
               r.plan_text.back().find(" cup1 oz1 cup2)") != std::string::npos)
       << r.plan_text.back();
-  EXPECT_GT(r.plan.summary.plans_rejected, 0);  // the plans that stack under the shelf
+  // The plans that stack under the shelf are cut as prefixes (blocked placements); the
+  // searches reject others, whose arms are in each other's way.
+  EXPECT_GT(r.plan.summary.prefixes_pruned, 0);
+  EXPECT_GT(r.plan.summary.plans_rejected, 0);
 }
 
 TEST(LoopTest, StacksThreeCupsInTheStackArea) {
@@ -176,6 +179,36 @@ TEST(LoopTest, KnownPrefixAnswersFromWhatCheckPrefixFiltered) {
   // The same component after another arm's action: the same verdict, from memory.
   const std::vector<int> after_away = {away[0], pick[0]};
   EXPECT_EQ(checker.KnownPrefix(after_away), PrefixVerdict::kInconsistent);
+}
+
+TEST(LoopTest, AStackUnderTheShelfIsABlockedPlacementWhileTheCupBelowStaysThere) {
+  const Problem p = LoadProblem("tower_shelf");
+  const SolveOptions options;
+  ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options);
+  const auto find = [&](const std::string& text) {
+    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
+      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no action " << text;
+    return 0;
+  };
+  const int pick_cup2 = find("(pick left_hand top oz1 cup2 table)");
+  const int stack = find("(stack left_hand top cup1 oz1 cup2)");
+  // cup1 stands under the board, which leaves no room for cup2 on it: no filtering needed,
+  // whatever happened to cup2 before.
+  const std::vector<int> under = {pick_cup2, stack};
+  EXPECT_EQ(checker.KnownPrefix(under), PrefixVerdict::kInconsistent);
+  bool filtered = true;
+  EXPECT_EQ(checker.CheckPrefix(under, &filtered), PrefixVerdict::kInconsistent);
+  EXPECT_FALSE(filtered);
+  const std::vector<int> via_table = {pick_cup2, find("(place left_hand top table oz1 cup2)"),
+                                      pick_cup2, stack};
+  EXPECT_EQ(checker.KnownPrefix(via_table), PrefixVerdict::kInconsistent);
+  // Once cup1 has been taken out, where it stands is the search's choice: not blocked.
+  const std::vector<int> moved = {find("(pick left_hand side oz1 cup1 tray)"),
+                                  find("(place left_hand side table oz1 cup1)"), pick_cup2, stack};
+  EXPECT_NE(checker.KnownPrefix(moved), PrefixVerdict::kInconsistent);
+  EXPECT_EQ(checker.CheckPrefix(moved, &filtered), PrefixVerdict::kConsistent);
 }
 
 TEST(LoopTest, APlanRejectedByItsFilteringReportsItsCulpritPrefix) {
