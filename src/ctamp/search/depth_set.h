@@ -48,6 +48,29 @@ class DepthSet {
     if (w == 0) return (low_ & Bit(d)) != 0;
     return w <= high_.size() && (high_[w - 1] & Bit(d)) != 0;
   }
+  /// Whether the set holds no action.
+  bool Empty() const {
+    if (low_ != 0) return false;
+    for (const std::uint64_t w : high_) {
+      if (w != 0) return false;
+    }
+    return true;
+  }
+  /// Whether every action before `d` is in the set (true for d <= 0).
+  bool HoldsAllBelow(int d) const {
+    if (d <= 0) return true;
+    const std::size_t full = Word(d);  // words that must be all ones
+    const std::uint64_t ones = ~std::uint64_t{0};
+    for (std::size_t w = 0; w < full; ++w) {
+      const std::uint64_t word = w == 0 ? low_ : (w <= high_.size() ? high_[w - 1] : 0);
+      if (word != ones) return false;
+    }
+    const unsigned rest = static_cast<unsigned>(d) % 64;
+    if (rest == 0) return true;
+    const std::uint64_t mask = (std::uint64_t{1} << rest) - 1;
+    const std::uint64_t word = full == 0 ? low_ : (full <= high_.size() ? high_[full - 1] : 0);
+    return (word & mask) == mask;
+  }
   /// The set of every action before `d` (empty for d <= 0).
   static DepthSet Below(int d) {
     DepthSet s;

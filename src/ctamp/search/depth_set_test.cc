@@ -38,6 +38,26 @@ TEST(DepthSetTest, BelowHoldsExactlyTheEarlierActions) {
   }
 }
 
+TEST(DepthSetTest, EmptyAndHoldsAllBelowAcrossWords) {
+  DepthSet s;
+  EXPECT_TRUE(s.Empty());
+  EXPECT_TRUE(s.HoldsAllBelow(0));
+  EXPECT_FALSE(s.HoldsAllBelow(1));
+  s.Insert(130);
+  EXPECT_FALSE(s.Empty());
+  s.Erase(130);
+  EXPECT_TRUE(s.Empty());  // the spilled word is still there, all zero
+  for (int d : {1, 63, 64, 65, 128, 130}) {
+    DepthSet below = DepthSet::Below(d);
+    EXPECT_TRUE(below.HoldsAllBelow(d)) << d;
+    EXPECT_TRUE(below.HoldsAllBelow(d - 1)) << d;
+    EXPECT_FALSE(below.HoldsAllBelow(d + 1)) << d;
+    below.Erase(d / 2);
+    EXPECT_FALSE(below.HoldsAllBelow(d)) << d;
+    EXPECT_TRUE(below.HoldsAllBelow(d / 2)) << d;
+  }
+}
+
 // Merge is set union, also when the two sets span different numbers of words.
 TEST(DepthSetTest, MergeIsUnionAgainstStdSet) {
   std::mt19937 rng(7);

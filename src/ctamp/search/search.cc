@@ -100,6 +100,7 @@ class SearchRun {
       const FilterSummary filtered = FilterList(&root.domains);
       summary_.lp_solves += filtered.lp_solves;
       summary_.domains_kept = static_cast<int>(root.domains.size());
+      if (backjump_) root_domains_ = root.domains;
     }
     result.initial = root.state.world;
     bool solved = false;
@@ -493,7 +494,10 @@ class SearchRun {
     }
     int named = 0;
     const auto blame = [&](const DepthSet& d) {
-      if (!blame_all) local.Merge(d);
+      if (blame_all) return;
+      local.Merge(d);
+      // Every earlier action blamed: no jump possible, the rest of the bookkeeping is skipped.
+      blame_all = local.HoldsAllBelow(depth);
     };
     const auto blame_everything = [&] {
       if (blame_all) return;
@@ -524,9 +528,24 @@ class SearchRun {
 
       Node child;
       child.filtered = node.filtered;  // move_away keeps its parent's domains
+      // Backjumping: the instance lies outside the domains, which depend on every earlier
+      // choice; it still goes through IK and collision, which blame less when they reject it
+      // too, and is blamed on the domains only if it passes them.
+      bool outside = false;
       if (saf_) {
-        if (!DomainCheck(depth, node, *instance, filter_late_ ? nullptr : &child.domains) ||
-            (!filter_late_ && !Filter(depth, *instance, &child))) {
+        if (!DomainCheck(depth, node, *instance, filter_late_ ? nullptr : &child.domains)) {
+          if (!backjump_ || blame_all || instance->to_home) {
+            blame_everything();
+            continue;
+          }
+          // Outside the initial filtering's domains too, with values that depend on no
+          // choice: no earlier choice is to blame.
+          if (gen.Empty() && !InsideDomains(node.state, *instance, problem_.network->actions[depth],
+                                            root_domains_, nullptr)) {
+            continue;
+          }
+          outside = true;
+        } else if (!filter_late_ && !Filter(depth, *instance, &child)) {
           blame_everything();
           continue;
         }
@@ -541,8 +560,10 @@ class SearchRun {
           q = problem_.ik[a]->SolveClosest(instance->X_WT, node.state.world.q[a]);
         }
         if (!q) {
-          ++summary_.rejected_ik;
-          Trace(depth, *instance, "ik", "no IK solution within the joint limits");
+          if (!outside) {
+            ++summary_.rejected_ik;
+            Trace(depth, *instance, "ik", "no IK solution within the joint limits");
+          }
           // Whether a solution exists depends on the TCP pose alone for an exact solver.
           blame(problem_.ik[a]->IsAnalytic() ? gen : own);
           continue;
@@ -602,6 +623,7 @@ class SearchRun {
         blame_collision(transition.at_goal, std::nullopt);
       }
       if (collides) {
+        if (outside) continue;
         ++summary_.rejected_collision;
         if (trace_) {
           const std::string pairs = problem_.collision->DescribeCollisions(transition.at_goal);
@@ -611,6 +633,10 @@ class SearchRun {
         continue;
       }
 
+      if (outside) {
+        blame_everything();
+        continue;
+      }
       if (saf_ && filter_late_) {
         AssignedDomains(depth, node, *instance, &child.domains);
         if (!Filter(depth, *instance, &child)) {
@@ -748,6 +774,8 @@ class SearchRun {
   std::vector<PlanStep> steps_;
   std::vector<WorldState> during_;
   FilterCache filter_cache_;
+  // Backjumping: the domains of the initial filtering, which depend on no choice.
+  DomainList root_domains_;
   std::vector<std::pair<int, double>> values_;  // InsideDomains' buffer
 };
 

@@ -703,6 +703,42 @@ TEST(SearchTest, APlacedObjectInAFixedBodyBlamesOnlyWhatPlacedTheBodies) {
   EXPECT_EQ(jumping.saf.summary.rejected_collision, 1);
 }
 
+TEST(SearchTest, AnInstanceOutsideTheInitialDomainsBlamesNoChoice) {
+  // The right arm reaches cup2 (which never moves) only with a TCP yaw in [0.01, 0.05] rad,
+  // between two of the sampled grasp angles: every instance of its pick lies outside the
+  // domains of the initial filtering, whatever the left arm did before.
+  Fixture f(
+      "pick left_hand top Oz1 cup1\n"
+      "place left_hand top table Oz1 cup1\n"
+      "move_away left_hand\n"
+      "pick right_hand top Oz1 cup2\n");
+  class NarrowRightYaw final : public KinematicBounds {
+   public:
+    LinearBounds Linearize(Arm arm, std::string_view, const Box3&) const override {
+      LinearBounds b;
+      b.feasible = true;
+      b.m_lo = arm == Arm::kRight ? 0.01 : -4 * kPi;
+      b.m_hi = arm == Arm::kRight ? 0.05 : 4 * kPi;
+      return b;
+    }
+  };
+  const FakeIk right_ik([](const Eigen::Isometry3d&) { return false; });
+  f.problem.ik[Index(Arm::kRight)] = &right_ik;
+  // Without the look-ahead, which would prune the move_away instead once the search filters.
+  SearchOptions options = DfsOptions(3, 4);
+  options.lookahead = false;
+  const auto jumping = SearchBoth(&f, NarrowRightYaw(), options, Algorithm::kSaf);
+  options.backjump = false;
+  const auto chronological = SearchBoth(&f, NarrowRightYaw(), options, Algorithm::kSaf);
+  for (const SearchResult* r : {&chronological.dfs, &chronological.saf, &jumping.saf}) {
+    EXPECT_EQ(r->summary.outcome, SearchOutcome::kRejected);
+  }
+  EXPECT_EQ(chronological.saf.summary.configs, chronological.dfs.summary.configs);
+  EXPECT_EQ(chronological.saf.summary.rejected_ik, 0);  // the domain check comes first
+  EXPECT_EQ(jumping.saf.summary.configs, 3);            // one pick, one place, one move_away
+  EXPECT_EQ(jumping.saf.summary.backjumped_actions, 3);
+}
+
 // SAF never rejects what DFS solves when the filter's bounds are conservative, explores no more
 // configurations, and returns DFS's solution (docs/INTERPRETATIONS.md, history-independent
 // randomness): on random reachability regions and random path failures that depend only on the two
