@@ -63,6 +63,13 @@ printf '(pick left_hand side oz1 cup1)\n(place left_hand side tray oz1 cup1)\n' 
 printf '(pick left_hand top oz1 cup1)\n(place left_hand top table ox1 cup1)\n' >"$tmp/c3.plan"
 expect_exit 1 plan --scene unreachable --candidates "$tmp/c1.plan" "$tmp/c2.plan" "$tmp/c3.plan" --maps "$maps" --json
 json_check "j['format'] == 'ctamp-candidates-result' and j['outcome'] == 'infeasible' and [c['verdict'] for c in j['candidates']] == ['rejected-by-filter', 'rejected-by-filter', 'rejected-by-no-good'] and [c['culprit'] for c in j['candidates']] == [1, 1, 1] and j['filtered'] == 6"
+# Under the shelf: stacking cup2 on cup1 where it stands is a blocked placement (the board is in
+# the way of every instance), rejected before any filtering, with the stack as the culprit;
+# the plan that takes cup1 out first is solved.
+printf '(pick left_hand top oz1 cup2 table)\n(stack left_hand top cup1 oz1 cup2)\n' >"$tmp/s1.plan"
+printf '(pick left_hand side oz1 cup1 tray)\n(place left_hand side table oz1 cup1)\n(pick left_hand top oz1 cup2 table)\n(stack left_hand top cup1 oz1 cup2)\n' >"$tmp/s2.plan"
+expect_exit 0 plan --scene tower_shelf --candidates "$tmp/s1.plan" "$tmp/s2.plan" --maps "$maps" --json
+json_check "[c['verdict'] for c in j['candidates']] == ['rejected-by-filter', 'solved'] and j['candidates'][0]['culprit'] == 2 and j['filtered'] == 1"
 # Fig. 3 in planner output form is solved; a later candidate is not evaluated.
 sed -e '/^#/d' -e 's/^\([a-z_]*\) *\(.*\)$/(\1 \2)/' -e 's/  */ /g' "$src/data/sequences/regrasp_fig3.txt" >"$tmp/fig3.plan"
 expect_exit 0 plan --scene regrasp --candidates "$tmp/fig3.plan" "$tmp/c1.plan" --maps "$maps" --json --out "$tmp/cand"

@@ -25,6 +25,7 @@ nlohmann::json PlanResultToJson(const task::PlanSummary& s, const std::vector<st
           {"pruned_hmax", s.pruned_hmax},
           {"pruned_order", s.pruned_order},
           {"pruned_dead_end", s.pruned_dead_end},
+          {"pruned_goal", s.pruned_goal},
           {"prefixes_checked", s.prefixes_checked},
           {"prefixes_filtered", s.prefixes_filtered},
           {"prefixes_pruned", s.prefixes_pruned},

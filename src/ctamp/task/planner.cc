@@ -515,6 +515,15 @@ class Searcher {
       return v;
     }
     v.goal_seen = goal;
+    // With the geometry: a plan below a goal state extends the shorter plan that ends here,
+    // a candidate of an earlier layer, which has no instantiation if the longer one has none
+    // (the longer one instantiates it first). That plan was solved (the loop would have
+    // stopped), refuted (so is every extension), or deferred, to be decided by its retries: if
+    // it is executable it is the shorter answer. Nothing below needs a search.
+    if (goal && checker_ != nullptr) {
+      ++s.pruned_goal;
+      return v;
+    }
     const int remaining = bound - depth;
     std::pair<State, int> key;
     if (options_.dead_end_memory) {
@@ -659,8 +668,8 @@ std::string PlanSummary::BriefReport() const {
   std::string out = fmt::format("{}: {}\n", ToString(status), message);
   out += fmt::format(
       "  task: {} nodes expanded, {} generated (pruned: {} by h^max, {} by the canonical order, "
-      "{} dead ends)\n",
-      nodes_expanded, nodes_generated, pruned_hmax, pruned_order, pruned_dead_end);
+      "{} dead ends, {} below a goal state)\n",
+      nodes_expanded, nodes_generated, pruned_hmax, pruned_order, pruned_dead_end, pruned_goal);
   out += fmt::format(
       "  geometry: {} prefixes checked, {} filtered, {} pruned; {} candidate plans, {} searched "
       "({} rejected, {} undecided), {} answered by no-goods; {} searches deferred by their "

@@ -156,9 +156,12 @@ struct PlanSummary {
   int searched_length = 0;  ///< every plan up to this length was decided (or refuted)
   long nodes_expanded = 0;  ///< task nodes whose successors were generated
   long nodes_generated = 0;
-  long pruned_hmax = 0;       ///< successors cut by h^max
-  long pruned_order = 0;      ///< successors skipped by the canonical order
-  long pruned_dead_end = 0;   ///< successors cut by the dead-end memory
+  long pruned_hmax = 0;      ///< successors cut by h^max
+  long pruned_order = 0;     ///< successors skipped by the canonical order
+  long pruned_dead_end = 0;  ///< successors cut by the dead-end memory
+  /// States below which nothing was generated because the path to them already reaches the
+  /// goal (with a checker: every plan below extends a shorter candidate)
+  long pruned_goal = 0;
   int prefixes_checked = 0;   ///< prefixes given to the checker
   int prefixes_filtered = 0;  ///< of which filtered (the rest answered from memory)
   int prefixes_pruned = 0;    ///< of which inconsistent: their extensions were never built

@@ -507,6 +507,30 @@ TEST(PlannerTest, DefersAPlanItsBudgetStopsSoThatTheOthersAreSearched) {
   EXPECT_EQ(r.summary.searched_length, 1);
 }
 
+// A plan through a goal state extends a shorter candidate: nothing below the goal state is
+// searched, and the deferred shorter plan, once decided, is the answer.
+TEST(PlannerTest, SearchesNothingBelowAGoalState) {
+  TaskBuilder b;
+  b.Action("reach", {"start"}, {"goal"}, {"start"});
+  b.Action("extra", {"goal"}, {"done"}, {});
+  b.Init({"start"});
+  b.Goal({"goal"});
+  ScriptedChecker checker(b.task());
+  checker.needs[{"reach"}] = 0.15;
+  checker.feasible = {{"reach"}, {"reach", "extra"}};
+  const PlanResult r = Plan(b.task(), &checker, {.max_length = 2, .plan_budget_s = 0.05});
+  ASSERT_EQ(r.summary.status, PlanStatus::kSolved) << r.summary.message;
+  EXPECT_EQ(checker.Names(r.plan), (std::vector<std::string>{"reach"}));
+  EXPECT_GT(r.summary.pruned_goal, 0);
+  for (const auto& plan : checker.plans_seen) {
+    EXPECT_EQ(plan, (std::vector<std::string>{"reach"}));
+  }
+  // Without a checker the first layer's plan is the answer; nothing is pruned that way.
+  const PlanResult symbolic = Plan(b.task(), nullptr, {.max_length = 2});
+  EXPECT_EQ(symbolic.plan.size(), 1u);
+  EXPECT_EQ(symbolic.summary.pruned_goal, 0);
+}
+
 // After the last layer the deferred plans are searched with doubled budgets until decided:
 // refuted, the outcome is infeasible (complete), not undecided.
 TEST(PlannerTest, RetriesDeferredPlansWithDoubledBudgetsUntilDecided) {
