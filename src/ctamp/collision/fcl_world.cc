@@ -421,8 +421,6 @@ namespace {
 struct Query {
   std::vector<NamePair>* report = nullptr;  ///< null: stop at the first collision
   bool collided = false;
-  /// With `report`: the moving element of each pair with a fixed body (CollidingMovers).
-  std::vector<int>* moving = nullptr;
 };
 
 struct TreeQuery {
@@ -441,7 +439,6 @@ bool TreeCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* da
   const auto* moving = static_cast<const PlacedObject*>(o2);
   d->query->report->push_back(
       Ordered((*d->elements)[moving->tag()].name, d->scene->bodies[fixed->tag()].name));
-  if (d->query->moving != nullptr) d->query->moving->push_back(moving->tag());
   return false;
 }
 
@@ -657,16 +654,11 @@ std::vector<NamePair> RobotLinkPairs(const RobotModel& robot, const FclCollision
 
 std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingPairs(
     const WorldState& state) const {
-  return CollidingElements(state, nullptr);
-}
-
-std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingElements(
-    const WorldState& state, std::vector<int>* elements) const {
   Lease s(*this);
   PlaceAll(robot_, scene_, *model_, state, {true, true}, &*s);
   const Model& m = *model_;
   std::vector<NamePair> out = m.torso_fixed_collisions;
-  Query query{.report = &out, .collided = false, .moving = elements};
+  Query query{.report = &out, .collided = false};
   TreeQuery tq{&query, &m.elements, &scene_};
   for (std::size_t i = 0; i < m.elements.size(); ++i) {
     const Element& e = m.elements[i];
@@ -679,10 +671,6 @@ std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingEle
     if (AllowedByState(m.elements, m.gripper_group, state, i, j)) continue;
     if (Collide(*s->placed[i], *s->placed[j])) {
       out.push_back(Ordered(m.elements[i].name, m.elements[j].name));
-      if (elements != nullptr) {
-        elements->push_back(static_cast<int>(i));
-        elements->push_back(static_cast<int>(j));
-      }
     }
   }
   std::sort(out.begin(), out.end());
@@ -691,12 +679,33 @@ std::vector<std::pair<std::string, std::string>> FclCollisionWorld::CollidingEle
 }
 
 CollisionMovers FclCollisionWorld::CollidingMovers(const WorldState& state) const {
-  std::vector<int> elements;
-  (void)CollidingElements(state, &elements);
+  // The elements in the pairs CollidingPairs finds, without their names: one
+  // fixed body per moving element is enough, and a pair whose two elements are known to
+  // collide already adds nothing.
+  Lease s(*this);
+  PlaceAll(robot_, scene_, *model_, state, {true, true}, &*s);
+  const Model& m = *model_;
+  std::vector<char> hit(m.elements.size(), 0);
+  for (std::size_t i = 0; i < m.elements.size(); ++i) {
+    const Element& e = m.elements[i];
+    if (e.kind != Kind::kObject && e.arm < 0) continue;  // the torso moves nothing
+    PlacedObject* obj = e.kind == Kind::kObject ? s->resting[e.object].get() : s->placed[i].get();
+    Query query;
+    TreeQuery tq{&query, &m.elements, &scene_};
+    m.fixed_tree.collide(obj, &tq, TreeCallback);
+    if (query.collided) hit[i] = 1;
+  }
+  for (const auto& [i, j] : m.pairs) {
+    if (hit[i] && hit[j]) continue;
+    if (!s->placed[i]->getAABB().overlap(s->placed[j]->getAABB())) continue;
+    if (AllowedByState(m.elements, m.gripper_group, state, i, j)) continue;
+    if (Collide(*s->placed[i], *s->placed[j])) hit[i] = hit[j] = 1;
+  }
   CollisionMovers movers{
       .known = true, .arms = {false, false}, .arm_links = {false, false}, .objects = {}};
-  for (const int i : elements) {
-    const Element& e = model_->elements[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < m.elements.size(); ++i) {
+    if (!hit[i]) continue;
+    const Element& e = m.elements[i];
     if (e.kind == Kind::kObject) {
       movers.objects.push_back(e.object);
     } else if (e.arm >= 0) {

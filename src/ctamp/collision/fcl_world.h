@@ -130,11 +130,6 @@ class FclCollisionWorld : public CollisionChecker {
   struct Scratch;  // per-query buffers (fcl_world.cc)
 
  private:
-  /// CollidingPairs, and (when `elements` is given) the model's element index of every moving
-  /// body in those pairs.
-  std::vector<std::pair<std::string, std::string>> CollidingElements(
-      const WorldState& state, std::vector<int>* elements) const;
-
   /// Borrows a scratch buffer from the pool; returns it on destruction.
   class Lease;
   std::unique_ptr<Scratch> Acquire() const;

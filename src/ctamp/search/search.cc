@@ -470,7 +470,7 @@ class SearchRun {
 
   // Named collisions per action visit before the conflict analysis falls back to every body
   // of the world (a superset, so still sound): naming costs about one more collision check.
-  static constexpr int kMaxNamedCollisions = 32;
+  static constexpr int kMaxNamedCollisions = 128;
 
   // Expands action `depth` from `node`. On failure, `conflict` (backjumping only) receives
   // the earlier actions whose choices the failure depends on; the caller jumps over those
