@@ -80,19 +80,20 @@ TEST(PlacementsTest, APlaceIsBlockedOnlyWhenEveryInstanceIsAndTheTestStopsAtTheF
       "pick left_hand top Oz1 cup1\n"
       "place left_hand top table Oz1 cup1\n",
       "s.txt", scene);
-  // Every spot of the table (y in [-0.46, 0.46]) is taken when y > -1: blocked, after all 5.
+  // Every spot of the table is taken: blocked, after testing all 5 instances.
   const FakeObjectCollision everywhere([](const WorldState&, int) {
     return ObjectCollision{.known = true, .collides = true, .other = -1};
   });
   EXPECT_TRUE(BlockedPlacement(scene, sequence, 1, Options(), everywhere));
   EXPECT_EQ(everywhere.calls, 5);
-  // The first instance (the centre of the table, y = 0) is free: one test.
-  const FakeObjectCollision left_half([](const WorldState& state, int object) {
+  // Only the side y > 0.01 is taken and the first instance (the table's centre, y = 0) is free:
+  // one test.
+  const FakeObjectCollision one_side([](const WorldState& state, int object) {
     const bool hit = state.X_WO[static_cast<std::size_t>(object)].translation().y() > 0.01;
     return ObjectCollision{.known = true, .collides = hit, .other = -1};
   });
-  EXPECT_FALSE(BlockedPlacement(scene, sequence, 1, Options(), left_half));
-  EXPECT_EQ(left_half.calls, 1);
+  EXPECT_FALSE(BlockedPlacement(scene, sequence, 1, Options(), one_side));
+  EXPECT_EQ(one_side.calls, 1);
 }
 
 TEST(PlacementsTest, AnObjectInTheWayBlocksOnlyWhileItStandsWhereItStarted) {

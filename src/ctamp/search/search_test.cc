@@ -98,6 +98,23 @@ class FakeBounds final : public KinematicBounds {
   Rule feasible_;
 };
 
+// Every TCP box feasible, the right TCP's yaw only within [lo, hi] (the left's anything).
+class RightYawWindow final : public KinematicBounds {
+ public:
+  RightYawWindow(double lo, double hi) : lo_(lo), hi_(hi) {}
+  LinearBounds Linearize(Arm arm, std::string_view, const Box3&) const override {
+    LinearBounds b;
+    b.feasible = true;
+    b.m_lo = arm == Arm::kRight ? lo_ : -4 * kPi;
+    b.m_hi = arm == Arm::kRight ? hi_ : 4 * kPi;
+    return b;
+  }
+
+ private:
+  double lo_;
+  double hi_;
+};
+
 struct Fixture {
   Scene scene = testing_scenes::TwoCupScene();
   Sequence sequence;
@@ -518,16 +535,7 @@ TEST(SearchTest, SafLookAheadPrunesWhenTheNextActionHasNoInstanceInsideTheDomain
       "place left_hand top table Oz1 cup2\n"
       "move_away left_hand\n"
       "pick right_hand top Oz1 cup2\n");
-  class NarrowRight final : public KinematicBounds {
-   public:
-    LinearBounds Linearize(Arm arm, std::string_view, const Box3&) const override {
-      LinearBounds b;
-      b.feasible = true;
-      b.m_lo = arm == Arm::kRight ? 0.1 : -4 * kPi;
-      b.m_hi = arm == Arm::kRight ? 0.3 : 4 * kPi;
-      return b;
-    }
-  } bounds;
+  const RightYawWindow bounds(0.1, 0.3);
   const ConstraintNetwork network = BuildNetwork(f.scene, f.sequence);
   f.problem.network = &network;
   f.problem.bounds = &bounds;
@@ -712,24 +720,15 @@ TEST(SearchTest, AnInstanceOutsideTheInitialDomainsBlamesNoChoice) {
       "place left_hand top table Oz1 cup1\n"
       "move_away left_hand\n"
       "pick right_hand top Oz1 cup2\n");
-  class NarrowRightYaw final : public KinematicBounds {
-   public:
-    LinearBounds Linearize(Arm arm, std::string_view, const Box3&) const override {
-      LinearBounds b;
-      b.feasible = true;
-      b.m_lo = arm == Arm::kRight ? 0.01 : -4 * kPi;
-      b.m_hi = arm == Arm::kRight ? 0.05 : 4 * kPi;
-      return b;
-    }
-  };
+  const RightYawWindow narrow(0.01, 0.05);
   const FakeIk right_ik([](const Eigen::Isometry3d&) { return false; });
   f.problem.ik[Index(Arm::kRight)] = &right_ik;
   // Without the look-ahead, which would prune the move_away instead once the search filters.
   SearchOptions options = DfsOptions(3, 4);
   options.lookahead = false;
-  const auto jumping = SearchBoth(&f, NarrowRightYaw(), options, Algorithm::kSaf);
+  const auto jumping = SearchBoth(&f, narrow, options, Algorithm::kSaf);
   options.backjump = false;
-  const auto chronological = SearchBoth(&f, NarrowRightYaw(), options, Algorithm::kSaf);
+  const auto chronological = SearchBoth(&f, narrow, options, Algorithm::kSaf);
   for (const SearchResult* r : {&chronological.dfs, &chronological.saf, &jumping.saf}) {
     EXPECT_EQ(r->summary.outcome, SearchOutcome::kRejected);
   }

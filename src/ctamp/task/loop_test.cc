@@ -28,6 +28,15 @@ Problem LoadProblem(const std::string& name) {
   return p;
 }
 
+// The index of the ground action written `text` in plan-file form.
+int FindAction(const pddl::GroundTask& task, const std::string& text) {
+  for (std::size_t i = 0; i < task.actions.size(); ++i) {
+    if (pddl::PlanText(task.actions[i]) == text) return static_cast<int>(i);
+  }
+  ADD_FAILURE() << "no action " << text;
+  return 0;
+}
+
 LoopOptions Options(int max_length) {
   LoopOptions options;
   options.plan.max_length = max_length;
@@ -130,13 +139,7 @@ TEST(LoopTest, FillsTheGlassAfterBringingGlassAndBottleTogether) {
 TEST(LoopTest, MoveAwayNeverCommutesWithTheOtherArmsActions) {
   const Problem p = LoadProblem("regrasp_upside_down");
   const ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), SolveOptions{});
-  const auto find = [&](const std::string& text) {
-    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
-      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
-    }
-    ADD_FAILURE() << "no action " << text;
-    return 0;
-  };
+  const auto find = [&](const std::string& text) { return FindAction(p.task, text); };
   const int away = find("(move_away left_hand)");
   const int pick_right = find("(pick right_hand bottom oz2 cup1 table)");
   const int pick_left = find("(pick left_hand bottom oz2 cup1 table)");
@@ -161,13 +164,7 @@ TEST(LoopTest, KnownPrefixAnswersFromWhatCheckPrefixFiltered) {
   const Problem p = LoadProblem("unreachable");
   const SolveOptions options;
   ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options);
-  const auto find = [&](const std::string& text) {
-    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
-      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
-    }
-    ADD_FAILURE() << "no action " << text;
-    return 0;
-  };
+  const auto find = [&](const std::string& text) { return FindAction(p.task, text); };
   const std::vector<int> pick = {find("(pick left_hand top oz1 cup1 counter)")};
   const std::vector<int> away = {find("(move_away right_hand)")};
   EXPECT_EQ(checker.KnownPrefix(pick), std::nullopt);
@@ -185,13 +182,7 @@ TEST(LoopTest, AStackUnderTheShelfIsABlockedPlacementWhileTheCupBelowStaysThere)
   const Problem p = LoadProblem("tower_shelf");
   const SolveOptions options;
   ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options);
-  const auto find = [&](const std::string& text) {
-    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
-      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
-    }
-    ADD_FAILURE() << "no action " << text;
-    return 0;
-  };
+  const auto find = [&](const std::string& text) { return FindAction(p.task, text); };
   const int pick_cup2 = find("(pick left_hand top oz1 cup2 table)");
   const int stack = find("(stack left_hand top cup1 oz1 cup2)");
   // cup1 stands under the board, which leaves no room for cup2 on it: no filtering needed,
@@ -216,13 +207,7 @@ TEST(LoopTest, APlanRejectedByItsFilteringReportsItsCulpritPrefix) {
   const SolveOptions options;
   ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), options, {},
                           /*explain_rejections=*/true);
-  const auto find = [&](const std::string& text) {
-    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
-      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
-    }
-    ADD_FAILURE() << "no action " << text;
-    return 0;
-  };
+  const auto find = [&](const std::string& text) { return FindAction(p.task, text); };
   const int pick = find("(pick left_hand top oz1 cup1 counter)");
   const std::vector<int> plan = {pick, find("(place left_hand top tray oz1 cup1)")};
   EXPECT_EQ(checker.CheckPlan(plan, 0), PlanVerdict::kRejected);
@@ -233,13 +218,7 @@ TEST(LoopTest, APlanRejectedByItsFilteringReportsItsCulpritPrefix) {
 TEST(LoopTest, ComponentTextKeepsOnlyTheLastActionsObjects) {
   const Problem p = LoadProblem("stack_three");
   const ReasonerChecker checker(p.task, p.scene, e2e::SharedSetup(), SolveOptions{});
-  const auto find = [&](const std::string& text) {
-    for (std::size_t i = 0; i < p.task.actions.size(); ++i) {
-      if (pddl::PlanText(p.task.actions[i]) == text) return static_cast<int>(i);
-    }
-    ADD_FAILURE() << "no action " << text;
-    return 0;
-  };
+  const auto find = [&](const std::string& text) { return FindAction(p.task, text); };
   const int pick1 = find("(pick left_hand side oz1 cup1 table)");
   const int place1 = find("(place left_hand side stack_area oz1 cup1)");
   const int pick2 = find("(pick right_hand side oz1 cup2 table)");
