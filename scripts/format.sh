@@ -11,8 +11,9 @@ mapfile -t files < <(git ls-files '*.cc' '*.h' 2>/dev/null || find src fuzz test
 if [[ ${1:-} == --check ]]; then
   bad=0
   for f in "${files[@]}"; do
-    if ! "$clang_format" --dry-run -Werror "$f" >/dev/null 2>&1; then
+    if ! out=$("$clang_format" --dry-run -Werror "$f" 2>&1); then
       echo "not formatted: $f (scripts/format.sh reformats it)"
+      printf '%s\n' "$out" | head -5
       bad=1
     fi
   done
