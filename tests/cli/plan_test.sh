@@ -30,6 +30,9 @@ expect_exit 0 solve --scene "$src/data/problems/regrasp_tray.yaml" --sequence "$
 json_check "j['outcome'] == 'solved'"
 expect_exit 0 solve --scene "$src/data/problems/regrasp_tray.yaml" --plan "$tmp/tray/plan.pddl" --maps "$maps" --json
 json_check "j['outcome'] == 'solved'"
+# As the README's tour does it: the problem by its shipped name.
+expect_exit 0 solve --scene regrasp_tray --sequence "$tmp/tray/plan.txt" --maps "$maps" --json
+json_check "j['outcome'] == 'solved'"
 
 # The PDDL round trip: export, plan from the files with the scene: the same plan.
 expect_exit 0 pddl --scene regrasp_tray --out "$tmp/pddl"

@@ -30,7 +30,13 @@ fs::path ResolveDataFile(const std::string& name_or_path, DataKind kind) {
       kind == DataKind::kScene      ? DataDir() / "scenes" / (name_or_path + ".yaml")
       : kind == DataKind::kSequence ? DataDir() / "sequences" / (name_or_path + ".txt")
                                     : DataDir() / "problems" / (name_or_path + ".yaml");
-  return fs::exists(shipped, ec) ? shipped : path;
+  if (fs::exists(shipped, ec)) return shipped;
+  if (kind == DataKind::kScene) {
+    // A shipped problem is a scene with a goal: `solve`, `filter` and `view` take it too.
+    const fs::path problem = DataDir() / "problems" / (name_or_path + ".yaml");
+    if (fs::exists(problem, ec)) return problem;
+  }
+  return path;
 }
 
 RobotFiles ResolveRobotFiles(const RobotFiles& files) {

@@ -26,7 +26,9 @@ enum class DataKind {
 };
 
 /// A file path, or the name of a shipped file: "stacking" means DataDir()/scenes/stacking.yaml
-/// (kScene) when no file "stacking" exists and the text holds no '/'. A path that exists is
+/// (kScene) when no file "stacking" exists and the text holds no '/'. A scene name may also be
+/// a shipped problem's (a problem is a scene with a goal): "tower_shelf" is
+/// DataDir()/problems/tower_shelf.yaml when no scene has that name. A path that exists is
 /// returned as given; otherwise the text itself (the loader then reports the missing file).
 std::filesystem::path ResolveDataFile(const std::string& name_or_path, DataKind kind);
 

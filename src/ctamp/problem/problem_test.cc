@@ -36,6 +36,11 @@ TEST(ProblemTest, ResolvesShippedNamesAndKeepsPaths) {
             fs::path(CTAMP_DATA_DIR) / "sequences" / "stacking.txt");
   EXPECT_EQ(ResolveDataFile("no/such/file.yaml", DataKind::kScene), fs::path("no/such/file.yaml"));
   EXPECT_EQ(ResolveDataFile("no_such_name", DataKind::kScene), fs::path("no_such_name"));
+  // A shipped problem's name is a scene too (the README's tour solves a plan in it).
+  EXPECT_EQ(ResolveDataFile("tower_shelf", DataKind::kScene),
+            fs::path(CTAMP_DATA_DIR) / "problems" / "tower_shelf.yaml");
+  EXPECT_EQ(ResolveDataFile("tower_shelf", DataKind::kProblem),
+            fs::path(CTAMP_DATA_DIR) / "problems" / "tower_shelf.yaml");
 }
 
 TEST(ProblemTest, DefaultRobotFilesAreTheShippedOnes) {
