@@ -295,6 +295,20 @@ std::optional<Instance> MakeInstance(const Scene& scene, const SymbolicGeometric
   return instance;
 }
 
+WorldState PlacedWorld(const Scene& scene, const WorldState& world, const Action& action,
+                       const Instance& instance) {
+  CTAMP_DEMAND(action.kind == ActionKind::kPlace || action.kind == ActionKind::kStack);
+  const int a = Index(action.arm);
+  const int i = ObjectIndex(scene, action.object);
+  WorldState placed = world;
+  // The held object may meet the object it is stacked onto while being put down.
+  placed.stands_on[i] = action.kind == ActionKind::kStack ? ObjectIndex(scene, action.below) : -1;
+  placed.held[a] = -1;
+  placed.released[a] = i;
+  placed.X_WO[i] = instance.X_WO;
+  return placed;
+}
+
 Transition Apply(const Scene& scene, const SymbolicGeometricState& state, const Action& action,
                  const Instance& instance, const JointVector& q) {
   (void)scene;
@@ -330,14 +344,9 @@ Transition Apply(const Scene& scene, const SymbolicGeometricState& state, const 
     }
     case ActionKind::kPlace:
     case ActionKind::kStack: {
-      const int below = action.kind == ActionKind::kStack ? ObjectIndex(scene, action.below) : -1;
-      // The held object may meet the object it is stacked onto while being put down.
-      t.during.stands_on[i] = below;
-      t.at_goal = t.during;
+      t.at_goal = PlacedWorld(scene, state.world, action, instance);
       t.at_goal.q[a] = q;
-      t.at_goal.held[a] = -1;
-      t.at_goal.released[a] = i;
-      t.at_goal.X_WO[i] = instance.X_WO;
+      t.during.stands_on[i] = t.at_goal.stands_on[i];
       after = t.at_goal;
       t.after.orientation[i] = action.orientation;
       t.after.angle[i] = instance.object_angle;

@@ -112,6 +112,12 @@ struct Transition {
   SymbolicGeometricState after;
 };
 
+/// The world in which a place or stack instance has put its object down (Apply's at_goal but
+/// for the arm's configuration, which the object's pose does not depend on): the object at
+/// X_WO, released, on the object below for a stack.
+WorldState PlacedWorld(const Scene& scene, const WorldState& world, const Action& action,
+                       const Instance& instance);
+
 /// Applies an instance reached with arm configuration q.
 Transition Apply(const Scene& scene, const SymbolicGeometricState& state, const Action& action,
                  const Instance& instance, const JointVector& q);

@@ -34,10 +34,8 @@ bool BlockedPlacement(const Scene& scene, const Sequence& sequence, int index,
     const std::optional<Instance> instance =
         MakeInstance(scene, initial, action, k, options, shift, final_angle);
     if (!instance) continue;  // no such instance: nothing the search could try
-    // Where the instance puts the object does not depend on the arm's configuration.
-    const WorldState placed =
-        Apply(scene, initial, action, *instance, initial.world.q[Index(action.arm)]).at_goal;
-    const ObjectCollision hit = collision.ObjectCollides(placed, object);
+    const ObjectCollision hit =
+        collision.ObjectCollides(PlacedWorld(scene, initial.world, action, *instance), object);
     const bool blocked =
         hit.known && hit.collides && (hit.other < 0 || !moved[static_cast<std::size_t>(hit.other)]);
     if (!blocked) return false;

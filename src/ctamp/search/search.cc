@@ -414,15 +414,12 @@ class SearchRun {
   // would reject the instance too: only the stage and the blame differ.
   std::optional<DepthSet> PlacementConflict(int depth, const Node& node, const Instance& instance) {
     const Action& action = problem_.sequence->actions[depth];
-    const int a = Index(action.arm);
     ObjectCollision hit;
     {
       ScopedTimer timer(&summary_.collision_time_s);
       ++summary_.collision_checks;
-      // The placed object's pose does not depend on the arm's configuration.
-      const Transition placed =
-          Apply(*problem_.scene, node.state, action, instance, node.state.world.q[a]);
-      hit = problem_.collision->ObjectCollides(placed.at_goal, instance.object);
+      hit = problem_.collision->ObjectCollides(
+          PlacedWorld(*problem_.scene, node.state.world, action, instance), instance.object);
     }
     if (!hit.known || !hit.collides) return std::nullopt;
     ++summary_.rejected_collision;

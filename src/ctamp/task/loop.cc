@@ -301,7 +301,7 @@ CandidatesResult EvaluateCandidates(const std::vector<Candidate>& candidates, co
         no_goods.push_back(lines_of(sequence, blocked));
       }
     }
-    if (report.verdict.empty() && saf && n > 0) {
+    if (report.verdict.empty() && saf && n > 0) {  // not blocked: filtered
       ++result.filtered;
       if (!Consistent(scene, sequence, setup, options)) {
         const Culprit culprit =
