@@ -34,6 +34,17 @@ json_check "j['outcome'] == 'solved'"
 expect_exit 0 solve --scene regrasp_tray --sequence "$tmp/tray/plan.txt" --maps "$maps" --json
 json_check "j['outcome'] == 'solved'"
 
+# A goal in its own file (the scene has none); `view` shows the solution --out wrote, with the
+# sequence beside it.
+printf 'goal:\n  - {object: cup1, on: tray, orientation: Oz2}\n' >"$tmp/tray_goal.yaml"
+expect_exit 0 plan --scene regrasp --goal "$tmp/tray_goal.yaml" --maps "$maps" --plan-time-limit 3 --plan-budget 0 --json --out "$tmp/goal"
+json_check "j['outcome'] == 'solved' and j['plan'][-1].startswith('(place ') and j['plan'][-1].endswith(' tray oz2 cup1)')"
+json_check "$tmp/goal/solution.json" "j['sequence'].endswith('goal/plan.txt')"
+expect_exit 0 view "$tmp/goal/solution.json" --out "$tmp/goal/plan.html"
+grep -q "not found" "$tmp/err" && fail "view did not find the plan's sequence: $(cat "$tmp/err")"
+expect_exit 0 pddl --scene regrasp --goal "$tmp/tray_goal.yaml" --out "$tmp/goal_pddl"
+grep -qi "(:goal" "$tmp/goal_pddl/problem.pddl" || fail "problem.pddl of a goal file lacks the goal"
+
 # The PDDL round trip: export, plan from the files with the scene: the same plan.
 expect_exit 0 pddl --scene regrasp_tray --out "$tmp/pddl"
 grep -q "(define (domain ctamp)" "$tmp/pddl/domain.pddl" || fail "domain.pddl lacks the domain"

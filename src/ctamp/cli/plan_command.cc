@@ -228,9 +228,11 @@ int RunPlan(PlanArgs& args) {
       std::string text =
           fmt::format("# A plan found by `ctamp plan` for {}.\n", scene_file.filename().string());
       for (const Action& a : result.sequence->actions) text += a.text + '\n';
-      WriteTextFile(fs::path(args.out) / "plan.txt", text);
+      const fs::path sequence_file = fs::path(args.out) / "plan.txt";
+      WriteTextFile(sequence_file, text);
       WriteJsonFile(fs::path(args.out) / "solution.json",
-                    *PlanSolutionToJson(result, problem, setup->robot, solve.search, args.objects));
+                    *PlanSolutionToJson(result, problem, setup->robot, solve.search, args.objects,
+                                        sequence_file));
     }
   }
   if (args.json) {

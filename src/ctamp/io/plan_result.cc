@@ -49,11 +49,14 @@ std::optional<nlohmann::json> PlanSolutionToJson(const task::LoopResult& result,
                                                  const task::PlanProblem& problem,
                                                  const RobotModel& robot,
                                                  const SearchOptions& search,
-                                                 const std::vector<std::string>& overrides) {
+                                                 const std::vector<std::string>& overrides,
+                                                 const std::filesystem::path& sequence_file) {
   if (!result.sequence || !result.solve || !problem.scene) return std::nullopt;
+  Sequence sequence = *result.sequence;
+  if (!sequence_file.empty()) sequence.file = sequence_file;
   const SolutionContext context{.robot = &robot,
                                 .scene = &*problem.scene,
-                                .sequence = &*result.sequence,
+                                .sequence = &sequence,
                                 .options = &search,
                                 .overrides = &overrides};
   return SolutionToJson(context, result.solve->result);

@@ -4,6 +4,7 @@
 // plan in plan-file form, the planner's counts and times per layer; for `--candidates`, one
 // entry per candidate plan. The one serialiser of task::PlanSummary, used by every caller.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -26,12 +27,15 @@ nlohmann::json PlanResultToJson(const task::PlanSummary& summary,
 /// The solution document (SolutionToJson, docs/formats/solution.md) of the plan's geometric
 /// actions when the loop solved it with a scene (`result.sequence` and `result.solve` set);
 /// nullopt otherwise. `search` are the options the loop searched with, `overrides` the
-/// initial-pose overrides applied to the scene (ProblemSpec::objects).
+/// initial-pose overrides applied to the scene (ProblemSpec::objects), `sequence_file` the file
+/// the plan's sequence was written to, which the document records so that `ctamp view` finds
+/// it (empty: the loop's own name for it).
 std::optional<nlohmann::json> PlanSolutionToJson(const task::LoopResult& result,
                                                  const task::PlanProblem& problem,
                                                  const RobotModel& robot,
                                                  const SearchOptions& search,
-                                                 const std::vector<std::string>& overrides);
+                                                 const std::vector<std::string>& overrides,
+                                                 const std::filesystem::path& sequence_file = {});
 
 /// {"format": "ctamp-candidates-result", "version": 1, "outcome" ("solved", "infeasible" or
 /// "undecided"), "solved_index", "filtered", "time_s", "candidates": [{"file", "verdict",
