@@ -61,6 +61,17 @@ expect_exit 1 plan --scene unreachable --maps "$maps" --max-length 6
 grep -q "^infeasible: no executable plan of up to 6 actions" "$tmp/out" || fail "text output lacks the outcome"
 grep -q "length 6:" "$tmp/out" || fail "text output lacks the layers"
 
+# --time-limit: the baseline loop cannot prove `unreachable` and stops with timeout (exit 1).
+expect_exit 1 plan --scene unreachable --algorithm dfs --maps "$maps" --time-limit 1 --json
+json_check "j['outcome'] == 'timeout' and j['plans_searched'] > 0 and j['time_s'] < 10"
+# The progress line: drawn when stderr is a terminal (script(1)), never into a file.
+grep -q $'\r' "$tmp/err" && fail "progress line written to a file"
+if command -v script >/dev/null; then
+  script -qec "'$ctamp' plan --scene unreachable --algorithm dfs --maps '$maps' --time-limit 1" /dev/null >"$tmp/tty.out" 2>&1
+  grep -q "plan: length [0-9]*, [0-9]* nodes, [0-9]* prefixes filtered, [0-9]* plans searched" "$tmp/tty.out" ||
+    fail "no progress line on a terminal"
+fi
+
 # Purely symbolic: the Sussman anomaly in 6 steps, not in 5.
 bw="$src/tests/data/pddl"
 expect_exit 0 plan --domain "$bw/blocksworld_domain.pddl" --problem "$bw/blocksworld_sussman.pddl" --json
